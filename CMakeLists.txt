@@ -1,0 +1,39 @@
+# ibond — implicit solver for bonded-particle agglomerates (SUNDIALS CVODES + KLU).
+cmake_minimum_required(VERSION 3.22)
+project(ibond VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(SUNDIALS 6 REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(fmt REQUIRED)
+find_package(GTest REQUIRED)
+find_path(KLU_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse REQUIRED)
+find_library(KLU_LIBRARY klu REQUIRED)
+
+# The model library (pure force laws + registry) and the solver core.
+file(GLOB IBOND_MODEL_SOURCES CONFIGURE_DEPENDS models/*.cpp)
+file(GLOB IBOND_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/solver/*.cpp src/io/*.cpp)
+add_library(ibond_lib STATIC ${IBOND_MODEL_SOURCES} ${IBOND_CORE_SOURCES})
+target_include_directories(ibond_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR} ${KLU_INCLUDE_DIR})
+target_link_libraries(ibond_lib PUBLIC
+  Eigen3::Eigen
+  SUNDIALS::cvodes_shared SUNDIALS::sunlinsolklu_shared SUNDIALS::sunmatrixsparse_shared SUNDIALS::nvecserial_shared
+  ${KLU_LIBRARY} tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
+
+file(GLOB IBOND_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
+add_executable(ibond ${IBOND_CLI_SOURCES})
+target_link_libraries(ibond PRIVATE ibond_lib CLI11::CLI11)
+target_compile_definitions(ibond PRIVATE IBOND_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
+
+enable_testing()
+add_subdirectory(tests)

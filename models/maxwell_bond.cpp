@@ -1,0 +1,35 @@
+// Construction of the Maxwell / elastic bond law constants (equations in maxwell_bond.hpp).
+#include "models/maxwell_bond.hpp"
+
+#include <numbers>
+
+namespace ibond {
+
+BondLaw makeBondLaw(const ModelParams& p, double Rb, double L0, double m_eff, double I_eff) {
+  const double E = p["youngs_modulus_Pa"], nu = p["poisson_ratio"], G = E / (2 * (1 + nu));
+  BondLaw law;
+  law.Rb = Rb;
+  law.A = std::numbers::pi * Rb * Rb;
+  law.I = std::numbers::pi * std::pow(Rb, 4) / 4;
+  law.J = 2 * law.I;
+  law.K << E * law.A, G * law.A, G * law.A, G * law.J, E * law.I, E * law.I;
+  law.K /= L0;
+  const double zeta = p["damping_ratio"];
+  for (int k = 0; k < 6; ++k) law.C[k] = 2 * zeta * std::sqrt((k < 3 ? m_eff : I_eff) * law.K[k]);
+  law.sigma_max = p["tensile_strength_Pa"];
+  law.tau_max = p["shear_strength_Pa"];
+  if (p.model == "maxwell") {
+    const double eta = p["viscosity_Pa_s"];
+    auto rate = [&](const char* key, double modulus) {
+      const double tau = p[key];
+      if (tau > 0) return std::isinf(tau) ? 0.0 : 1.0 / tau;  // explicit override (inf = elastic)
+      return std::isinf(eta) ? 0.0 : modulus / eta;           // tau = eta / E or eta / G
+    };
+    const double rn = rate("tau_normal_s", E), rs = rate("tau_shear_s", G), rt = rate("tau_twist_s", G),
+                 rb = rate("tau_bending_s", E);
+    law.invTau << rn, rs, rs, rt, rb, rb;
+  }
+  return law;
+}
+
+}  // namespace ibond

@@ -1,0 +1,79 @@
+// Maxwell viscoelastic solid bond (the seed paper's best model: Kozhar et al., Adv. Powder Technol. 2015) on the
+// bonded-particle model of Potyondy & Cundall (2004), split into its elastic, viscous and breakage parts.
+//
+// Modes k = (n, s1, s2, t, b1, b2) with the measures u_k of bond_kinematics.hpp. Cylinder of radius R_b:
+//   A = pi R_b^2, I = pi R_b^4 / 4, J = pi R_b^4 / 2, G = E / (2 (1 + nu)), L0 = centre distance at creation
+//   K = (E A, G A, G A, G J, E I, E I) / L0
+// Elastic part   (spring):   f_k^el = K_k (u_k - w_k)
+// Viscous part   (Maxwell):  dw_k/dt = (u_k - w_k) / tau_k,  tau = eta/E (n, b), eta/G (s, t); 1/tau = 0: elastic bond
+//                (damping):  f_k^d = c_k du_k/dt, c_k = 2 zeta sqrt(m_eff K_k)  (parallel dashpot, inertial mode)
+// Particle loads Q = -B^T (f^el + f^d) (virtual work, see bond_kinematics.hpp).
+// Breakage part (Potyondy & Cundall 2004, eq. 14-15, as in MUSEN), on the spring forces:
+//   sigma = f_n / A + |M_b| R_b / I  >= sigma_max   (f_n > 0 in tension, M_b = (f_b1, f_b2))
+//   tau   = |F_s| / A + |M_t| R_b / J >= tau_max    (F_s = (f_s1, f_s2), M_t = f_t)
+#pragma once
+#include <array>
+#include <cmath>
+
+#include "models/bond_kinematics.hpp"
+#include "models/registry.hpp"
+
+namespace ibond {
+
+using Vec6 = Eigen::Matrix<double, 6, 1>;
+using Vec12 = Eigen::Matrix<double, 12, 1>;
+
+/// Per-bond constants of the law.
+struct BondLaw {
+  Vec6 K = Vec6::Zero();       ///< stiffness per mode [N/m (n, s), N m/rad (t, b)]
+  Vec6 C = Vec6::Zero();       ///< parallel dashpot per mode [N s/m, N m s/rad]
+  Vec6 invTau = Vec6::Zero();  ///< 1 / tau_k [1/s]; 0 for an elastic mode
+  double A = 0, I = 0, J = 0, Rb = 0;  ///< section [m^2], second moments [m^4], radius [m]
+  double sigma_max = 0, tau_max = 0;   ///< strengths [Pa]
+};
+
+/// Builds the law of one bond from the model parameters (maxwell or elastic) and its geometry.
+/// m_eff, I_eff: reduced mass [kg] and moment of inertia [kg m^2] of the pair (for the damping ratio).
+BondLaw makeBondLaw(const ModelParams& p, double Rb, double L0, double m_eff, double I_eff);
+
+/// Elastic part: spring forces f^el = K (u - w).
+template <class S>
+Eigen::Matrix<S, 6, 1> springForces(const BondLaw& law, const Eigen::Matrix<S, 6, 1>& u, const Vec6& w) {
+  Eigen::Matrix<S, 6, 1> f;
+  for (int k = 0; k < 6; ++k) f[k] = law.K[k] * (u[k] - w[k]);
+  return f;
+}
+
+/// Particle loads Q = -B^T (f^el + C B V): (F_i, T_i, F_j, T_j). V = (v_i, w_i, v_j, w_j), or nullptr.
+template <class S>
+Eigen::Matrix<S, 12, 1> bondLoads(const BondLaw& law, const BondKinematics<S>& kin, const Eigen::Matrix<S, 6, 1>& fel,
+                                  const Vec12* V) {
+  Eigen::Matrix<S, 6, 1> f = fel;
+  if (V) {
+    const Eigen::Matrix<S, 6, 1> udot = kin.B * V->template cast<S>();
+    for (int k = 0; k < 6; ++k) f[k] += law.C[k] * udot[k];
+  }
+  return -(kin.B.transpose() * f);
+}
+
+/// Viscous part: Maxwell rates dw/dt = (u - w) / tau.
+template <class S>
+Eigen::Matrix<S, 6, 1> maxwellRates(const BondLaw& law, const Eigen::Matrix<S, 6, 1>& u, const Vec6& w) {
+  Eigen::Matrix<S, 6, 1> r;
+  for (int k = 0; k < 6; ++k) r[k] = law.invTau[k] * (u[k] - w[k]);
+  return r;
+}
+
+/// Breakage part: (tensile stress sigma, shear stress tau) [Pa] from the spring forces.
+inline std::array<double, 2> bondStresses(const BondLaw& law, const Vec6& fel) {
+  const double sigma = fel[0] / law.A + std::hypot(fel[4], fel[5]) * law.Rb / law.I;
+  const double tau = std::hypot(fel[1], fel[2]) / law.A + std::abs(fel[3]) * law.Rb / law.J;
+  return {sigma, tau};
+}
+
+/// Stored elastic energy 1/2 sum K (u - w)^2 [J].
+inline double bondEnergy(const BondLaw& law, const Vec6& u, const Vec6& w) {
+  return 0.5 * (law.K.array() * (u - w).array().square()).sum();
+}
+
+}  // namespace ibond

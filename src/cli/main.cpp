@@ -1,0 +1,91 @@
+// ibond command line:
+//   ibond run CASE.toml --out DIR     run a compression case, write results (see src/io/outputs.hpp) and a plot
+//   ibond models                      list every model and its parameters (name, unit, default, range)
+// Exit status: 0 success, 2 bad input (message names file, line, key), 3 solver failure, 1 anything else.
+// Bad input is detected before anything is written; outputs are written only after a successful run.
+#include <CLI/CLI.hpp>
+#include <fmt/format.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include "core/errors.hpp"
+#include "io/agglomerate_input.hpp"
+#include "io/case.hpp"
+#include "io/outputs.hpp"
+#include "io/setup.hpp"
+#include "models/registry.hpp"
+#include "solver/simulation.hpp"
+
+namespace {
+
+int runCase(const std::string& case_file, const std::string& out_dir, bool plot, bool quiet) {
+  using namespace ibond;
+  const Case c = readCase(case_file);
+  AgglomerateReport rep;
+  const Agglomerate a = loadAgglomerate(c, &rep);
+  const Setup setup = makeSetup(c, a);
+  System sys(a, setup.config);
+  if (!quiet)
+    std::fprintf(stderr, "ibond: %s: %d particles, %d bonds, %ld equations, Jacobian nnz %ld, mode %s\n",
+                 case_file.c_str(), sys.numParticles(), sys.numBonds(), long(sys.size()), long(sys.pattern().nnz()),
+                 c.solver.mode == SolverMode::QuasiStatic ? "quasi-static" : "inertial");
+  RunSettings rs{c.solver, c.output.samples_per_segment, !quiet};
+  const RunResult r = runSimulation(sys, setup.segments, rs);
+  writeOutputs(out_dir, c, a, sys, setup.segments, r);
+  const auto summary = runSummary(c, sys, setup.segments, r);
+  if (!quiet)
+    std::fprintf(stderr,
+                 "ibond: done in %.1f s: %ld steps, median step %.3g s = %.3g x explicit critical step, %ld bonds "
+                 "broken, peak force %.4g N, energy balance error %.2g of plate work\n",
+                 r.wall_s, r.stats.steps, summary["step_size_s"]["median"].get<double>(),
+                 summary["median_step_over_explicit_critical_step"].get<double>(),
+                 summary["events"]["bonds_broken"].get<long>(), summary["results"]["peak_force_N"].get<double>(),
+                 summary["energy_J"]["balance_error_relative_to_max_plate_work"].get<double>());
+  if (plot) {
+    const std::string script = std::string(IBOND_SOURCE_DIR) + "/scripts/plot_force_displacement.py";
+    const std::string cmd = "python3 '" + script + "' '" + out_dir + "'";
+    if (std::system(cmd.c_str()) != 0)
+      std::fprintf(stderr, "ibond: warning: plotting failed (%s); the CSV results are complete\n", cmd.c_str());
+  }
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"ibond: implicit solver for bonded-particle agglomerates (CVODE BDF + KLU). SI units throughout."};
+  app.require_subcommand(1);
+  std::string case_file, out_dir;
+  bool no_plot = false, quiet = false;
+  auto* run = app.add_subcommand("run", "run a compression case");
+  run->add_option("case", case_file, "case file (TOML)")->required();
+  run->add_option("--out", out_dir, "output directory (created; files written atomically)")->required();
+  run->add_flag("--no-plot", no_plot, "do not call scripts/plot_force_displacement.py");
+  run->add_flag("--quiet", quiet, "no progress on stderr");
+  auto* models = app.add_subcommand("models", "list every model and its parameters");
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    if (*models) {
+      std::cout << ibond::formatModelTable();
+      return 0;
+    }
+    return runCase(case_file, out_dir, !no_plot, quiet);
+  } catch (const ibond::InputError& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 2;
+  } catch (const ibond::SolverError& e) {
+    std::cerr << "solver error: " << e.what() << "\n";
+    return 3;
+  } catch (const std::exception& e) {
+    std::cerr << "error: " << e.what() << "\n";
+    return 1;
+  }
+}

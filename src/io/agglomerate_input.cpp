@@ -1,0 +1,55 @@
+// Loading the agglomerate of a case (see agglomerate_input.hpp).
+#include "io/agglomerate_input.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <limits>
+#include <stdexcept>
+
+#include "core/errors.hpp"
+#include "core/packing.hpp"
+#include "io/csv.hpp"
+
+namespace ibond {
+
+Agglomerate loadAgglomerate(const Case& c, AgglomerateReport* report) {
+  const AgglomerateInput& in = c.agglomerate;
+  AgglomerateReport r;
+  Agglomerate a;
+  if (in.particles_csv) {
+    r.source = in.particles_csv->string();
+    a.particles = readParticlesCsv(*in.particles_csv);
+    r.gap_rule_bonds = !in.bonds_csv;
+    a.bonds = in.bonds_csv ? readBondsCsv(*in.bonds_csv, a.particles)
+                           : bondsByGapRule(a.particles, in.bond_gap_ratio, in.bond_radius_ratio);
+  } else if (in.generate) {
+    r.source = c.file.string() + ": agglomerate.generate";
+    r.generated = r.gap_rule_bonds = true;
+    try {
+      a.particles = generatePacking(*in.generate);
+    } catch (const InputError& e) {
+      throw InputError(fmt::format("{}: {}", r.source, e.what()));
+    }
+    a.bonds = bondsByGapRule(a.particles, in.bond_gap_ratio, in.bond_radius_ratio);
+    r.removed_particles = keepLargestCluster(a);
+  } else {
+    throw InputError(fmt::format("{}: agglomerate: no particle source (particles_csv or [agglomerate.generate])",
+                                 c.file.string()));
+  }
+  validateAgglomerate(a, in.overlap_tolerance, r.source);
+  if (report) *report = r;
+  return a;
+}
+
+ZExtent zExtent(const Agglomerate& a) {
+  if (a.particles.empty()) throw std::invalid_argument("zExtent: empty agglomerate");
+  ZExtent e{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  for (const Particle& p : a.particles) {
+    e.bottom = std::min(e.bottom, p.x.z() - p.radius);
+    e.top = std::max(e.top, p.x.z() + p.radius);
+  }
+  return e;
+}
+
+}  // namespace ibond

@@ -1,0 +1,245 @@
+// Case-file reader (see case.hpp). The allowed keys of every table, with type, unit and range, are the field
+// lists below — one list per section; the checks and messages come from case_schema.cpp. Model sections
+// ([bond], [contact]) are checked against the model registry instead (models/registry.hpp).
+#include "io/case.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <map>
+
+#include "core/errors.hpp"
+#include "io/case_schema.hpp"
+
+namespace ibond {
+
+namespace fs = std::filesystem;
+using namespace schema;
+
+namespace {
+
+// Bounds chosen as "physically meaningful", not "what the solver copes with".
+constexpr Range kRatioUnit = closed(0, 1);      // gap ratios
+constexpr Range kFraction = rightOpen(0, 1);    // overlap tolerance, radius spread, height fraction
+constexpr Range kMaxSolidFraction = leftOpen(0, 0.64);  // random close packing (as core/packing.cpp)
+
+toml::table parseToml(const fs::path& file) {
+  const std::string name = file.string();
+  std::error_code ec;
+  if (fs::is_directory(file, ec)) throw InputError(fmt::format("{}: cannot open case file (is a directory)", name));
+  if (!std::ifstream(file))
+    throw InputError(fmt::format("{}: cannot open case file ({})", name, std::strerror(errno)));
+  try {
+    return toml::parse_file(name);
+  } catch (const toml::parse_error& e) {
+    throw InputError(fmt::format("{}:{}:{}: TOML syntax error: {}", name, e.source().begin.line,
+                                 e.source().begin.column, e.description()));
+  }
+}
+
+std::vector<Field> materialFields(MaterialInput& m) {
+  return {
+      real("density_kg_m3", "kg/m^3", kPositive, m.density_kg_m3),
+      real("youngs_modulus_Pa", "Pa", kPositive, m.youngs_modulus_Pa),
+      real("poisson_ratio", "1", kPoisson, m.poisson_ratio),
+  };
+}
+
+std::vector<Field> pinFields(PinInput& p) {
+  return {
+      real("radius_m", "m", kPositive, p.radius_m),
+      real("center_x_m", "m", kFinite, p.center_x_m),
+      real("center_y_m", "m", kFinite, p.center_y_m),
+      real("top_z_m", "m", kFinite, p.top_z_m),
+      real("youngs_modulus_Pa", "Pa", kPositive, p.youngs_modulus_Pa),
+      real("poisson_ratio", "1", kPoisson, p.poisson_ratio),
+  };
+}
+
+std::vector<Field> plateFields(PlateInput& p) {
+  return {
+      real("initial_gap_m", "m", kNonNegative, p.initial_gap_m),
+      real("youngs_modulus_Pa", "Pa", kPositive, p.youngs_modulus_Pa),
+      real("poisson_ratio", "1", kPoisson, p.poisson_ratio),
+  };
+}
+
+std::vector<Field> solverFields(SolverInput& s) {
+  return {
+      choice<SolverMode>("mode", {{"quasi-static", SolverMode::QuasiStatic}, {"inertial", SolverMode::Inertial}},
+                         s.mode),
+      real("rtol", "1", openInterval(0, 1), s.rtol),
+      real("atol_position_m", "m", kPositive, s.atol_position_m),
+      real("atol_angle_rad", "rad", kPositive, s.atol_angle_rad),
+      real("atol_velocity_m_per_s", "m/s", kPositive, s.atol_velocity_m_per_s),
+      real("atol_angular_velocity_rad_per_s", "rad/s", kPositive, s.atol_angular_velocity_rad_per_s),
+      real("max_step_s", "s", kPositive, s.max_step_s),
+      real("relaxation_time_s", "s", kPositive, s.relaxation_time_s),
+      integer("max_order", closed(1, 5), s.max_order),
+      boolean("relax_at_events", s.relax_at_events),
+      choice<std::string>("klu_ordering", {{"amd", "amd"}, {"colamd", "colamd"}, {"natural", "natural"}},
+                          s.klu_ordering),
+      real("contact_search_gap_ratio", "1", closed(0, 10), s.contact_search_gap_ratio),
+      integer("max_steps", closed(1, 1e12), s.max_steps),
+  };
+}
+
+std::vector<Field> outputFields(OutputInput& o) {
+  return {integer("samples_per_segment", closed(1, 1e7), o.samples_per_segment)};
+}
+
+/// [agglomerate.generate]: a sphere needs radius_m, an ellipsoid semi_axes_m.
+PackingParams readGenerate(const Source& src, const toml::table& t) {
+  PackingParams p;
+  std::optional<double> radius;
+  std::optional<Vec3> axes;
+  const std::string pre = "agglomerate.generate.";
+  const Field radius_field = real("radius_m", "m", kPositive, radius);
+  const Field axes_field = real3("semi_axes_m", "m", kPositive, axes);
+  readTable(src, t, pre,
+            {
+                choice<PackingShape>("shape", {{"sphere", PackingShape::Sphere}, {"ellipsoid", PackingShape::Ellipsoid}},
+                                     p.shape),
+                radius_field,
+                axes_field,
+                integer("count", closed(1, 1e7), p.count),
+                real("radius_spread", "1", kFraction, p.radius_spread),
+                real("solid_fraction", "1", kMaxSolidFraction, p.solid_fraction),
+                integer("seed", closed(0, 9223372036854775807.0), p.seed),
+            });
+  const bool sphere = p.shape == PackingShape::Sphere;
+  const Field& needed = sphere ? radius_field : axes_field;
+  const Field& other = sphere ? axes_field : radius_field;
+  const char* shape = sphere ? "sphere" : "ellipsoid";
+  if (t.contains(other.key))
+    src.fail(lineOf(*t.get(other.key)), pre + other.key, fmt::format("not used for shape = \"{}\"; give {}", shape,
+                                                                     needed.key));
+  if (!t.contains(needed.key))
+    src.fail(lineOf(t), pre + needed.key, fmt::format("missing, required for shape = \"{}\"", shape),
+             needed.allowed());
+  p.semi_axes = sphere ? Vec3(*radius, *radius, *radius) : *axes;
+  return p;
+}
+
+void readAgglomerate(const Source& src, const toml::table& t, const fs::path& base, AgglomerateInput& a) {
+  readTable(src, t, "agglomerate.",
+            {
+                path("particles_csv", base, a.particles_csv),
+                path("bonds_csv", base, a.bonds_csv),
+                real("bond_gap_ratio", "1", kRatioUnit, a.bond_gap_ratio),
+                real("bond_radius_ratio", "1", leftOpen(0, 1), a.bond_radius_ratio),
+                real("overlap_tolerance", "1", kFraction, a.overlap_tolerance),
+                table("generate", [&](const toml::table& g) { a.generate = readGenerate(src, g); }),
+            });
+  const std::string one = "give exactly one of particles_csv and [agglomerate.generate]";
+  if (a.particles_csv && a.generate)
+    src.fail(lineOf(*t.get("generate")), "agglomerate.generate", "conflicts with agglomerate.particles_csv; " + one);
+  if (!a.particles_csv && !a.generate) src.fail(lineOf(t), "agglomerate", "no particle source; " + one);
+  if (a.bonds_csv && !a.particles_csv)
+    src.fail(lineOf(*t.get("bonds_csv")), "agglomerate.bonds_csv",
+             "needs agglomerate.particles_csv (generated agglomerates are bonded by the gap rule)");
+}
+
+/// [bond] / [contact]: `model` picks a registry entry, every other key is one of its parameters. Each key is
+/// validated on its own first so that a message carries the key's own line.
+ModelParams readModel(const Source& src, const toml::table& t, const std::string& kind,
+                      std::optional<std::string> model) {
+  const int table_line = lineOf(t);
+  if (const toml::node* m = t.get("model")) {
+    if (!m->is_string())
+      src.fail(lineOf(*m), kind + ".model", fmt::format("expected a string, got {}", typeName(*m)), modelNames(kind));
+    model = m->as_string()->get();
+    if (!findModel(kind, *model))
+      src.fail(lineOf(*m), kind + ".model", fmt::format("unknown {} model '{}'", kind, *model), modelNames(kind));
+  }
+  if (!model) src.fail(table_line, kind + ".model", "missing", modelNames(kind));
+  const ModelSpec& spec = *findModel(kind, *model);
+  auto where = [&](int line) { return fmt::format("{}:{}: {}", src.file, line, kind); };
+
+  std::map<std::string, double> given;
+  for (auto&& [key, node] : t) {
+    const std::string k(key.str());
+    if (k == "model") continue;
+    const int line = lineOf(node);
+    auto p = std::find_if(spec.params.begin(), spec.params.end(), [&](const ParamSpec& x) { return x.name == k; });
+    if (p == spec.params.end()) resolveModelParams(spec, {{k, 0.0}}, where(line));  // throws: unknown key
+    const Range r{p->min, p->max, p->min_exclusive, false};
+    double x = 0;
+    if (const auto* i = node.as_integer())
+      x = static_cast<double>(i->get());
+    else if (const auto* f = node.as_floating_point())
+      x = f->get();
+    else
+      src.fail(line, kind + ": " + k, fmt::format("expected a number, got {}", typeName(node)), r.text(p->unit));
+    resolveModelParams(ModelSpec{spec.kind, spec.name, spec.summary, {*p}}, {{k, x}}, where(line));
+    given[k] = x;
+  }
+  return resolveModelParams(spec, given, where(table_line));
+}
+
+void readProtocol(const Source& src, const toml::array& segments, std::vector<SegmentInput>& out) {
+  if (segments.empty()) src.fail(lineOf(segments), "protocol", "empty, at least one [[protocol]] segment is required");
+  for (std::size_t n = 0; n < segments.size(); ++n) {
+    const toml::table& t = *segments[n].as_table();
+    const std::string pre = fmt::format("protocol[{}]", n + 1);
+    SegmentInput s;
+    s.line = lineOf(t);
+    s.name = fmt::format("segment {}", n + 1);
+    std::optional<double> speed;
+    const Field speed_field = real("speed_m_per_s", "m/s", kPositive, speed);
+    readTable(src, t, pre + ".",
+              {
+                  text("name", s.name),
+                  speed_field,
+                  real("to_displacement_m", "m", kNonNegative, s.to_displacement_m),
+                  real("to_height_fraction", "1", kFraction, s.to_height_fraction),
+                  real("hold_s", "s", kPositive, s.hold_s),
+              });
+    const int targets = s.to_displacement_m.has_value() + s.to_height_fraction.has_value() + s.hold_s.has_value();
+    if (targets != 1)
+      src.fail(s.line, pre,
+               fmt::format("{}; give exactly one of to_displacement_m, to_height_fraction, hold_s",
+                           targets == 0 ? "no target" : "more than one target"));
+    if (s.hold_s && speed)
+      src.fail(lineOf(*t.get("speed_m_per_s")), pre + ".speed_m_per_s", "not used in a hold segment (hold_s)");
+    if (!s.hold_s && !speed)
+      src.fail(s.line, pre + ".speed_m_per_s", "missing, required for a moving segment", speed_field.allowed());
+    s.speed_m_per_s = speed.value_or(0);
+    out.push_back(s);
+  }
+}
+
+}  // namespace
+
+Case readCase(const fs::path& file) {
+  Case c;
+  c.file = file;
+  const toml::table root = parseToml(file);
+  const Source src{file.string()};
+  const fs::path base = fs::absolute(file).parent_path();
+  bool have_contact = false;
+  readTable(src, root, "",
+            {
+                text("title", c.title),
+                required(table("agglomerate", [&](const toml::table& t) { readAgglomerate(src, t, base, c.agglomerate); })),
+                table("material", [&](const toml::table& t) { readTable(src, t, "material.", materialFields(c.material)); }),
+                required(table("bond", [&](const toml::table& t) { c.bond = readModel(src, t, "bond", std::nullopt); })),
+                table("contact",
+                      [&](const toml::table& t) {
+                        c.contact = readModel(src, t, "contact", "hertz");
+                        have_contact = true;
+                      }),
+                table("pin", [&](const toml::table& t) { readTable(src, t, "pin.", pinFields(c.pin)); }),
+                table("plate", [&](const toml::table& t) { readTable(src, t, "plate.", plateFields(c.plate)); }),
+                required(tableArray("protocol", [&](const toml::array& a) { readProtocol(src, a, c.protocol); })),
+                table("solver", [&](const toml::table& t) { readTable(src, t, "solver.", solverFields(c.solver)); }),
+                table("output", [&](const toml::table& t) { readTable(src, t, "output.", outputFields(c.output)); }),
+            });
+  if (!have_contact) c.contact = resolveModelParams(*findModel("contact", "hertz"), {}, src.file + ": contact");
+  return c;
+}
+
+}  // namespace ibond

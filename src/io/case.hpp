@@ -1,0 +1,103 @@
+// A case file (TOML, read with toml++): what one ibond run computes. SI units throughout; every key
+// carries its unit in its name. The full key list with defaults and ranges is in README.md ("Case file").
+//
+//   [agglomerate]  particles_csv / bonds_csv (paths relative to the case file), or [agglomerate.generate]
+//   [material]     particle density and elastic constants (Hertz contacts, masses)
+//   [bond]         model = "<name>" + that model's parameters (see `ibond models`)
+//   [contact]      model = "<name>" + parameters, for sphere–pin, sphere–plate and sphere–sphere contacts
+//   [pin] [plate]  geometry and elastic constants of the rig
+//   [[protocol]]   plate displacement segments (load / hold / unload)
+//   [solver]       mode, tolerances, step limits, linear solver
+//   [output]       sampling of the force–displacement curve
+#pragma once
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "core/packing.hpp"
+#include "models/registry.hpp"
+
+namespace ibond {
+
+struct AgglomerateInput {
+  std::optional<std::filesystem::path> particles_csv;  ///< absolute (resolved against the case file's folder)
+  std::optional<std::filesystem::path> bonds_csv;      ///< absent: gap rule
+  std::optional<PackingParams> generate;               ///< exactly one of particles_csv / generate
+  double bond_gap_ratio = 0.05;        ///< gap rule: bond when gap < ratio (r_i + r_j)
+  double bond_radius_ratio = 0.5;      ///< gap rule: R_b = ratio * min(r_i, r_j)
+  double overlap_tolerance = 0.02;     ///< allowed initial overlap / min(r_i, r_j)
+};
+
+struct MaterialInput {
+  double density_kg_m3 = 3000;
+  double youngs_modulus_Pa = 5e9;  ///< of the primary particles (Hertz contacts)
+  double poisson_ratio = 0.25;
+};
+
+struct PinInput {
+  double radius_m = 40e-6;
+  double center_x_m = 0, center_y_m = 0;
+  std::optional<double> top_z_m;  ///< absent: the lowest particle point min(z - r), i.e. first contact
+  double youngs_modulus_Pa = 200e9;
+  double poisson_ratio = 0.3;
+};
+
+struct PlateInput {
+  double initial_gap_m = 0;  ///< plate face starts at max(z + r) + gap
+  double youngs_modulus_Pa = 200e9;
+  double poisson_ratio = 0.3;
+};
+
+/// One protocol segment. Plate displacement d (positive downwards, i.e. compression) moves at
+/// speed_m_per_s towards the target, or holds for hold_s.
+struct SegmentInput {
+  std::string name;
+  double speed_m_per_s = 0;                 ///< > 0 for a moving segment
+  std::optional<double> to_displacement_m;  ///< target plate displacement [m]
+  std::optional<double> to_height_fraction; ///< target as a fraction of the agglomerate height
+  std::optional<double> hold_s;             ///< a hold segment of this duration [s]
+  int line = 0;                             ///< line in the case file (for later errors)
+};
+
+enum class SolverMode { QuasiStatic, Inertial };
+
+struct SolverInput {
+  SolverMode mode = SolverMode::QuasiStatic;
+  double rtol = 1e-6;
+  double atol_position_m = 1e-12;
+  double atol_angle_rad = 1e-7;
+  double atol_velocity_m_per_s = 1e-9;     ///< inertial mode only
+  double atol_angular_velocity_rad_per_s = 1e-3;
+  double max_step_s = 1e-2;
+  double relaxation_time_s = 1e-7;         ///< quasi-static mode: relaxation time of the stiffest bond mode
+  int max_order = 5;
+  bool relax_at_events = true;             ///< quasi-static mode: Newton relaxation after breakage
+  std::string klu_ordering = "amd";       ///< amd | colamd | natural
+  double contact_search_gap_ratio = 0.0;   ///< sphere–sphere contact candidates besides bonded pairs: gap < ratio (r_i + r_j)
+  long max_steps = 2000000;
+};
+
+struct OutputInput {
+  int samples_per_segment = 200;
+};
+
+struct Case {
+  std::filesystem::path file;
+  std::string title;
+  AgglomerateInput agglomerate;
+  MaterialInput material;
+  ModelParams bond;     ///< resolved against the registry (kind "bond")
+  ModelParams contact;  ///< resolved against the registry (kind "contact")
+  PinInput pin;
+  PlateInput plate;
+  std::vector<SegmentInput> protocol;
+  SolverInput solver;
+  OutputInput output;
+};
+
+/// Reads and validates a case file. Throws InputError("<file>:<line>: <key>: <problem> (allowed ...)")
+/// for a missing file, TOML syntax error, unknown key, missing required key, wrong type or a value out of range.
+Case readCase(const std::filesystem::path& file);
+
+}  // namespace ibond

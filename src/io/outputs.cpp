@@ -1,0 +1,171 @@
+// Writing the run's results (formats in outputs.hpp).
+#include "io/outputs.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "io/atomic_file.hpp"
+#include "io/csv.hpp"
+
+namespace ibond {
+namespace {
+
+double median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+double mean(const std::vector<double>& v) {
+  double s = 0;
+  for (double x : v) s += x;
+  return v.empty() ? std::nan("") : s / v.size();
+}
+
+/// Energy balance terms of a sample: W_plate = stored + dissipated + lost with broken bonds.
+struct Balance {
+  double stored, dissipated, error;
+};
+Balance balance(const Sample& s) {
+  const double stored = s.m.bond_energy_J + s.m.contact_energy_J + s.m.kinetic_energy_J;
+  const double diss = s.drag_loss + s.maxwell_loss + s.damping_loss + s.event_loss;
+  return {stored, diss, s.plate_work - stored - diss - s.broken_energy};
+}
+
+std::string forceDisplacementCsv(const RunResult& r) {
+  std::string out =
+      "time_s,plate_displacement_m,plate_force_N,pin_force_N,intact_bonds,contacts,bond_energy_J,contact_energy_J,"
+      "kinetic_energy_J,plate_work_J,drag_loss_J,maxwell_loss_J,damping_loss_J,event_relaxation_loss_J,"
+      "broken_bond_energy_J,energy_balance_error_J\n";
+  for (const Sample& s : r.samples)
+    out += fmt::format("{:.12g},{:.12g},{:.12g},{:.12g},{},{},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},"
+                       "{:.12g},{:.12g},{:.6g}\n",
+                       s.t, s.displacement, s.m.plate_force_N, s.m.pin_force_N, s.m.intact_bonds, s.m.contacts,
+                       s.m.bond_energy_J, s.m.contact_energy_J, s.m.kinetic_energy_J, s.plate_work, s.drag_loss,
+                       s.maxwell_loss, s.damping_loss, s.event_loss, s.broken_energy, balance(s).error);
+  return out;
+}
+
+std::string eventsCsv(const RunResult& r) {
+  std::string out =
+      "time_s,plate_displacement_m,kind,id_a,id_b,target,tensile_stress_Pa,shear_stress_Pa,cascade_generation\n";
+  for (const EventRecord& e : r.events)
+    out += fmt::format("{:.15g},{:.12g},{},{},{},{},{:.8g},{:.8g},{}\n", e.t, e.displacement, e.kind, e.id_a, e.id_b,
+                       e.target, e.sigma, e.tau, e.generation);
+  return out;
+}
+
+}  // namespace
+
+nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Segment>& segs, const RunResult& r) {
+  using nlohmann::json;
+  json j;
+  j["case"] = c.file.string();
+  j["title"] = c.title;
+  j["mode"] = sys.mode() == SolverMode::QuasiStatic ? "quasi-static" : "inertial";
+  j["particles"] = sys.numParticles();
+  j["bonds"] = sys.numBonds();
+  j["equations"] = sys.size();
+  j["jacobian_nnz"] = sys.pattern().nnz();
+  const IntegratorStats& s = r.stats;
+  long breakage_events = static_cast<long>(r.event_costs.size()), bonds_broken = 0, contact_events = 0;
+  for (const EventRecord& e : r.events) {
+    bonds_broken += e.kind.rfind("bond_", 0) == 0;
+    contact_events += e.kind.rfind("contact_", 0) == 0;
+  }
+  j["cvode"] = {{"steps", s.steps},           {"rhs_evals", s.rhs_evals},
+                {"jacobian_evals", s.jac_evals}, {"linear_setups", s.lin_setups},
+                {"newton_iterations", s.newton_iters}, {"newton_convergence_failures", s.newton_conv_fails},
+                {"error_test_failures", s.err_test_fails}, {"root_function_evals", s.root_evals},
+                {"root_events", static_cast<long>(r.events.size())}, {"reinitialisations", s.reinits}};
+  const double hmed = median(r.step_sizes);
+  j["step_size_s"] = {{"median", hmed},
+                      {"min", r.step_sizes.empty() ? 0 : *std::min_element(r.step_sizes.begin(), r.step_sizes.end())},
+                      {"max", r.step_sizes.empty() ? 0 : *std::max_element(r.step_sizes.begin(), r.step_sizes.end())}};
+  j["explicit_critical_step_s"] = r.explicit_step_s;
+  j["median_step_over_explicit_critical_step"] = hmed / r.explicit_step_s;
+  std::vector<double> steps, walls;
+  for (const EventCost& e : r.event_costs) steps.push_back(double(e.steps_to_recover)), walls.push_back(e.wall_s);
+  j["events"] = {{"bonds_broken", bonds_broken},
+                 {"breakage_events", breakage_events},
+                 {"contact_events", contact_events},
+                 {"steps_per_breakage_event_median", median(steps)},
+                 {"steps_per_breakage_event_mean", mean(steps)},
+                 {"time_per_breakage_event_s_median", median(walls)},
+                 {"time_per_breakage_event_s_mean", mean(walls)},
+                 {"relaxation_factorizations", r.relax_factorizations}};
+  const Timers& t = r.timers;
+  j["time_s"] = {{"wall", r.wall_s},
+                 {"rhs", t.rhs},
+                 {"jacobian_assembly", t.jacobian},
+                 {"klu_factorization", t.klu_setup},
+                 {"klu_solve", t.klu_solve},
+                 {"root_functions", t.roots},
+                 {"event_handling", t.events},
+                 {"klu_share_of_wall", (t.klu_setup + t.klu_solve) / r.wall_s},
+                 {"cvode_klu_factorizations", t.klu_factorizations}};
+  if (!r.samples.empty()) {
+    const Sample& e = r.samples.back();
+    const Balance b = balance(e);
+    double wmax = 0;  // the largest plate work reached (the net work of a load-unload cycle can be ~0)
+    for (const Sample& s : r.samples) wmax = std::max(wmax, std::abs(s.plate_work));
+    j["energy_J"] = {{"plate_work", e.plate_work},
+                     {"bond_elastic", e.m.bond_energy_J},
+                     {"contact_elastic", e.m.contact_energy_J},
+                     {"kinetic", e.m.kinetic_energy_J},
+                     {"drag_loss", e.drag_loss},
+                     {"maxwell_loss", e.maxwell_loss},
+                     {"damping_loss", e.damping_loss},
+                     {"event_relaxation_loss", e.event_loss},
+                     {"broken_bond_energy", e.broken_energy},
+                     {"balance_error", b.error},
+                     {"max_plate_work", wmax},
+                     {"balance_error_relative_to_max_plate_work", wmax > 0 ? b.error / wmax : 0.0}};
+    // Key results: peak force and where it occurs, force at every segment end.
+    const auto peak = std::max_element(r.samples.begin(), r.samples.end(), [](const Sample& a, const Sample& b) {
+      return a.m.plate_force_N < b.m.plate_force_N;
+    });
+    json segsj = json::array();
+    for (const Segment& sg : segs) {
+      const auto at = std::min_element(r.samples.begin(), r.samples.end(), [&](const Sample& a, const Sample& b) {
+        return std::abs(a.t - sg.t_end) < std::abs(b.t - sg.t_end);
+      });
+      segsj.push_back({{"name", sg.name}, {"t_end_s", sg.t_end}, {"displacement_end_m", at->displacement},
+                       {"plate_force_end_N", at->m.plate_force_N}, {"intact_bonds_end", at->m.intact_bonds}});
+    }
+    j["results"] = {{"peak_force_N", peak->m.plate_force_N},
+                    {"displacement_at_peak_m", peak->displacement},
+                    {"bonds_broken", bonds_broken},
+                    {"segments", segsj}};
+  }
+  return j;
+}
+
+void writeOutputs(const std::filesystem::path& dir, const Case& c, const Agglomerate& a, const System& sys,
+                  const std::vector<Segment>& segs, const RunResult& r) {
+  std::filesystem::create_directories(dir);
+  writeFileAtomic(dir / "force_displacement.csv", forceDisplacementCsv(r));
+  writeFileAtomic(dir / "events.csv", eventsCsv(r));
+  writeFileAtomic(dir / "solver_stats.json", runSummary(c, sys, segs, r).dump(2) + "\n");
+  std::string parts = "id,x_m,y_m,z_m,radius_m\n";
+  const int D = sys.dofs();
+  for (int p = 0; p < sys.numParticles(); ++p) {
+    const double* y = r.final_state.data() + Index(p) * D;
+    parts += fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g}\n", sys.particleIds()[p], y[0], y[1], y[2],
+                         sys.radius(p));
+  }
+  writeFileAtomic(dir / "final_particles.csv", parts);
+  std::string bonds = "i,j,radius_m,broken,break_time_s,break_mode\n";
+  for (int b = 0; b < sys.numBonds(); ++b) {
+    const auto [i, j] = sys.bondEnds(b);
+    const bool broken = !std::isnan(r.bond_break_time[b]);
+    bonds += fmt::format("{},{},{:.17g},{},{},{}\n", sys.particleIds()[i], sys.particleIds()[j], a.bonds[b].radius,
+                         broken ? 1 : 0, broken ? fmt::format("{:.15g}", r.bond_break_time[b]) : "",
+                         r.bond_break_mode[b]);
+  }
+  writeFileAtomic(dir / "final_bonds.csv", bonds);
+}
+
+}  // namespace ibond

@@ -1,0 +1,28 @@
+// Output files of `ibond run --out DIR` (CSV with SI units in every column name, written atomically):
+//   force_displacement.csv  time_s, plate_displacement_m, plate_force_N, pin_force_N, intact_bonds, contacts,
+//                           energy columns [J] (stored, dissipated, plate work, balance error)
+//   events.csv              every root event: time_s, plate_displacement_m, kind, id_a, id_b, target,
+//                           tensile_stress_Pa, shear_stress_Pa, cascade_generation
+//   solver_stats.json       CVODE counters (summed over re-initialisations), step sizes vs the explicit critical
+//                           step, event costs, time split, energy balance, key results
+//   final_particles.csv     id, x_m, y_m, z_m, radius_m (readable as particles.csv)
+//   final_bonds.csv         i, j, radius_m, broken, break_time_s, break_mode
+#pragma once
+#include <filesystem>
+
+#include <nlohmann/json.hpp>
+
+#include "core/types.hpp"
+#include "io/case.hpp"
+#include "solver/simulation.hpp"
+
+namespace ibond {
+
+/// The statistics and key results of a run (the content of solver_stats.json).
+nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Segment>& segs, const RunResult& r);
+
+/// Writes all output files into dir (created if missing); each file atomically.
+void writeOutputs(const std::filesystem::path& dir, const Case& c, const Agglomerate& a, const System& sys,
+                  const std::vector<Segment>& segs, const RunResult& r);
+
+}  // namespace ibond

@@ -1,0 +1,52 @@
+// Case + agglomerate -> SystemConfig and protocol segments (see setup.hpp).
+#include "io/setup.hpp"
+
+#include <cmath>
+
+#include "core/errors.hpp"
+#include "io/agglomerate_input.hpp"
+
+namespace ibond {
+
+Setup makeSetup(const Case& c, const Agglomerate& a) {
+  Setup s;
+  const ZExtent z = zExtent(a);
+  s.height_m = z.height();
+  SystemConfig& cfg = s.config;
+  cfg.mode = c.solver.mode;
+  cfg.relaxation_time_s = c.solver.relaxation_time_s;
+  cfg.material = c.material;
+  cfg.bond = c.bond;
+  cfg.contact = c.contact;
+  cfg.pin = c.pin;
+  if (!cfg.pin.top_z_m) cfg.pin.top_z_m = z.bottom;
+  cfg.plate = c.plate;
+  cfg.plate_z0_m = z.top + c.plate.initial_gap_m;
+  cfg.contact_search_gap_ratio = c.solver.contact_search_gap_ratio;
+
+  double t = 0, d = 0;
+  for (const SegmentInput& in : c.protocol) {
+    const std::string where = c.file.string() + ":" + std::to_string(in.line) + ": protocol segment '" + in.name + "'";
+    Segment seg;
+    seg.name = in.name;
+    seg.t_start = t;
+    seg.d_start = d;
+    if (in.hold_s) {
+      seg.v = 0;
+      seg.t_end = t + *in.hold_s;
+    } else {
+      const double target = in.to_displacement_m ? *in.to_displacement_m : *in.to_height_fraction * s.height_m;
+      if (std::abs(target - d) <= 1e-12 * s.height_m)
+        throw InputError(where + ": target displacement " + std::to_string(target) +
+                         " m equals the current one (a moving segment must move)");
+      seg.v = target > d ? in.speed_m_per_s : -in.speed_m_per_s;
+      seg.t_end = t + std::abs(target - d) / in.speed_m_per_s;
+      d = target;
+    }
+    t = seg.t_end;
+    s.segments.push_back(seg);
+  }
+  return s;
+}
+
+}  // namespace ibond

@@ -1,0 +1,121 @@
+// Pseudo-transient relaxation to equilibrium at a quasi-static event (see relaxation.hpp).
+#include "solver/relaxation.hpp"
+
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include <cmath>
+
+namespace ibond {
+
+Relaxer::Relaxer(System& sys, double rtol, std::vector<double> atol, const std::string& klu_ordering)
+    : sys_(sys), rtol_(rtol), atol_(std::move(atol)), ns_(Index(sys.numParticles()) * sys.dofs()),
+      ctx_(makeContext()) {
+  const Index n = sys.size();
+  x_ = makeVector(n, ctx_.get());
+  b_ = makeVector(n, ctx_.get());
+  A_ = makeSparseMatrix(sys.pattern(), ctx_.get());
+  ls_ = makeKlu(x_.get(), A_.get(), klu_ordering, ctx_.get());
+  check(SUNLinSolInitialize(ls_.get()), "SUNLinSolInitialize (relaxation)");
+  jac_.resize(sys.pattern().nnz());
+  f_.resize(n);
+  ytry_.resize(n);
+}
+
+double Relaxer::norm(const double* v, const double* y, double scale) const {
+  double s = 0;
+  for (Index k = 0; k < ns_; ++k) {
+    const double e = scale * v[k] / (atol_[k] + rtol_ * std::abs(y[k]));
+    s += e * e;
+  }
+  return std::sqrt(s / double(ns_));
+}
+
+void Relaxer::particleRhs(double t, const double* y, double* f) {
+  sys_.rhs(t, y, f);
+  std::fill(f + ns_, f + sys_.size(), 0.0);
+}
+
+void Relaxer::factor(double t, const double* y, double dtau) {
+  sys_.jacobian(t, y, jac_.data(), /*freeze_internal=*/true);
+  const auto& cp = sys_.pattern().colPtr();
+  const auto& ri = sys_.pattern().rowIdx();
+  double* a = SUNSparseMatrix_Data(A_.get());
+  for (Index c = 0; c < sys_.size(); ++c)
+    for (Index k = cp[c]; k < cp[c + 1]; ++k) a[k] = -dtau * jac_[k] + (ri[k] == c ? 1.0 : 0.0);
+  check(SUNLinSolSetup(ls_.get(), A_.get()), "SUNLinSolSetup (relaxation KLU factorisation)");
+  dtau_ = dtau;
+}
+
+void Relaxer::solve(double* x) {
+  std::copy(x, x + sys_.size(), N_VGetArrayPointer(b_.get()));
+  check(SUNLinSolSolve(ls_.get(), A_.get(), x_.get(), b_.get(), 0.0), "SUNLinSolSolve (relaxation)");
+  const double* r = N_VGetArrayPointer(x_.get());
+  std::copy(r, r + sys_.size(), x);
+}
+
+RelaxationStats Relaxer::relax(double t, double* y, double h_ref, double tol, int max_iter) {
+  RelaxationStats st;
+  const Index n = sys_.size();
+  particleRhs(t, y, f_.data());
+  double res = norm(f_.data(), y, h_ref);
+  double dtau = h_ref;
+  std::vector<double> delta(n);
+  while (st.iterations < max_iter) {
+    if (res < tol) {
+      st.converged = true;
+      break;
+    }
+    ++st.iterations;
+    factor(t, y, dtau);
+    ++st.factorizations;
+    for (Index k = 0; k < n; ++k) delta[k] = dtau * f_[k];
+    solve(delta.data());
+    for (Index k = 0; k < n; ++k) ytry_[k] = y[k] + (k < ns_ ? delta[k] : 0.0);
+    std::vector<double>& ftry = delta;  // reuse storage
+    particleRhs(t, ytry_.data(), ftry.data());
+    const double rtry = norm(ftry.data(), ytry_.data(), h_ref);
+    if (std::isfinite(rtry) && rtry < res) {
+      std::copy(ytry_.begin(), ytry_.end(), y);
+      std::copy(ftry.begin(), ftry.end(), f_.begin());
+      res = rtry;
+      dtau = std::min(dtau * 10, 1e12 * h_ref);
+    } else {
+      dtau /= 10;
+      if (dtau < 1e-12 * h_ref) break;
+    }
+  }
+  st.residual = res;
+  return st;
+}
+
+void Relaxer::startOnSlowManifold(double t, double* y, double h_ref) {
+  const Index n = sys_.size();
+  // b = d/de f_s(t + e, y + e (0, w')) by a central difference (f is linear in w; the plate enters through t).
+  std::vector<double> wdot(n), fp(n), fm(n), yp(y, y + n), ym(y, y + n), b(n), z(n), e(n);
+  sys_.rhs(t, y, wdot.data());
+  const double eps = 1e-4 * h_ref;
+  for (Index k = ns_; k < n; ++k) yp[k] += eps * wdot[k], ym[k] -= eps * wdot[k];
+  particleRhs(t + eps, yp.data(), fp.data());
+  particleRhs(t - eps, ym.data(), fm.data());
+  for (Index k = 0; k < n; ++k) b[k] = (fp[k] - fm[k]) / (2 * eps);
+  // Solve J z = -r with M = I - dtau J: z <- M^-1 (z + dtau r), two sweeps. Modes with |lambda| dtau >> 1 get
+  // -J^-1 r; slow and free modes (singular J) stay bounded (~ dtau r) — CVODE resolves those itself.
+  const double dtau = 10 * h_ref;
+  factor(t, y, dtau);
+  auto solveJ = [&](const std::vector<double>& r, std::vector<double>& out) {
+    std::fill(out.begin(), out.end(), 0.0);
+    for (int sweep = 0; sweep < 2; ++sweep) {
+      for (Index k = 0; k < n; ++k) z[k] = out[k] + dtau * r[k];
+      solve(z.data());
+      out = z;
+    }
+  };
+  std::vector<double> ydrift(n), shift(n);
+  solveJ(b, ydrift);  // J ydrift = -b
+  particleRhs(t, y, f_.data());
+  for (Index k = 0; k < n; ++k) e[k] = k < ns_ ? -(ydrift[k] - f_[k]) : 0.0;
+  solveJ(e, shift);  // J shift = ydrift - f_s
+  for (Index k = 0; k < ns_; ++k) y[k] += shift[k];
+}
+
+}  // namespace ibond

@@ -1,0 +1,53 @@
+// Event relaxation of the quasi-static mode: after a bond breaks, the released energy is dissipated at once and
+// the new topology is brought to equilibrium at the event time, with the plate and the Maxwell variables frozen.
+//
+// Pseudo-transient continuation (Kelley & Keyes 1998) on the overdamped right-hand side f_s (particle rows):
+//   (I - dtau J_ss) delta = dtau f_s(y),  y <- y + delta,   dtau grows x10 per accepted step (Newton as dtau -> inf),
+// shrinks x10 when the residual grows. It is robust to free fragments (singular stiffness). Converged when
+// || h_ref f_s ||_WRMS < tol, i.e. the residual velocity moves no component by more than tol of its error weight
+// within the first restart step h_ref.
+// Slow-manifold start: at equilibrium f_s = 0, but the loaded solution drifts, ydot_s = -J_ss^-1 (df_s/dt + J_sw
+// w'). The state is shifted by J_ss^-1 (ydot_s - f_s) so that f_s(y0) equals that drift: CVODE's first predictor is
+// then right and BDF restarts at a large step instead of climbing back from ~t_relax.
+#pragma once
+#include <vector>
+
+#include "solver/sundials_handles.hpp"
+#include "solver/system.hpp"
+
+namespace ibond {
+
+struct RelaxationStats {
+  int iterations = 0;
+  int factorizations = 0;
+  bool converged = false;
+  double residual = 0;  ///< final || h_ref f_s ||_WRMS
+};
+
+class Relaxer {
+ public:
+  Relaxer(System& sys, double rtol, std::vector<double> atol, const std::string& klu_ordering);
+  /// Relaxes y in place to equilibrium at time t (plate at its position at t).
+  RelaxationStats relax(double t, double* y, double h_ref, double tol = 1e-2, int max_iter = 60);
+  /// Shifts the (relaxed) y onto the slow manifold of the running plate (see header comment).
+  void startOnSlowManifold(double t, double* y, double h_ref);
+
+ private:
+  double norm(const double* v, const double* y, double scale) const;  // WRMS over particle components
+  void factor(double t, const double* y, double dtau);
+  void solve(double* x);  // in place: x <- M^-1 x
+  void particleRhs(double t, const double* y, double* f);  // f_s, w rows zero
+
+  System& sys_;
+  double rtol_;
+  std::vector<double> atol_;
+  Index ns_;  // number of particle components (w follow)
+  ContextPtr ctx_;
+  VectorPtr x_, b_;
+  MatrixPtr A_;
+  LinSolPtr ls_;
+  std::vector<double> jac_, f_, ytry_;
+  double dtau_ = 0;
+};
+
+}  // namespace ibond

@@ -1,0 +1,269 @@
+// The run loop: protocol segments, sampling, event handling and statistics (see simulation.hpp).
+#include "solver/simulation.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <optional>
+
+#include "solver/relaxation.hpp"
+
+namespace ibond {
+namespace {
+
+double wallNow() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+/// Everything the loop carries between steps.
+class Runner {
+ public:
+  Runner(System& sys, const std::vector<Segment>& segs, const RunSettings& s)
+      : sys_(sys), segs_(segs), s_(s), n_(sys.size()), y_(n_), ys_(n_), q_(kNumQuadratures, 0.0),
+        qs_(kNumQuadratures, 0.0) {
+    std::vector<double> atol(n_);
+    sys.initialState(y_.data());
+    sys.absoluteTolerances(s.solver, atol.data());
+    setSegment(0);
+    Integrator::Callbacks cb;
+    cb.rhs = [&sys](double t, const double* y, double* f) { sys.rhs(t, y, f); };
+    cb.jacobian = [&sys](double t, const double* y, double* v) { sys.jacobian(t, y, v); };
+    cb.roots = [&sys](double t, const double* y, double* g) { sys.roots(t, y, g); };
+    cb.quadratures = [&sys](double t, const double* y, double* q) { sys.quadratureRates(t, y, q); };
+    Integrator::Options o;
+    o.rtol = s.solver.rtol;
+    o.atol = atol;
+    o.max_step = s.solver.max_step_s;
+    o.max_order = s.solver.max_order;
+    o.klu_ordering = s.solver.klu_ordering;
+    o.num_roots = sys.numRoots();
+    o.root_directions = sys.rootDirections();
+    o.num_quadratures = kNumQuadratures;
+    integ_.emplace(sys.pattern(), cb, o, segs[0].t_start, y_.data());
+    if (sys.mode() == SolverMode::QuasiStatic && s.solver.relax_at_events)
+      relaxer_.emplace(sys, s.solver.rtol, atol, s.solver.klu_ordering);
+    R_.bond_break_time.assign(sys.numBonds(), std::numeric_limits<double>::quiet_NaN());
+    R_.bond_break_mode.assign(sys.numBonds(), "");
+    R_.explicit_step_s = sys.explicitCriticalStep();
+  }
+
+  RunResult run() {
+    const double w0 = wallNow();
+    double t = segs_[0].t_start;
+    record(t, y_.data(), q_.data());
+    for (std::size_t k = 0; k < segs_.size(); ++k) {
+      if (k > 0) {
+        integ_->interpolateQuadratures(t, q_.data());
+        setSegment(k);
+        sys_.rebase(y_.data());
+        integ_->reinit(t, y_.data(), q_.data(), integ_->lastStep());
+      }
+      runSegment(k, t);
+    }
+    closePending();
+    R_.final_state = y_;
+    R_.stats = integ_->stats();
+    R_.timers = integ_->timers();
+    R_.timers.events += event_wall_;
+    R_.wall_s = wallNow() - w0;
+    return std::move(R_);
+  }
+
+ private:
+  void setSegment(std::size_t k) { sys_.plate() = {segs_[k].t_start, segs_[k].d_start, segs_[k].v}; }
+
+  void runSegment(std::size_t k, double& t) {
+    const Segment& seg = segs_[k];
+    integ_->setStopTime(seg.t_end);
+    const double dt = (seg.t_end - seg.t_start) / s_.samples_per_segment;
+    int next = 1;
+    for (;;) {
+      const auto status = integ_->step(t, y_.data());
+      noteStep();
+      for (; next <= s_.samples_per_segment; ++next) {
+        const double ts = next == s_.samples_per_segment ? seg.t_end : seg.t_start + next * dt;
+        if (ts > t) break;
+        integ_->interpolate(ts, ys_.data());
+        integ_->interpolateQuadratures(ts, qs_.data());
+        record(ts, ys_.data(), qs_.data());
+      }
+      if (status == Integrator::Status::Root) handleRoots(t);
+      progress(t);
+      if (status == Integrator::Status::StopTime) return;
+    }
+  }
+
+  void noteStep() {
+    const long nst = integ_->stats().steps;
+    if (nst == last_nst_) return;
+    last_nst_ = nst;
+    if (nst > s_.solver.max_steps)
+      throw SolverError("more than solver.max_steps = " + std::to_string(s_.solver.max_steps) + " CVODE steps");
+    const double h = integ_->lastStep();
+    R_.step_sizes.push_back(h);
+    if (std::getenv("IBOND_DEBUG_STEPS")) std::fprintf(stderr, "step %ld h=%.3g\n", nst, h);
+    if (pending_) {
+      ++pending_->steps_to_recover;
+      if (h >= 0.5 * pending_h_) closePending();
+    }
+  }
+
+  void closePending() {
+    if (!pending_) return;
+    pending_->wall_s = wallNow() - pending_wall0_;
+    R_.event_costs.push_back(*pending_);
+    pending_.reset();
+  }
+
+  void record(double t, const double* y, const double* q) {
+    Sample s;
+    s.t = t;
+    s.displacement = sys_.plate().displacement(t);
+    s.m = sys_.measure(t, y);
+    s.plate_work = q[kPlateWork], s.drag_loss = q[kDragLoss], s.maxwell_loss = q[kMaxwellLoss];
+    s.damping_loss = q[kDampingLoss], s.event_loss = event_loss_, s.broken_energy = broken_energy_;
+    R_.samples.push_back(s);
+  }
+
+  double storedEnergy(double t, const double* y) {
+    const Measures m = sys_.measure(t, y);
+    return m.bond_energy_J + m.contact_energy_J + m.kinetic_energy_J;
+  }
+
+  void breakBond(double t, int b, bool shear, int generation) {
+    const auto st = bondStresses(sys_.bondLaw(b), sys_.bondSpringForces(b, y_.data()));
+    broken_energy_ += sys_.bondEnergy(b, y_.data());
+    sys_.breakBond(b);
+    R_.bond_break_time[b] = t;
+    R_.bond_break_mode[b] = shear ? "shear" : "tensile";
+    EventRecord e{t, sys_.plate().displacement(t), shear ? "bond_shear" : "bond_tensile", b, -1, "bond",
+                  st[0], st[1], generation};
+    R_.events.push_back(e);
+  }
+
+  /// The most overloaded intact bond (root value < 0), or -1.
+  std::pair<int, bool> mostOverloaded(double t) {
+    std::vector<double> g(sys_.numRoots());
+    sys_.roots(t, y_.data(), g.data());
+    const int nb = sys_.numBonds();
+    int best = -1;
+    bool shear = false;
+    double gmin = 0;
+    for (int b = 0; b < nb; ++b) {
+      if (!sys_.bondAlive(b)) continue;
+      for (int m = 0; m < 2; ++m)
+        if (g[m * nb + b] < gmin) gmin = g[m * nb + b], best = b, shear = m == 1;
+    }
+    return {best, shear};
+  }
+
+  void handleRoots(double t) {
+    const std::vector<int> found = integ_->rootsFound();
+    integ_->interpolateQuadratures(t, q_.data());
+    std::vector<std::pair<int, bool>> broke;
+    bool rebase = false;
+    const auto& ids = sys_.particleIds();
+    for (int k = 0; k < static_cast<int>(found.size()); ++k) {
+      if (!found[k]) continue;
+      const RootId& r = sys_.rootId(k);
+      switch (r.kind) {
+        case RootKind::BondTensile:
+        case RootKind::BondShear:
+          if (sys_.bondAlive(r.index)) broke.emplace_back(r.index, r.kind == RootKind::BondShear);
+          break;
+        case RootKind::PinContact:
+        case RootKind::PlateContact:
+          R_.events.push_back({t, sys_.plate().displacement(t), found[k] < 0 ? "contact_on" : "contact_off",
+                               ids[r.index], -1, r.kind == RootKind::PinContact ? "pin" : "plate", 0, 0, 0});
+          break;
+        case RootKind::PairContact: {
+          const auto [i, j] = sys_.pairEnds(r.index);
+          R_.events.push_back({t, sys_.plate().displacement(t), found[k] < 0 ? "contact_on" : "contact_off", ids[i],
+                               ids[j], "particle", 0, 0, 0});
+          break;
+        }
+        case RootKind::Rebase:
+          rebase = true;
+          break;
+      }
+    }
+    if (broke.empty()) {
+      if (rebase) {
+        sys_.rebase(y_.data());
+        integ_->reinit(t, y_.data(), q_.data(), integ_->lastStep());
+        R_.events.push_back({t, sys_.plate().displacement(t), "rebase", -1, -1, "", 0, 0, 0});
+      }
+      return;
+    }
+    closePending();
+    const double w0 = wallNow(), h_before = integ_->lastStep();
+    EventCost cost;
+    cost.t = t;
+    for (const auto& [b, shear] : broke) breakBond(t, b, shear, 0);
+    cost.bonds = static_cast<int>(broke.size());
+    if (relaxer_) {
+      for (int generation = 1;; ++generation) {
+        const double e0 = storedEnergy(t, y_.data());
+        const RelaxationStats rs = relaxer_->relax(t, y_.data(), h_before);
+        if (std::getenv("IBOND_DEBUG"))
+          std::fprintf(stderr, "event t=%.9g h_before=%.3g gen=%d relax it=%d conv=%d res=%.3g\n", t, h_before,
+                       generation, rs.iterations, int(rs.converged), rs.residual);
+        event_loss_ += e0 - storedEnergy(t, y_.data());
+        cost.relax_iterations += rs.iterations;
+        R_.relax_factorizations += rs.factorizations;
+        const auto [b, shear] = mostOverloaded(t);
+        if (b < 0) break;
+        breakBond(t, b, shear, generation);
+        ++cost.bonds;
+      }
+      const double e0 = storedEnergy(t, y_.data());
+      relaxer_->startOnSlowManifold(t, y_.data(), h_before);
+      event_loss_ += e0 - storedEnergy(t, y_.data());
+    }
+    sys_.rebase(y_.data());
+    integ_->reinit(t, y_.data(), q_.data(), relaxer_ ? h_before : 0.0);
+    event_wall_ += wallNow() - w0;
+    pending_ = cost;
+    pending_h_ = h_before;
+    pending_wall0_ = w0;
+  }
+
+  void progress(double t) {
+    if (!s_.progress) return;
+    const double now = wallNow();
+    if (now - last_progress_ < 2.0) return;
+    if (last_progress_ == 0) start_wall_ = now;
+    last_progress_ = now;
+    const double t0 = segs_.front().t_start, t1 = segs_.back().t_end;
+    long broken = 0;
+    for (double bt : R_.bond_break_time) broken += !std::isnan(bt);
+    std::fprintf(stderr, "[%5.1f%%] t = %.4g s, d = %.4g m, bonds broken %ld, steps %zu, elapsed %.1f s\n",
+                 100 * (t - t0) / (t1 - t0), t, sys_.plate().displacement(t), broken, R_.step_sizes.size(),
+                 now - start_wall_);
+  }
+
+  System& sys_;
+  const std::vector<Segment>& segs_;
+  const RunSettings& s_;
+  Index n_;
+  std::vector<double> y_, ys_, q_, qs_;
+  std::optional<Integrator> integ_;
+  std::optional<Relaxer> relaxer_;
+  RunResult R_;
+  double event_loss_ = 0, broken_energy_ = 0, event_wall_ = 0;
+  long last_nst_ = 0;
+  std::optional<EventCost> pending_;
+  double pending_h_ = 0, pending_wall0_ = 0, last_progress_ = 0, start_wall_ = 0;
+};
+
+}  // namespace
+
+RunResult runSimulation(System& sys, const std::vector<Segment>& segments, const RunSettings& s) {
+  if (segments.empty()) throw InputError("protocol: no segments");
+  Runner r(sys, segments, s);
+  return r.run();
+}
+
+}  // namespace ibond

@@ -1,0 +1,78 @@
+// A compression test run: the protocol segments integrated by CVODE, events handled, curve and statistics recorded.
+//
+// Event handling (the cost this design is built around):
+//  - contact onset/release (sphere–pin, sphere–plate, sphere–sphere): the force is continuous at delta = 0 and
+//    the Jacobian pattern holds every candidate, so the event is logged and integration continues WITHOUT a
+//    re-initialisation (no BDF restart);
+//  - bond breakage: all bonds whose roots fired at that instant are removed together; in the quasi-static mode
+//    the new topology is relaxed to equilibrium at the event time (relaxation.hpp), bonds overloaded in the
+//    relaxed state break one at a time, most overloaded first, each followed by a new relaxation (the cascade is
+//    resolved before integration resumes), the dissipated energy is booked, the state is put on the slow manifold
+//    and CVODE restarts at the step it had before the event. In the inertial mode the ringing is physical and
+//    CVODE restarts from its own initial-step estimate;
+//  - rotation rebase (|g| = 1) and protocol segment ends (plate velocity jumps): re-initialisation.
+// The KLU symbolic analysis is never redone: broken bonds keep their pattern entries as explicit zeros.
+#pragma once
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "io/case.hpp"
+#include "solver/integrator.hpp"
+#include "solver/system.hpp"
+
+namespace ibond {
+
+/// A resolved protocol segment: plate speed v (m/s, > 0 compresses) from t_start to t_end.
+struct Segment {
+  std::string name;
+  double t_start = 0, t_end = 0, d_start = 0, v = 0;
+};
+
+struct Sample {
+  double t = 0, displacement = 0;
+  Measures m;
+  double plate_work = 0, drag_loss = 0, maxwell_loss = 0, damping_loss = 0, event_loss = 0, broken_energy = 0;
+};
+
+struct EventRecord {
+  double t = 0, displacement = 0;
+  std::string kind;  ///< bond_tensile, bond_shear, contact_on, contact_off, rebase, segment_end
+  long id_a = -1, id_b = -1;  ///< bond: bond index and -1; contact: particle ids (b = -1 for pin/plate)
+  std::string target;         ///< pin, plate, particle, bond
+  double sigma = 0, tau = 0;  ///< stresses at breakage [Pa]
+  int generation = 0;         ///< 0: located by CVODE, k > 0: k-th bond of the cascade in the relaxation
+};
+
+struct EventCost {
+  double t = 0;
+  int bonds = 0;              ///< bonds broken in this event (incl. cascade)
+  long steps_to_recover = 0;  ///< CVODE steps until the step size is back to half its pre-event value
+  double wall_s = 0;          ///< wall time of relaxation + recovery steps
+  int relax_iterations = 0;
+};
+
+struct RunResult {
+  std::vector<Sample> samples;
+  std::vector<EventRecord> events;
+  std::vector<EventCost> event_costs;
+  std::vector<double> step_sizes;       ///< every accepted CVODE step [s]
+  std::vector<double> bond_break_time;  ///< per bond, NaN if intact
+  std::vector<std::string> bond_break_mode;
+  std::vector<double> final_state;
+  IntegratorStats stats;
+  Timers timers;
+  double wall_s = 0;
+  double explicit_step_s = 0;
+  long relax_factorizations = 0;
+};
+
+struct RunSettings {
+  SolverInput solver;
+  int samples_per_segment = 200;
+  bool progress = false;  ///< progress lines on stderr
+};
+
+RunResult runSimulation(System& sys, const std::vector<Segment>& segments, const RunSettings& s);
+
+}  // namespace ibond

@@ -1,0 +1,39 @@
+// CSC pattern assembly from dense blocks (see sparse_pattern.hpp).
+#include "solver/sparse_pattern.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+namespace ibond {
+
+void SparsePattern::addBlock(Index r0, Index nr, Index c0, Index nc) {
+  for (Index c = c0; c < c0 + nc; ++c)
+    for (Index r = r0; r < r0 + nr; ++r) entries_.emplace_back(c, r);
+}
+
+void SparsePattern::finalize() {
+  for (Index k = 0; k < n_; ++k) entries_.emplace_back(k, k);
+  std::sort(entries_.begin(), entries_.end());
+  entries_.erase(std::unique(entries_.begin(), entries_.end()), entries_.end());
+  colptr_.assign(n_ + 1, 0);
+  rows_.resize(entries_.size());
+  for (std::size_t k = 0; k < entries_.size(); ++k) {
+    ++colptr_[entries_[k].first + 1];
+    rows_[k] = entries_[k].second;
+  }
+  for (Index c = 0; c < n_; ++c) colptr_[c + 1] += colptr_[c];
+  entries_.clear();
+  entries_.shrink_to_fit();
+}
+
+Index SparsePattern::slot(Index row, Index col) const {
+  const auto b = rows_.begin() + colptr_[col], e = rows_.begin() + colptr_[col + 1];
+  const auto it = std::lower_bound(b, e, row);
+  if (it == e || *it != row)
+    throw std::logic_error("SparsePattern: entry (" + std::to_string(row) + ", " + std::to_string(col) +
+                           ") not in the pattern");
+  return it - rows_.begin();
+}
+
+}  // namespace ibond

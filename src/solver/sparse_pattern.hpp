@@ -1,0 +1,34 @@
+// Compressed-sparse-column pattern of the system Jacobian, built once per topology from dense blocks.
+// Interactions remember the slot (index into the CSC value array) of the first row of each block column, so the
+// hot assembly writes values[slot + row] with no search. Diagonal entries are always present (CVODE forms
+// I - gamma J in place and needs them).
+#pragma once
+#include <cstdint>
+#include <vector>
+
+namespace ibond {
+
+using Index = std::int64_t;  // SUNDIALS' sunindextype on Debian (KLU runs as klu_l_*)
+
+class SparsePattern {
+ public:
+  explicit SparsePattern(Index n = 0) : n_(n) {}
+  /// Declares a dense block rows [r0, r0 + nr) x cols [c0, c0 + nc). Call before finalize().
+  void addBlock(Index r0, Index nr, Index c0, Index nc);
+  /// Builds the CSC arrays (adds the diagonal, sorts, removes duplicates).
+  void finalize();
+  /// Slot of entry (row, col); throws if absent. Build-time only (binary search).
+  Index slot(Index row, Index col) const;
+
+  Index size() const { return n_; }
+  Index nnz() const { return static_cast<Index>(rows_.size()); }
+  const std::vector<Index>& colPtr() const { return colptr_; }
+  const std::vector<Index>& rowIdx() const { return rows_; }
+
+ private:
+  Index n_;
+  std::vector<std::pair<Index, Index>> entries_;  // (col, row) before finalize
+  std::vector<Index> colptr_, rows_;
+};
+
+}  // namespace ibond

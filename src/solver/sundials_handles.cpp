@@ -1,0 +1,114 @@
+// RAII helpers for SUNDIALS objects, KLU construction and a timing decorator for linear solvers.
+#include "solver/sundials_handles.hpp"
+
+#include <cvodes/cvodes.h>
+#include <sunlinsol/sunlinsol_klu.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include <algorithm>
+#include <chrono>
+
+namespace ibond {
+
+ContextPtr makeContext() {
+  SUNContext ctx = nullptr;
+  check(SUNContext_Create(nullptr, &ctx), "SUNContext_Create");
+  return ContextPtr(ctx);
+}
+
+VectorPtr makeVector(Index n, SUNContext ctx) {
+  N_Vector v = N_VNew_Serial(n, ctx);
+  if (!v) throw SolverError("N_VNew_Serial failed");
+  N_VConst(0.0, v);
+  return VectorPtr(v);
+}
+
+void copyPattern(const SparsePattern& p, SUNMatrix A) {
+  std::copy(p.colPtr().begin(), p.colPtr().end(), SUNSparseMatrix_IndexPointers(A));
+  std::copy(p.rowIdx().begin(), p.rowIdx().end(), SUNSparseMatrix_IndexValues(A));
+}
+
+MatrixPtr makeSparseMatrix(const SparsePattern& p, SUNContext ctx) {
+  SUNMatrix A = SUNSparseMatrix(p.size(), p.size(), p.nnz(), CSC_MAT, ctx);
+  if (!A) throw SolverError("SUNSparseMatrix failed");
+  copyPattern(p, A);
+  std::fill(SUNSparseMatrix_Data(A), SUNSparseMatrix_Data(A) + p.nnz(), 0.0);
+  return MatrixPtr(A);
+}
+
+LinSolPtr makeKlu(N_Vector y, SUNMatrix A, const std::string& ordering, SUNContext ctx) {
+  SUNLinearSolver LS = SUNLinSol_KLU(y, A, ctx);
+  if (!LS) throw SolverError("SUNLinSol_KLU failed");
+  LinSolPtr owner(LS);
+  const int ord = ordering == "amd" ? 0 : ordering == "colamd" ? 1 : 2;  // KLU: 0 AMD, 1 COLAMD, 2 natural
+  check(SUNLinSol_KLUSetOrdering(LS, ord), "SUNLinSol_KLUSetOrdering");
+  return owner;
+}
+
+void check(int flag, const char* what, const std::string& detail) {
+  if (flag >= 0) return;
+  std::string msg = std::string(what) + " failed: ";
+  const char* name = CVodeGetReturnFlagName(flag);
+  msg += name ? name : "flag";
+  free(const_cast<char*>(name));
+  msg += " (" + std::to_string(flag) + ")";
+  if (!detail.empty()) msg += ": " + detail;
+  throw SolverError(msg);
+}
+
+namespace {
+
+struct Timed {
+  SUNLinearSolver inner;
+  Timers* t;
+};
+Timed* timed(SUNLinearSolver S) { return static_cast<Timed*>(S->content); }
+double now() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+SUNLinearSolver_Type tType(SUNLinearSolver S) { return SUNLinSolGetType(timed(S)->inner); }
+SUNLinearSolver_ID tId(SUNLinearSolver S) { return SUNLinSolGetID(timed(S)->inner); }
+int tInit(SUNLinearSolver S) { return SUNLinSolInitialize(timed(S)->inner); }
+int tSetup(SUNLinearSolver S, SUNMatrix A) {
+  const double t0 = now();
+  const int r = SUNLinSolSetup(timed(S)->inner, A);
+  timed(S)->t->klu_setup += now() - t0;
+  ++timed(S)->t->klu_factorizations;
+  return r;
+}
+int tSolve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype tol) {
+  const double t0 = now();
+  const int r = SUNLinSolSolve(timed(S)->inner, A, x, b, tol);
+  timed(S)->t->klu_solve += now() - t0;
+  return r;
+}
+sunindextype tLastFlag(SUNLinearSolver S) { return SUNLinSolLastFlag(timed(S)->inner); }
+int tFree(SUNLinearSolver S) {
+  if (!S) return 0;
+  if (S->content) {
+    SUNLinSolFree(timed(S)->inner);
+    delete timed(S);
+    S->content = nullptr;
+  }
+  SUNLinSolFreeEmpty(S);
+  return 0;
+}
+
+}  // namespace
+
+LinSolPtr makeTimedSolver(LinSolPtr inner, Timers* t, SUNContext ctx) {
+  SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
+  if (!S) throw SolverError("SUNLinSolNewEmpty failed");
+  S->content = new Timed{inner.release(), t};
+  S->ops->gettype = tType;
+  S->ops->getid = tId;
+  S->ops->initialize = tInit;
+  S->ops->setup = tSetup;
+  S->ops->solve = tSolve;
+  S->ops->lastflag = tLastFlag;
+  S->ops->free = tFree;
+  return LinSolPtr(S);
+}
+
+}  // namespace ibond

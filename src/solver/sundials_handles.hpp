@@ -1,0 +1,48 @@
+// RAII owners of SUNDIALS objects and the checked-call helper. Every SUNDIALS return flag goes through check(),
+// which throws SolverError with the function name, the flag and the last message CVODE reported.
+#pragma once
+#include <nvector/nvector_serial.h>
+#include <sundials/sundials_context.h>
+#include <sundials/sundials_linearsolver.h>
+#include <sundials/sundials_matrix.h>
+
+#include <memory>
+#include <string>
+
+#include "core/errors.hpp"
+#include "solver/sparse_pattern.hpp"
+
+namespace ibond {
+
+struct ContextDeleter { void operator()(SUNContext c) const { SUNContext_Free(&c); } };
+struct VectorDeleter { void operator()(N_Vector v) const { N_VDestroy(v); } };
+struct MatrixDeleter { void operator()(SUNMatrix m) const { SUNMatDestroy(m); } };
+struct LinSolDeleter { void operator()(SUNLinearSolver s) const { SUNLinSolFree(s); } };
+
+using ContextPtr = std::unique_ptr<std::remove_pointer_t<SUNContext>, ContextDeleter>;
+using VectorPtr = std::unique_ptr<std::remove_pointer_t<N_Vector>, VectorDeleter>;
+using MatrixPtr = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDeleter>;
+using LinSolPtr = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinSolDeleter>;
+
+ContextPtr makeContext();
+VectorPtr makeVector(Index n, SUNContext ctx);
+/// A CSC SUNSparseMatrix with the pattern copied in.
+MatrixPtr makeSparseMatrix(const SparsePattern& p, SUNContext ctx);
+/// Copies the pattern's index arrays into A (SUNMatZero clears them).
+void copyPattern(const SparsePattern& p, SUNMatrix A);
+/// KLU on A with the given ordering ("amd", "colamd", "natural").
+LinSolPtr makeKlu(N_Vector y, SUNMatrix A, const std::string& ordering, SUNContext ctx);
+
+/// Throws SolverError("<what> failed: <flag name> (<flag>) <detail>") when flag < 0.
+void check(int flag, const char* what, const std::string& detail = "");
+
+/// Wall-clock time accumulated per category [s] (used for the time split in solver_stats.json).
+struct Timers {
+  double rhs = 0, jacobian = 0, klu_setup = 0, klu_solve = 0, roots = 0, events = 0;
+  long klu_factorizations = 0;
+};
+
+/// A linear solver that forwards to `inner` and books wall time of setup (factorisation) and solve in `t`.
+LinSolPtr makeTimedSolver(LinSolPtr inner, Timers* t, SUNContext ctx);
+
+}  // namespace ibond

@@ -1,0 +1,159 @@
+// The agglomerate as one ODE system y' = f(t, y) for CVODE, with its analytic sparse Jacobian and root functions.
+//
+// State (SI units), particle p first, then the Maxwell internal variables of every bond b:
+//   quasi-static mode (D = 6):  [x_p (m), g_p (1)]                        overdamped, no inertia:
+//        dx/dt = F / c,  dg/dt = 1/2 W(g) T / c_r,   c = m / t_d,  c_r = I / t_d,
+//        t_d = (m_min / K_max) / t_relax: the stiffest bond mode relaxes in t_relax (relaxation_time_s)
+//   inertial mode (D = 12):     [x_p, g_p, v_p (m/s), omega_p (rad/s)]  Newton–Euler, masses as given:
+//        dx/dt = v,  dg/dt = 1/2 W(g) omega,  dv/dt = F / m,  domega/dt = T / I  (spheres: I = 2/5 m r^2)
+//   bonds: w_b (6: m, m, m, rad, rad, rad), dw/dt = (u - w) / tau   (maxwell_bond.hpp)
+// g is the Gibbs vector of rotation.hpp; F, T are the sums of bond loads (maxwell_bond.hpp) and contact forces
+// (hertz_contact.hpp, sphere–pin, sphere–plate and sphere–sphere after breakage). No gravity (weight ~1e-12 N).
+// The plate face is at z_p(t) = z_p0 - d(t), d(t) piecewise linear (PlateMotion), d > 0 compresses.
+//
+// Hot loops (rhs, jacobian, roots) run over flat arrays; the Jacobian is assembled from per-law blocks (AD for
+// geometric terms) into CSC slots precomputed at construction. Broken bonds keep their pattern entries as
+// explicit zeros (the KLU symbolic analysis stays valid) and their frozen w states (dw/dt = 0).
+#pragma once
+#include <array>
+#include <string>
+#include <vector>
+
+#include "core/types.hpp"
+#include "io/case.hpp"
+#include "models/hertz_contact.hpp"
+#include "models/maxwell_bond.hpp"
+#include "solver/sparse_pattern.hpp"
+
+namespace ibond {
+
+/// Everything the system needs, independent of the case-file format (tests build it directly).
+struct SystemConfig {
+  SolverMode mode = SolverMode::QuasiStatic;
+  double relaxation_time_s = 1e-7;  ///< quasi-static: relaxation time of the stiffest mode [s]
+  MaterialInput material;
+  ModelParams bond;     ///< "maxwell" or "elastic"
+  ModelParams contact;  ///< "hertz"
+  PinInput pin;         ///< top_z_m resolved (set)
+  PlateInput plate;
+  double plate_z0_m = 0;               ///< plate face at t = 0
+  double contact_search_gap_ratio = 0.0;
+  bool walls = true;                   ///< pin and plate present
+  /// Optional per-particle prescribed motion (verification tests, clamped ends): such a particle moves with
+  /// constant velocity [m/s] and angular velocity [rad/s] and its state rows are not integrated from forces.
+  std::vector<char> prescribed;
+  std::vector<Vec3> prescribed_velocity, prescribed_angular_velocity;
+  /// Optional constant external force [N] and torque [N m] per particle (e.g. a tip load).
+  std::vector<Vec3> external_force, external_torque;
+};
+
+/// Plate displacement d(t) = d0 + v (t - t0) within the current protocol segment (v > 0 compresses).
+struct PlateMotion {
+  double t0 = 0, d0 = 0, v = 0;
+  double displacement(double t) const { return d0 + v * (t - t0); }
+};
+
+/// What a root function stands for.
+enum class RootKind { BondTensile, BondShear, PinContact, PlateContact, PairContact, Rebase };
+struct RootId {
+  RootKind kind;
+  int index;  ///< bond, particle or pair-candidate index
+};
+
+/// Observables at one instant.
+struct Measures {
+  double plate_force_N = 0, pin_force_N = 0;
+  double bond_energy_J = 0, contact_energy_J = 0, kinetic_energy_J = 0;
+  int intact_bonds = 0, contacts = 0;
+};
+
+/// Rates of the energy quadratures [W]: plate power, drag, Maxwell dashpots, parallel dashpots (bonds, contacts).
+enum Quadrature { kPlateWork = 0, kDragLoss, kMaxwellLoss, kDampingLoss, kNumQuadratures };
+
+class System {
+ public:
+  System(const Agglomerate& agglomerate, const SystemConfig& config);
+
+  // --- layout
+  SolverMode mode() const { return mode_; }
+  int dofs() const { return D_; }
+  Index size() const { return n_; }
+  int numParticles() const { return static_cast<int>(r_.size()); }
+  int numBonds() const { return static_cast<int>(bi_.size()); }
+  Index internalOffset(int b) const { return woff_[b]; }
+  const SparsePattern& pattern() const { return pattern_; }
+  void initialState(double* y) const;
+  /// Absolute tolerance per component (m, rad, m/s, rad/s) into atol.
+  void absoluteTolerances(const SolverInput& s, double* atol) const;
+
+  // --- evaluation (hot paths)
+  void rhs(double t, const double* y, double* ydot);
+  /// CSC values of df/dy into `values` (pattern().nnz()). freeze_internal: rows of w are zero (relaxation).
+  void jacobian(double t, const double* y, double* values, bool freeze_internal = false);
+  int numRoots() const { return static_cast<int>(roots_.size()); }
+  void roots(double t, const double* y, double* g) const;
+  const RootId& rootId(int k) const { return roots_[k]; }
+  std::vector<int> rootDirections() const;
+  void quadratureRates(double t, const double* y, double* qdot);
+
+  // --- observables and topology
+  Measures measure(double t, const double* y);
+  PlateMotion& plate() { return plate_; }
+  const PlateMotion& plate() const { return plate_; }
+  double plateZ(double t) const { return plate_z0_ - plate_.displacement(t); }
+  bool bondAlive(int b) const { return alive_[b] != 0; }
+  const BondLaw& bondLaw(int b) const { return law_[b]; }
+  std::pair<int, int> bondEnds(int b) const { return {bi_[b], bj_[b]}; }
+  /// Spring forces f^el of bond b (6) at state y.
+  Vec6 bondSpringForces(int b, const double* y) const;
+  /// Stored energy of bond b at state y [J].
+  double bondEnergy(int b, const double* y) const;
+  /// Removes bond b from the force balance (its pattern entries stay as explicit zeros).
+  void breakBond(int b);
+  /// Rebase every orientation: R_ref <- R(g) R_ref, g <- 0 (state and bond references updated).
+  void rebase(double* y);
+  /// Conventional explicit critical step sqrt(m_min / K_max) [s].
+  double explicitCriticalStep() const;
+  const std::vector<long>& particleIds() const { return ids_; }
+  std::pair<int, int> pairEnds(int k) const { return {ci_[k], cj_[k]}; }
+  int numPairCandidates() const { return static_cast<int>(ci_.size()); }
+  double radius(int p) const { return r_[p]; }
+
+ private:
+  struct Slots;  // CSC slots of one two-particle interaction
+  void buildPattern();
+  template <class Tally>
+  void accumulateLoads(double t, const double* y, double* ydot, Tally& tally);
+
+  SolverMode mode_;
+  int D_;
+  Index n_ = 0;
+  double plate_z0_;
+  PlateMotion plate_;
+  PinInput pin_;
+  // particles
+  std::vector<long> ids_;
+  std::vector<double> r_, m_, inertia_, c_, cr_;
+  std::vector<Vec3> x0_;
+  std::vector<HertzLaw> pin_law_, plate_law_;
+  std::vector<char> prescribed_;                 // empty or per particle
+  std::vector<Vec3> pv_, pw_, fext_, text_;      // prescribed (angular) velocities, external loads
+  // bonds
+  std::vector<int> bi_, bj_;
+  std::vector<BondReference> ref_;
+  std::vector<BondLaw> law_;
+  std::vector<char> alive_;
+  std::vector<Index> woff_;
+  // sphere–sphere contact candidates (bonded pairs are candidates once their bond is broken)
+  std::vector<int> ci_, cj_, cbond_;
+  std::vector<HertzLaw> pair_law_;
+  // Jacobian
+  SparsePattern pattern_;
+  std::vector<Index> slots_;        // per interaction, stride kSlotStride (bonds first, then pairs)
+  std::vector<Index> diag_slots_;   // per particle, D entries
+  std::vector<RootId> roots_;
+  // scratch
+  std::vector<Vec3> F_, T_;
+};
+
+}  // namespace ibond

@@ -1,0 +1,198 @@
+// Construction of the ODE system: particle and bond constants, contact candidates, state layout, Jacobian
+// pattern and root table (equations in system.hpp).
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+
+#include "core/packing.hpp"
+#include "models/rotation.hpp"
+#include "solver/system.hpp"
+#include "solver/system_slots.hpp"
+
+namespace ibond {
+
+System::System(const Agglomerate& a, const SystemConfig& cfg)
+    : mode_(cfg.mode), D_(cfg.mode == SolverMode::QuasiStatic ? 6 : 12), plate_z0_(cfg.plate_z0_m), pin_(cfg.pin) {
+  const int np = static_cast<int>(a.particles.size());
+  const bool inertial = mode_ == SolverMode::Inertial;
+  const double rho = cfg.material.density_kg_m3, Ep = cfg.material.youngs_modulus_Pa, nup = cfg.material.poisson_ratio;
+  const double zeta_c = inertial ? cfg.contact["damping_ratio"] : 0.0;
+  const double Estar_pin = effectiveModulus(Ep, nup, cfg.pin.youngs_modulus_Pa, cfg.pin.poisson_ratio);
+  const double Estar_plate = effectiveModulus(Ep, nup, cfg.plate.youngs_modulus_Pa, cfg.plate.poisson_ratio);
+  const double Estar_pp = effectiveModulus(Ep, nup, Ep, nup);
+  for (const Particle& p : a.particles) {
+    ids_.push_back(p.id);
+    r_.push_back(p.radius);
+    x0_.push_back(p.x);
+    const double m = rho * 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius, 3);
+    m_.push_back(m);
+    inertia_.push_back(0.4 * m * p.radius * p.radius);
+    pin_law_.push_back({Estar_pin, p.radius, m, zeta_c});
+    plate_law_.push_back({Estar_plate, p.radius, m, zeta_c});
+  }
+  if (!cfg.walls) pin_law_.clear(), plate_law_.clear();
+  auto perParticle = [np](const auto& v, const char* what) {
+    if (!v.empty() && static_cast<int>(v.size()) != np)
+      throw std::invalid_argument(std::string("SystemConfig::") + what + ": one entry per particle expected");
+    return v;
+  };
+  prescribed_ = perParticle(cfg.prescribed, "prescribed");
+  pv_ = perParticle(cfg.prescribed_velocity, "prescribed_velocity");
+  pw_ = perParticle(cfg.prescribed_angular_velocity, "prescribed_angular_velocity");
+  fext_ = perParticle(cfg.external_force, "external_force");
+  text_ = perParticle(cfg.external_torque, "external_torque");
+  if (!prescribed_.empty()) pv_.resize(np, Vec3::Zero()), pw_.resize(np, Vec3::Zero());
+
+  // Bonds: reference vectors at creation (t0 is any normal of the bond axis), law constants, w offsets.
+  ModelParams bondParams = cfg.bond;
+  if (!inertial) bondParams.values["damping_ratio"] = 0.0;  // quasi-static: the drag dissipates
+  const bool maxwell = cfg.bond.model == "maxwell";
+  Index next = static_cast<Index>(np) * D_;
+  for (const BondSpec& b : a.bonds) {
+    const Vec3 d = a.particles[b.j].x - a.particles[b.i].x;
+    BondReference ref;
+    ref.L0 = d.norm();
+    ref.cn_i = ref.cn_j = d / ref.L0;
+    ref.ct_i = ref.ct_j = anyNormal(ref.cn_i);
+    const double mi = m_[b.i], mj = m_[b.j], Ii = inertia_[b.i], Ij = inertia_[b.j];
+    bi_.push_back(b.i);
+    bj_.push_back(b.j);
+    ref_.push_back(ref);
+    law_.push_back(makeBondLaw(bondParams, b.radius, ref.L0, mi * mj / (mi + mj), Ii * Ij / (Ii + Ij)));
+    alive_.push_back(1);
+    woff_.push_back(maxwell ? next : -1);
+    if (maxwell) next += 6;
+  }
+  n_ = next;
+
+  // Quasi-static drag, mass-proportional: c_p = m_p / t_d, c_r,p = I_p / t_d with t_d = (m_min / K_max) / t_relax,
+  // so the stiffest bond mode between the lightest particles relaxes in t_relax = relaxation_time_s.
+  const double td = explicitCriticalStep() * explicitCriticalStep() / cfg.relaxation_time_s;
+  for (int p = 0; p < np; ++p) c_.push_back(m_[p] / td), cr_.push_back(inertia_[p] / td);
+
+  // Sphere–sphere contact candidates: every bonded pair (active once broken) and close unbonded pairs.
+  for (int b = 0; b < numBonds(); ++b) ci_.push_back(bi_[b]), cj_.push_back(bj_[b]), cbond_.push_back(b);
+  {
+    std::vector<std::pair<int, int>> bonded;
+    for (int b = 0; b < numBonds(); ++b) bonded.emplace_back(std::min(bi_[b], bj_[b]), std::max(bi_[b], bj_[b]));
+    std::sort(bonded.begin(), bonded.end());
+    for (const auto& [i, j] : pairsWithGapBelow(a.particles, cfg.contact_search_gap_ratio))
+      if (!std::binary_search(bonded.begin(), bonded.end(), std::make_pair(i, j)))
+        ci_.push_back(i), cj_.push_back(j), cbond_.push_back(-1);
+  }
+  for (std::size_t k = 0; k < ci_.size(); ++k) {
+    const double ri = r_[ci_[k]], rj = r_[cj_[k]], mi = m_[ci_[k]], mj = m_[cj_[k]];
+    pair_law_.push_back({Estar_pp, ri * rj / (ri + rj), mi * mj / (mi + mj), zeta_c});
+  }
+
+  buildPattern();
+
+  for (int b = 0; b < numBonds(); ++b) roots_.push_back({RootKind::BondTensile, b});
+  for (int b = 0; b < numBonds(); ++b) roots_.push_back({RootKind::BondShear, b});
+  if (cfg.walls) {
+    for (int p = 0; p < np; ++p) roots_.push_back({RootKind::PinContact, p});
+    for (int p = 0; p < np; ++p) roots_.push_back({RootKind::PlateContact, p});
+  }
+  for (int k = 0; k < static_cast<int>(ci_.size()); ++k) roots_.push_back({RootKind::PairContact, k});
+  for (int p = 0; p < np; ++p) roots_.push_back({RootKind::Rebase, p});
+  F_.resize(np);
+  T_.resize(np);
+}
+
+void System::buildPattern() {
+  pattern_ = SparsePattern(n_);
+  const int np = numParticles();
+  for (int p = 0; p < np; ++p) pattern_.addBlock(Index(p) * D_, D_, Index(p) * D_, D_);
+  auto addPair = [&](int i, int j, Index woff) {
+    for (int a : {i, j}) {
+      for (int b : {i, j}) pattern_.addBlock(Index(a) * D_, D_, Index(b) * D_, D_);
+      if (woff >= 0) {
+        pattern_.addBlock(Index(a) * D_, D_, woff, 6);
+        pattern_.addBlock(woff, 6, Index(a) * D_, D_);
+      }
+    }
+  };
+  for (int b = 0; b < numBonds(); ++b) addPair(bi_[b], bj_[b], woff_[b]);
+  for (std::size_t k = 0; k < ci_.size(); ++k)
+    if (cbond_[k] < 0) addPair(ci_[k], cj_[k], -1);
+  pattern_.finalize();
+
+  // Slots: bonds first, then pair candidates (a bonded candidate reuses its bond's particle blocks).
+  const std::size_t ninter = bi_.size() + ci_.size();
+  slots_.assign(ninter * kSlotStride, -1);
+  auto fill = [&](Index* s, int i, int j, Index woff) {
+    const int ends[2] = {i, j};
+    for (int a = 0; a < 2; ++a)
+      for (int b = 0; b < 2; ++b)
+        for (int c = 0; c < D_; ++c)
+          s[slotPair(a, b, c)] = pattern_.slot(Index(ends[a]) * D_, Index(ends[b]) * D_ + c);
+    if (woff < 0) return;
+    for (int a = 0; a < 2; ++a) {
+      for (int k = 0; k < 6; ++k) s[slotWCol(a, k)] = pattern_.slot(Index(ends[a]) * D_, woff + k);
+      for (int c = 0; c < D_; ++c) s[slotWRow(a, c)] = pattern_.slot(woff, Index(ends[a]) * D_ + c);
+    }
+    for (int k = 0; k < 6; ++k) s[slotWDiag(k)] = pattern_.slot(woff + k, woff + k);
+  };
+  for (int b = 0; b < numBonds(); ++b) fill(&slots_[b * kSlotStride], bi_[b], bj_[b], woff_[b]);
+  for (std::size_t k = 0; k < ci_.size(); ++k)
+    fill(&slots_[(bi_.size() + k) * kSlotStride], ci_[k], cj_[k], -1);
+  diag_slots_.resize(Index(np) * D_);
+  for (int p = 0; p < np; ++p)
+    for (int c = 0; c < D_; ++c) diag_slots_[Index(p) * D_ + c] = pattern_.slot(Index(p) * D_, Index(p) * D_ + c);
+}
+
+void System::initialState(double* y) const {
+  std::fill(y, y + n_, 0.0);
+  for (int p = 0; p < numParticles(); ++p)
+    for (int k = 0; k < 3; ++k) y[Index(p) * D_ + k] = x0_[p][k];
+}
+
+void System::absoluteTolerances(const SolverInput& s, double* atol) const {
+  for (int p = 0; p < numParticles(); ++p) {
+    double* a = atol + Index(p) * D_;
+    for (int k = 0; k < 3; ++k) {
+      a[k] = s.atol_position_m;
+      a[3 + k] = s.atol_angle_rad;
+      if (D_ == 12) a[6 + k] = s.atol_velocity_m_per_s, a[9 + k] = s.atol_angular_velocity_rad_per_s;
+    }
+  }
+  for (int b = 0; b < numBonds(); ++b)
+    if (woff_[b] >= 0)
+      for (int k = 0; k < 6; ++k) atol[woff_[b] + k] = k < 3 ? s.atol_position_m : s.atol_angle_rad;
+}
+
+void System::breakBond(int b) { alive_[b] = 0; }
+
+void System::rebase(double* y) {
+  for (int b = 0; b < numBonds(); ++b) {
+    const Vec3 gi = Eigen::Map<const Vec3>(y + Index(bi_[b]) * D_ + 3);
+    const Vec3 gj = Eigen::Map<const Vec3>(y + Index(bj_[b]) * D_ + 3);
+    BondReference& r = ref_[b];
+    r.cn_i = rotateByGibbs<double>(gi, r.cn_i);
+    r.ct_i = rotateByGibbs<double>(gi, r.ct_i);
+    r.cn_j = rotateByGibbs<double>(gj, r.cn_j);
+    r.ct_j = rotateByGibbs<double>(gj, r.ct_j);
+  }
+  for (int p = 0; p < numParticles(); ++p)
+    for (int k = 3; k < 6; ++k) y[Index(p) * D_ + k] = 0.0;
+}
+
+double System::explicitCriticalStep() const {
+  double mmin = HUGE_VAL, kmax = 0;
+  for (double m : m_) mmin = std::min(mmin, m);
+  for (const BondLaw& l : law_) kmax = std::max({kmax, l.K[0], l.K[1]});
+  if (kmax == 0)  // no bonds: the Hertz stiffness of a wall contact at 1 % overlap of the smallest particle
+    for (std::size_t p = 0; p < r_.size(); ++p)
+      kmax = std::max(kmax, 2 * plate_law_.at(p).Estar * std::sqrt(r_[p] * 0.01 * r_[p]));
+  return std::sqrt(mmin / kmax);
+}
+
+std::vector<int> System::rootDirections() const {
+  std::vector<int> dir;
+  for (const RootId& r : roots_)
+    dir.push_back(r.kind == RootKind::BondTensile || r.kind == RootKind::BondShear || r.kind == RootKind::Rebase ? -1
+                                                                                                                : 0);
+  return dir;
+}
+
+}  // namespace ibond

@@ -1,0 +1,379 @@
+// Hot paths of the ODE system: right-hand side, analytic Jacobian, root functions, energy rates
+// (equations in system.hpp; force laws in models/).
+#include <cmath>
+
+#include "models/rotation.hpp"
+#include "solver/system.hpp"
+#include "solver/system_slots.hpp"
+
+namespace ibond {
+namespace {
+
+using Map3 = Eigen::Map<const Vec3>;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
+using Mat6x12 = Eigen::Matrix<double, 6, 12>;
+
+/// Optional accumulators of one load pass (energies and powers for outputs and quadratures).
+struct Tally {
+  double plate_force = 0, pin_force = 0, bond_energy = 0, contact_energy = 0;
+  double maxwell_power = 0, damping_power = 0;
+  int contacts = 0;
+};
+
+}  // namespace
+
+// One pass over all interactions: particle loads into F_, T_; Maxwell rates into ydot (if given); tallies.
+template <class Tl>
+void System::accumulateLoads(double t, const double* y, double* ydot, Tl& tally) {
+  constexpr bool kTally = !std::is_same_v<Tl, std::nullptr_t>;
+  const bool inertial = D_ == 12;
+  const int np = numParticles();
+  for (int p = 0; p < np; ++p) F_[p].setZero(), T_[p].setZero();
+  for (std::size_t p = 0; p < fext_.size(); ++p) F_[p] += fext_[p];
+  for (std::size_t p = 0; p < text_.size(); ++p) T_[p] += text_[p];
+  auto vel = [&](int p) { return Map3(y + Index(p) * D_ + 6); };
+  auto omg = [&](int p) { return Map3(y + Index(p) * D_ + 9); };
+
+  for (int b = 0; b < numBonds(); ++b) {
+    if (!alive_[b]) continue;
+    const int i = bi_[b], j = bj_[b];
+    const double *yi = y + Index(i) * D_, *yj = y + Index(j) * D_;
+    const auto kin = bondKinematics<double>(ref_[b], Map3(yi), Map3(yi + 3), Map3(yj), Map3(yj + 3));
+    const Vec6 w = woff_[b] >= 0 ? Vec6(Eigen::Map<const Vec6>(y + woff_[b])) : Vec6::Zero();
+    const Vec6 fel = springForces<double>(law_[b], kin.u, w);
+    Vec12 V;
+    if (inertial) V << vel(i), omg(i), vel(j), omg(j);
+    const Vec12 Q = bondLoads<double>(law_[b], kin, fel, inertial ? &V : nullptr);
+    F_[i] += Q.segment<3>(0), T_[i] += Q.segment<3>(3), F_[j] += Q.segment<3>(6), T_[j] += Q.segment<3>(9);
+    if (ydot && woff_[b] >= 0) Eigen::Map<Vec6>(ydot + woff_[b]) = maxwellRates<double>(law_[b], kin.u, w);
+    if constexpr (kTally) {
+      const Vec6 e = kin.u - w;
+      tally.bond_energy += ibond::bondEnergy(law_[b], kin.u, w);
+      tally.maxwell_power += (law_[b].K.array() * law_[b].invTau.array() * e.array().square()).sum();
+      if (inertial) tally.damping_power += (law_[b].C.array() * (kin.B * V).array().square()).sum();
+    }
+  }
+
+  auto wallLoad = [&](int p, const HertzLaw& law, const ContactGeometry<double>& c, double wall_vz, bool is_pin) {
+    if (c.delta <= 0) return;
+    const double rate = inertial ? -c.normal.dot(vel(p) - Vec3(0, 0, wall_vz)) : 0.0;
+    const double F = hertzNormalForce<double>(law, c.delta, rate);
+    F_[p] += F * c.normal;
+    if constexpr (kTally) {
+      (is_pin ? tally.pin_force : tally.plate_force) += is_pin ? F * c.normal.z() : F;
+      tally.contact_energy += hertzEnergy(law, c.delta);
+      tally.damping_power += hertzDampingPower(law, c.delta, rate);
+      ++tally.contacts;
+    }
+  };
+  if (!pin_law_.empty()) {
+    const double zp = plateZ(t);
+    for (int p = 0; p < np; ++p) {
+      const Map3 x(y + Index(p) * D_);
+      wallLoad(p, pin_law_[p],
+               pinContact<double>(x, r_[p], pin_.center_x_m, pin_.center_y_m, pin_.radius_m, *pin_.top_z_m), 0.0, true);
+      wallLoad(p, plate_law_[p], plateContact<double>(x, r_[p], zp), -plate_.v, false);
+    }
+  }
+
+  for (std::size_t k = 0; k < ci_.size(); ++k) {
+    if (cbond_[k] >= 0 && alive_[cbond_[k]]) continue;
+    const int i = ci_[k], j = cj_[k];
+    const Vec3 d = Map3(y + Index(j) * D_) - Map3(y + Index(i) * D_);
+    const double L = d.norm(), delta = r_[i] + r_[j] - L;
+    if (delta <= 0) continue;
+    const Vec3 n = d / L;
+    const double rate = inertial ? -n.dot(vel(j) - vel(i)) : 0.0;
+    const double F = hertzNormalForce<double>(pair_law_[k], delta, rate);
+    F_[j] += F * n, F_[i] -= F * n;
+    if constexpr (kTally) {
+      tally.contact_energy += hertzEnergy(pair_law_[k], delta);
+      tally.damping_power += hertzDampingPower(pair_law_[k], delta, rate);
+      ++tally.contacts;
+    }
+  }
+}
+
+void System::rhs(double t, const double* y, double* ydot) {
+  for (int b = 0; b < numBonds(); ++b)
+    if (woff_[b] >= 0 && !alive_[b]) std::fill(ydot + woff_[b], ydot + woff_[b] + 6, 0.0);
+  std::nullptr_t none;
+  accumulateLoads(t, y, ydot, none);
+  for (int p = 0; p < numParticles(); ++p) {
+    const double* s = y + Index(p) * D_;
+    double* f = ydot + Index(p) * D_;
+    const Vec3 g = Map3(s + 3);
+    auto out = [f](int k) { return Eigen::Map<Vec3>(f + k); };
+    if (!prescribed_.empty() && prescribed_[p]) {
+      out(0) = pv_[p];
+      out(3) = 0.5 * gibbsRateMatrix(g) * pw_[p];
+      if (D_ == 12) out(6).setZero(), out(9).setZero();
+    } else if (D_ == 6) {
+      out(0) = F_[p] / c_[p];
+      out(3) = 0.5 * gibbsRateMatrix(g) * T_[p] / cr_[p];
+    } else {
+      out(0) = Map3(s + 6);
+      out(3) = 0.5 * gibbsRateMatrix(g) * Map3(s + 9);
+      out(6) = F_[p] / m_[p];
+      out(9) = T_[p] / inertia_[p];
+    }
+  }
+}
+
+void System::jacobian(double t, const double* y, double* vals, bool freeze_internal) {
+  using AD12 = AD<12>;
+  using AD6 = AD<6>;
+  using AD3 = AD<3>;
+  const bool inertial = D_ == 12;
+  const int rowOff = inertial ? 6 : 0;  // rows of the force/torque balance: dx/dt, dg/dt (QS) or dv/dt, dw/dt
+  const int np = numParticles();
+  std::fill(vals, vals + pattern_.nnz(), 0.0);
+  for (int p = 0; p < np; ++p) F_[p].setZero(), T_[p].setZero();
+
+  // Row scaling of a particle's (F, T) rows into its state rows: QS diag(1/c) and 1/2 W(g)/c_r, inertial 1/m, 1/I.
+  auto rowScale = [&](int p) {
+    Mat6 S = Mat6::Zero();
+    if (inertial) {
+      S.topLeftCorner<3, 3>() = Mat3::Identity() / m_[p];
+      S.bottomRightCorner<3, 3>() = Mat3::Identity() / inertia_[p];
+    } else {
+      S.topLeftCorner<3, 3>() = Mat3::Identity() / c_[p];
+      S.bottomRightCorner<3, 3>() = 0.5 * gibbsRateMatrix(Map3(y + Index(p) * D_ + 3)) / cr_[p];
+    }
+    return S;
+  };
+  auto vel = [&](int p) { return Map3(y + Index(p) * D_ + 6); };
+  auto omg = [&](int p) { return Map3(y + Index(p) * D_ + 9); };
+
+  for (int b = 0; b < numBonds(); ++b) {
+    if (!alive_[b]) continue;
+    const int ends[2] = {bi_[b], bj_[b]};
+    const double *yi = y + Index(ends[0]) * D_, *yj = y + Index(ends[1]) * D_;
+    const auto kin = bondKinematics<AD12>(ref_[b], seed<12>(Map3(yi), 0), seed<12>(Map3(yi + 3), 3),
+                                          seed<12>(Map3(yj), 6), seed<12>(Map3(yj + 3), 9));
+    const BondLaw& law = law_[b];
+    const Vec6 w = woff_[b] >= 0 ? Vec6(Eigen::Map<const Vec6>(y + woff_[b])) : Vec6::Zero();
+    const auto fel = springForces<AD12>(law, kin.u, w);
+    Vec12 V;
+    if (inertial) V << vel(ends[0]), omg(ends[0]), vel(ends[1]), omg(ends[1]);
+    const auto Q = bondLoads<AD12>(law, kin, fel, inertial ? &V : nullptr);
+    Eigen::Matrix<double, 12, 12> dQ;
+    Mat6x12 Bv;
+    for (int r = 0; r < 12; ++r) dQ.row(r) = Q[r].derivatives().transpose();
+    for (int r = 0; r < 6; ++r)
+      for (int c = 0; c < 12; ++c) Bv(r, c) = kin.B(r, c).value();
+    for (int a = 0; a < 2; ++a) {
+      for (int k = 0; k < 3; ++k) F_[ends[a]][k] += Q[6 * a + k].value(), T_[ends[a]][k] += Q[6 * a + 3 + k].value();
+    }
+    const Eigen::Matrix<double, 12, 6> dQdw = Bv.transpose() * law.K.asDiagonal();
+    Eigen::Matrix<double, 12, 12> dQdV;
+    if (inertial) dQdV = -(Bv.transpose() * law.C.asDiagonal() * Bv);
+    const Index* s = &slots_[Index(b) * kSlotStride];
+    for (int a = 0; a < 2; ++a) {
+      const Mat6 S = rowScale(ends[a]);
+      const Mat6x12 Ss = S * dQ.middleRows<6>(6 * a);
+      for (int bb = 0; bb < 2; ++bb)
+        for (int c = 0; c < 6; ++c)
+          for (int r = 0; r < 6; ++r) vals[s[slotPair(a, bb, c)] + rowOff + r] += Ss(r, 6 * bb + c);
+      if (inertial) {
+        const Mat6x12 Sv = S * dQdV.middleRows<6>(6 * a);
+        for (int bb = 0; bb < 2; ++bb)
+          for (int c = 0; c < 6; ++c)
+            for (int r = 0; r < 6; ++r) vals[s[slotPair(a, bb, 6 + c)] + rowOff + r] += Sv(r, 6 * bb + c);
+      }
+      if (woff_[b] >= 0) {
+        const Mat6 Sw = S * dQdw.middleRows<6>(6 * a);
+        for (int k = 0; k < 6; ++k)
+          for (int r = 0; r < 6; ++r) vals[s[slotWCol(a, k)] + rowOff + r] += Sw(r, k);
+      }
+    }
+    if (woff_[b] >= 0 && !freeze_internal) {
+      for (int k = 0; k < 6; ++k) {
+        const auto& du = kin.u[k].derivatives();
+        for (int bb = 0; bb < 2; ++bb)
+          for (int c = 0; c < 6; ++c) vals[s[slotWRow(bb, c)] + k] += law.invTau[k] * du[6 * bb + c];
+        vals[s[slotWDiag(k)]] -= law.invTau[k];
+      }
+    }
+  }
+
+  // Wall contacts: 3x3 blocks on the particle's own rows.
+  auto wallBlock = [&](int p, const HertzLaw& law, const ContactGeometry<AD3>& c, double wall_vz) {
+    if (c.delta.value() <= 0) return;
+    const AD3 rate = inertial ? AD3(-c.normal.dot((vel(p) - Vec3(0, 0, wall_vz)).cast<AD3>())) : AD3(0.0);
+    const AD3 F = hertzNormalForce<AD3>(law, c.delta, rate);
+    const V3<AD3> Fv = F * c.normal;
+    Mat3 dF;
+    for (int r = 0; r < 3; ++r) dF.row(r) = Fv[r].derivatives().transpose(), F_[p][r] += Fv[r].value();
+    const double sc = 1.0 / (inertial ? m_[p] : c_[p]);
+    const Index* d = &diag_slots_[Index(p) * D_];
+    for (int cc = 0; cc < 3; ++cc)
+      for (int r = 0; r < 3; ++r) vals[d[cc] + rowOff + r] += sc * dF(r, cc);
+    if (inertial && law.zeta > 0) {
+      const Vec3 n(c.normal[0].value(), c.normal[1].value(), c.normal[2].value());
+      const double delta = std::max(c.delta.value(), 1e-9 * law.Rstar);
+      const double cd = 2 * law.zeta * std::sqrt(law.mstar * 2 * law.Estar * std::sqrt(law.Rstar * delta));
+      const Mat3 dFv = -cd * n * n.transpose();
+      for (int cc = 0; cc < 3; ++cc)
+        for (int r = 0; r < 3; ++r) vals[d[6 + cc] + rowOff + r] += sc * dFv(r, cc);
+    }
+  };
+  if (!pin_law_.empty()) {
+    const double zp = plateZ(t);
+    for (int p = 0; p < np; ++p) {
+      const auto x = seed<3>(Map3(y + Index(p) * D_), 0);
+      wallBlock(p, pin_law_[p],
+                pinContact<AD3>(x, r_[p], pin_.center_x_m, pin_.center_y_m, pin_.radius_m, *pin_.top_z_m), 0.0);
+      wallBlock(p, plate_law_[p], plateContact<AD3>(x, r_[p], zp), -plate_.v);
+    }
+  }
+
+  // Sphere–sphere contacts: blocks on (i, j).
+  for (std::size_t k = 0; k < ci_.size(); ++k) {
+    if (cbond_[k] >= 0 && alive_[cbond_[k]]) continue;
+    const int ends[2] = {ci_[k], cj_[k]};
+    const V3<AD6> d = seed<6>(Map3(y + Index(ends[1]) * D_), 3) - seed<6>(Map3(y + Index(ends[0]) * D_), 0);
+    const AD6 L = d.norm(), delta = r_[ends[0]] + r_[ends[1]] - L;
+    if (delta.value() <= 0) continue;
+    const V3<AD6> n = d / L;
+    const AD6 rate = inertial ? AD6(-n.dot((vel(ends[1]) - vel(ends[0])).cast<AD6>())) : AD6(0.0);
+    const V3<AD6> Fv = hertzNormalForce<AD6>(pair_law_[k], delta, rate) * n;  // on j; -Fv on i
+    Eigen::Matrix<double, 3, 6> dF;
+    for (int r = 0; r < 3; ++r) {
+      dF.row(r) = Fv[r].derivatives().transpose();
+      F_[ends[1]][r] += Fv[r].value(), F_[ends[0]][r] -= Fv[r].value();
+    }
+    Mat3 dFv = Mat3::Zero();
+    const HertzLaw& law = pair_law_[k];
+    if (inertial && law.zeta > 0) {
+      const Vec3 nv(n[0].value(), n[1].value(), n[2].value());
+      const double dl = std::max(delta.value(), 1e-9 * law.Rstar);
+      dFv = -2 * law.zeta * std::sqrt(law.mstar * 2 * law.Estar * std::sqrt(law.Rstar * dl)) * nv * nv.transpose();
+    }
+    const Index* s = &slots_[(bi_.size() + k) * kSlotStride];
+    for (int a = 0; a < 2; ++a) {
+      const double sign = a == 1 ? 1.0 : -1.0, sc = sign / (inertial ? m_[ends[a]] : c_[ends[a]]);
+      for (int bb = 0; bb < 2; ++bb)
+        for (int cc = 0; cc < 3; ++cc) {
+          for (int r = 0; r < 3; ++r) vals[s[slotPair(a, bb, cc)] + rowOff + r] += sc * dF(r, 3 * bb + cc);
+          if (inertial)
+            for (int r = 0; r < 3; ++r)
+              vals[s[slotPair(a, bb, 6 + cc)] + rowOff + r] += sc * (bb == 1 ? 1.0 : -1.0) * dFv(r, cc);
+        }
+    }
+  }
+
+  // Prescribed particles: their rows do not depend on forces (cleared), dg/dt = 1/2 W(g) omega_p.
+  if (!prescribed_.empty()) {
+    const auto& rows = pattern_.rowIdx();
+    const Index nrows = Index(np) * D_;
+    for (Index k = 0; k < pattern_.nnz(); ++k)
+      if (rows[k] < nrows && prescribed_[rows[k] / D_]) vals[k] = 0.0;
+  }
+  // Own terms of each particle: d(1/2 W(g) a)/dg with a = T / c_r (QS) or omega; dx/dt = v (inertial).
+  for (int p = 0; p < np; ++p) {
+    const Index* d = &diag_slots_[Index(p) * D_];
+    const Vec3 g = Map3(y + Index(p) * D_ + 3);
+    if (!prescribed_.empty() && prescribed_[p]) {
+      const Mat3 G = 0.5 * gibbsRateDerivative(g, pw_[p]);
+      for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r) vals[d[3 + c] + 3 + r] += G(r, c);
+    } else if (!inertial) {
+      const Mat3 G = 0.5 * gibbsRateDerivative(g, T_[p] / cr_[p]);
+      for (int c = 0; c < 3; ++c)
+        for (int r = 0; r < 3; ++r) vals[d[3 + c] + 3 + r] += G(r, c);
+    } else {
+      const Mat3 G = 0.5 * gibbsRateDerivative(g, omg(p)), W = 0.5 * gibbsRateMatrix(g);
+      for (int c = 0; c < 3; ++c) {
+        vals[d[6 + c] + c] += 1.0;
+        for (int r = 0; r < 3; ++r) vals[d[3 + c] + 3 + r] += G(r, c), vals[d[9 + c] + 3 + r] += W(r, c);
+      }
+    }
+  }
+}
+
+// Contact roots are g = 1e-9 - delta / R: a contact is reported "on" once its overlap exceeds 1e-9 of the radius
+// (sum). The force itself is continuous and does not depend on this flag; the offset keeps g away from an
+// identically zero value for bodies that touch exactly and stay so (CVODE rejects such roots).
+constexpr double kContactRootOffset = 1e-9;
+
+void System::roots(double t, const double* y, double* g) const {
+  const int nb = numBonds(), np = numParticles();
+  for (int b = 0; b < nb; ++b) {
+    if (!alive_[b]) {
+      g[b] = g[nb + b] = 1.0;
+      continue;
+    }
+    const auto st = bondStresses(law_[b], bondSpringForces(b, y));
+    g[b] = 1.0 - st[0] / law_[b].sigma_max;
+    g[nb + b] = 1.0 - st[1] / law_[b].tau_max;
+  }
+  int k = 2 * nb;
+  if (!pin_law_.empty()) {
+    const double zp = plateZ(t);
+    for (int p = 0; p < np; ++p) {
+      const Map3 x(y + Index(p) * D_);
+      g[k + p] = kContactRootOffset -
+                 pinContact<double>(x, r_[p], pin_.center_x_m, pin_.center_y_m, pin_.radius_m, *pin_.top_z_m).delta /
+                     r_[p];
+      g[k + np + p] = kContactRootOffset - plateContact<double>(x, r_[p], zp).delta / r_[p];
+    }
+    k += 2 * np;
+  }
+  for (std::size_t c = 0; c < ci_.size(); ++c, ++k) {
+    if (cbond_[c] >= 0 && alive_[cbond_[c]]) {
+      g[k] = 1.0;
+      continue;
+    }
+    const int i = ci_[c], j = cj_[c];
+    const double L = (Map3(y + Index(j) * D_) - Map3(y + Index(i) * D_)).norm();
+    g[k] = kContactRootOffset + (L - r_[i] - r_[j]) / (r_[i] + r_[j]);
+  }
+  for (int p = 0; p < np; ++p, ++k) g[k] = 1.0 - Map3(y + Index(p) * D_ + 3).squaredNorm();
+}
+
+Vec6 System::bondSpringForces(int b, const double* y) const {
+  const double *yi = y + Index(bi_[b]) * D_, *yj = y + Index(bj_[b]) * D_;
+  const auto kin = bondKinematics<double>(ref_[b], Map3(yi), Map3(yi + 3), Map3(yj), Map3(yj + 3));
+  const Vec6 w = woff_[b] >= 0 ? Vec6(Eigen::Map<const Vec6>(y + woff_[b])) : Vec6::Zero();
+  return springForces<double>(law_[b], kin.u, w);
+}
+
+double System::bondEnergy(int b, const double* y) const {
+  const double *yi = y + Index(bi_[b]) * D_, *yj = y + Index(bj_[b]) * D_;
+  const auto kin = bondKinematics<double>(ref_[b], Map3(yi), Map3(yi + 3), Map3(yj), Map3(yj + 3));
+  const Vec6 w = woff_[b] >= 0 ? Vec6(Eigen::Map<const Vec6>(y + woff_[b])) : Vec6::Zero();
+  return ibond::bondEnergy(law_[b], kin.u, w);
+}
+
+void System::quadratureRates(double t, const double* y, double* q) {
+  Tally tl;
+  accumulateLoads(t, y, nullptr, tl);
+  q[kPlateWork] = tl.plate_force * plate_.v;
+  double drag = 0;
+  if (D_ == 6)
+    for (int p = 0; p < numParticles(); ++p)
+      if (prescribed_.empty() || !prescribed_[p]) drag += F_[p].squaredNorm() / c_[p] + T_[p].squaredNorm() / cr_[p];
+  q[kDragLoss] = drag;
+  q[kMaxwellLoss] = tl.maxwell_power;
+  q[kDampingLoss] = tl.damping_power;
+}
+
+Measures System::measure(double t, const double* y) {
+  Tally tl;
+  accumulateLoads(t, y, nullptr, tl);
+  Measures m;
+  m.plate_force_N = tl.plate_force;
+  m.pin_force_N = tl.pin_force;
+  m.bond_energy_J = tl.bond_energy;
+  m.contact_energy_J = tl.contact_energy;
+  m.contacts = tl.contacts;
+  for (char a : alive_) m.intact_bonds += a;
+  if (D_ == 12)
+    for (int p = 0; p < numParticles(); ++p)
+      m.kinetic_energy_J += 0.5 * m_[p] * Map3(y + Index(p) * D_ + 6).squaredNorm() +
+                            0.5 * inertia_[p] * Map3(y + Index(p) * D_ + 9).squaredNorm();
+  return m;
+}
+
+}  // namespace ibond
