@@ -42,9 +42,15 @@ std::string modelNames(std::string_view kind) {
 
 namespace {
 
+/// Short form for the listing: "5e+09" rather than "5000000000", but never a rounded value.
+std::string shortNumber(double v) {
+  const std::string g = fmt::format("{:g}", v);
+  return std::stod(g) == v ? g : fmt::format("{}", v);
+}
+
 /// "(0, inf] Pa", "[-1, 0.5]" (dimensionless: no unit). Same notation as the case-file schema.
 std::string rangeText(const ParamSpec& p) {
-  std::string s = fmt::format("{}{}, {}]", p.min_exclusive ? '(' : '[', p.min, p.max);
+  std::string s = fmt::format("{}{}, {}]", p.min_exclusive ? '(' : '[', shortNumber(p.min), shortNumber(p.max));
   if (p.unit != "1" && !p.unit.empty()) s += " " + p.unit;
   return s;
 }
@@ -53,12 +59,6 @@ bool inRange(const ParamSpec& p, double v) {
   if (std::isnan(v)) return false;
   if (p.min_exclusive ? !(v > p.min) : !(v >= p.min)) return false;
   return v <= p.max;
-}
-
-/// Short form for the listing: "5e+09" rather than "5000000000", but never a rounded value.
-std::string shortNumber(double v) {
-  const std::string g = fmt::format("{:g}", v);
-  return std::stod(g) == v ? g : fmt::format("{}", v);
 }
 
 std::string paramList(const ModelSpec& spec) {

@@ -62,6 +62,7 @@ std::vector<Field> pinFields(PinInput& p) {
 std::vector<Field> plateFields(PlateInput& p) {
   return {
       real("initial_gap_m", "m", kNonNegative, p.initial_gap_m),
+      real("preload_displacement_m", "m", kNonNegative, p.preload_displacement_m),
       real("youngs_modulus_Pa", "Pa", kPositive, p.youngs_modulus_Pa),
       real("poisson_ratio", "1", kPoisson, p.poisson_ratio),
   };

@@ -45,6 +45,9 @@ struct PinInput {
 
 struct PlateInput {
   double initial_gap_m = 0;  ///< plate face starts at max(z + r) + gap
+  /// Quasi-static mode: before t = 0 the plate is lowered by this much and the agglomerate settles to
+  /// equilibrium (resting stably on the pin); the protocol starts from there (d(0) = preload - gap).
+  double preload_displacement_m = 0;
   double youngs_modulus_Pa = 200e9;
   double poisson_ratio = 0.3;
 };

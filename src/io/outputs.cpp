@@ -24,14 +24,14 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? std::nan("") : s / v.size();
 }
 
-/// Energy balance terms of a sample: W_plate = stored + dissipated + lost with broken bonds.
+/// Energy balance of a sample: W_plate + E_stored(0) = E_stored + dissipated + lost with broken bonds.
 struct Balance {
   double stored, dissipated, error;
 };
 Balance balance(const Sample& s) {
   const double stored = s.m.bond_energy_J + s.m.contact_energy_J + s.m.kinetic_energy_J;
   const double diss = s.drag_loss + s.maxwell_loss + s.damping_loss + s.event_loss;
-  return {stored, diss, s.plate_work - stored - diss - s.broken_energy};
+  return {stored, diss, s.plate_work + s.initial_energy - stored - diss - s.broken_energy};
 }
 
 std::string forceDisplacementCsv(const RunResult& r) {
@@ -95,7 +95,8 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
                  {"steps_per_breakage_event_mean", mean(steps)},
                  {"time_per_breakage_event_s_median", median(walls)},
                  {"time_per_breakage_event_s_mean", mean(walls)},
-                 {"relaxation_factorizations", r.relax_factorizations}};
+                 {"relaxation_factorizations", r.relax_factorizations},
+                 {"relaxation_failures", r.relax_failures}};
   const Timers& t = r.timers;
   j["time_s"] = {{"wall", r.wall_s},
                  {"rhs", t.rhs},

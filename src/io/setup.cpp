@@ -24,7 +24,7 @@ Setup makeSetup(const Case& c, const Agglomerate& a) {
   cfg.plate_z0_m = z.top + c.plate.initial_gap_m;
   cfg.contact_search_gap_ratio = c.solver.contact_search_gap_ratio;
 
-  double t = 0, d = 0;
+  double t = 0, d = c.plate.preload_displacement_m;
   for (const SegmentInput& in : c.protocol) {
     const std::string where = c.file.string() + ":" + std::to_string(in.line) + ": protocol segment '" + in.name + "'";
     Segment seg;

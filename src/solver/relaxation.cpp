@@ -3,6 +3,7 @@
 
 #include <sunmatrix/sunmatrix_sparse.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace ibond {
@@ -32,7 +33,10 @@ double Relaxer::norm(const double* v, const double* y, double scale) const {
 
 void Relaxer::particleRhs(double t, const double* y, double* f) {
   sys_.rhs(t, y, f);
-  std::fill(f + ns_, f + sys_.size(), 0.0);
+  std::fill(f + ns_, f + sys_.size(), 0.0);  // Maxwell variables are frozen during the relaxation
+  const int D = sys_.dofs();
+  for (int p = 0; p < sys_.numParticles(); ++p)  // prescribed particles stay where they are at time t
+    if (sys_.isPrescribed(p)) std::fill(f + Index(p) * D, f + Index(p + 1) * D, 0.0);
 }
 
 void Relaxer::factor(double t, const double* y, double dtau) {
@@ -74,11 +78,13 @@ RelaxationStats Relaxer::relax(double t, double* y, double h_ref, double tol, in
     std::vector<double>& ftry = delta;  // reuse storage
     particleRhs(t, ytry_.data(), ftry.data());
     const double rtry = norm(ftry.data(), ytry_.data(), h_ref);
-    if (std::isfinite(rtry) && rtry < res) {
+    // Switched evolution relaxation (SER): accept unless the residual blows up; dtau follows the residual ratio,
+    // so a mechanism (a fragment or the whole body rolling into a new contact) is followed in pseudo time.
+    if (std::isfinite(rtry) && rtry < 10 * res) {
       std::copy(ytry_.begin(), ytry_.end(), y);
       std::copy(ftry.begin(), ftry.end(), f_.begin());
+      dtau = std::clamp(dtau * res / rtry, dtau / 10, std::min(dtau * 10, 1e12 * h_ref));
       res = rtry;
-      dtau = std::min(dtau * 10, 1e12 * h_ref);
     } else {
       dtau /= 10;
       if (dtau < 1e-12 * h_ref) break;
@@ -88,7 +94,7 @@ RelaxationStats Relaxer::relax(double t, double* y, double h_ref, double tol, in
   return st;
 }
 
-void Relaxer::startOnSlowManifold(double t, double* y, double h_ref) {
+bool Relaxer::startOnSlowManifold(double t, double* y, double h_ref) {
   const Index n = sys_.size();
   // b = d/de f_s(t + e, y + e (0, w')) by a central difference (f is linear in w; the plate enters through t).
   std::vector<double> wdot(n), fp(n), fm(n), yp(y, y + n), ym(y, y + n), b(n), z(n), e(n);
@@ -115,7 +121,11 @@ void Relaxer::startOnSlowManifold(double t, double* y, double h_ref) {
   particleRhs(t, y, f_.data());
   for (Index k = 0; k < n; ++k) e[k] = k < ns_ ? -(ydrift[k] - f_[k]) : 0.0;
   solveJ(e, shift);  // J shift = ydrift - f_s
+  // The shift is O(t_relax * drift), far inside the error weights. A larger one means J was (nearly) singular
+  // in a loaded direction (a free fragment): then the state is left as relaxed and CVODE picks its first step.
+  if (!(norm(shift.data(), y, 1.0) <= 1.0)) return false;
   for (Index k = 0; k < ns_; ++k) y[k] += shift[k];
+  return true;
 }
 
 }  // namespace ibond

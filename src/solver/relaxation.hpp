@@ -28,9 +28,10 @@ class Relaxer {
  public:
   Relaxer(System& sys, double rtol, std::vector<double> atol, const std::string& klu_ordering);
   /// Relaxes y in place to equilibrium at time t (plate at its position at t).
-  RelaxationStats relax(double t, double* y, double h_ref, double tol = 1e-2, int max_iter = 60);
-  /// Shifts the (relaxed) y onto the slow manifold of the running plate (see header comment).
-  void startOnSlowManifold(double t, double* y, double h_ref);
+  RelaxationStats relax(double t, double* y, double h_ref, double tol = 1e-2, int max_iter = 200);
+  /// Shifts the (relaxed) y onto the slow manifold of the running plate (see header comment). Returns false and
+  /// leaves y unchanged when the computed shift is not small against the error weights.
+  bool startOnSlowManifold(double t, double* y, double h_ref);
 
  private:
   double norm(const double* v, const double* y, double scale) const;  // WRMS over particle components

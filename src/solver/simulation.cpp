@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <cstdlib>
 #include <limits>
 #include <optional>
 
@@ -52,6 +51,7 @@ class Runner {
   RunResult run() {
     const double w0 = wallNow();
     double t = segs_[0].t_start;
+    if (relaxer_ && sys_.plate().displacement(t) > 0) settle(t);
     record(t, y_.data(), q_.data());
     for (std::size_t k = 0; k < segs_.size(); ++k) {
       if (k > 0) {
@@ -72,6 +72,17 @@ class Runner {
   }
 
  private:
+  /// Settling under the preload before t0: relax, book the settled energy as the reference of the balance.
+  void settle(double t) {
+    const RelaxationStats rs = relaxer_->relax(t, y_.data(), s_.solver.max_step_s, 1e-2, 200);
+    if (!rs.converged)
+      throw SolverError("settling under the preload did not converge (residual " + std::to_string(rs.residual) +
+                        " after " + std::to_string(rs.iterations) + " iterations)");
+    R_.relax_factorizations += rs.factorizations;
+    initial_energy_ = storedEnergy(t, y_.data());
+    integ_->reinit(t, y_.data(), q_.data(), 0.0);
+  }
+
   void setSegment(std::size_t k) { sys_.plate() = {segs_[k].t_start, segs_[k].d_start, segs_[k].v}; }
 
   void runSegment(std::size_t k, double& t) {
@@ -103,7 +114,6 @@ class Runner {
       throw SolverError("more than solver.max_steps = " + std::to_string(s_.solver.max_steps) + " CVODE steps");
     const double h = integ_->lastStep();
     R_.step_sizes.push_back(h);
-    if (std::getenv("IBOND_DEBUG_STEPS")) std::fprintf(stderr, "step %ld h=%.3g\n", nst, h);
     if (pending_) {
       ++pending_->steps_to_recover;
       if (h >= 0.5 * pending_h_) closePending();
@@ -124,6 +134,7 @@ class Runner {
     s.m = sys_.measure(t, y);
     s.plate_work = q[kPlateWork], s.drag_loss = q[kDragLoss], s.maxwell_loss = q[kMaxwellLoss];
     s.damping_loss = q[kDampingLoss], s.event_loss = event_loss_, s.broken_energy = broken_energy_;
+    s.initial_energy = initial_energy_;
     R_.samples.push_back(s);
   }
 
@@ -134,8 +145,11 @@ class Runner {
 
   void breakBond(double t, int b, bool shear, int generation) {
     const auto st = bondStresses(sys_.bondLaw(b), sys_.bondSpringForces(b, y_.data()));
-    broken_energy_ += sys_.bondEnergy(b, y_.data());
+    // Energy lost with the bond: the stored energy before minus after removal at the same state (includes the
+    // Hertz energy of a sphere–sphere contact that takes over if the pair overlaps).
+    const double e0 = storedEnergy(t, y_.data());
     sys_.breakBond(b);
+    broken_energy_ += e0 - storedEnergy(t, y_.data());
     R_.bond_break_time[b] = t;
     R_.bond_break_mode[b] = shear ? "shear" : "tensile";
     EventRecord e{t, sys_.plate().displacement(t), shear ? "bond_shear" : "bond_tensile", b, -1, "bond",
@@ -203,27 +217,36 @@ class Runner {
     cost.t = t;
     for (const auto& [b, shear] : broke) breakBond(t, b, shear, 0);
     cost.bonds = static_cast<int>(broke.size());
+    bool relaxed = false;
     if (relaxer_) {
+      std::vector<double> y_before;
       for (int generation = 1;; ++generation) {
         const double e0 = storedEnergy(t, y_.data());
+        y_before = y_;
         const RelaxationStats rs = relaxer_->relax(t, y_.data(), h_before);
-        if (std::getenv("IBOND_DEBUG"))
-          std::fprintf(stderr, "event t=%.9g h_before=%.3g gen=%d relax it=%d conv=%d res=%.3g\n", t, h_before,
-                       generation, rs.iterations, int(rs.converged), rs.residual);
-        event_loss_ += e0 - storedEnergy(t, y_.data());
         cost.relax_iterations += rs.iterations;
         R_.relax_factorizations += rs.factorizations;
+        if (!rs.converged) {  // keep the unrelaxed state: CVODE resolves the transient itself
+          y_ = y_before;
+          ++R_.relax_failures;
+          break;
+        }
+        event_loss_ += e0 - storedEnergy(t, y_.data());
+        relaxed = true;
         const auto [b, shear] = mostOverloaded(t);
         if (b < 0) break;
         breakBond(t, b, shear, generation);
         ++cost.bonds;
+        relaxed = false;
       }
-      const double e0 = storedEnergy(t, y_.data());
-      relaxer_->startOnSlowManifold(t, y_.data(), h_before);
-      event_loss_ += e0 - storedEnergy(t, y_.data());
+      if (relaxed) {
+        const double e0 = storedEnergy(t, y_.data());
+        relaxed = relaxer_->startOnSlowManifold(t, y_.data(), h_before);
+        event_loss_ += e0 - storedEnergy(t, y_.data());
+      }
     }
     sys_.rebase(y_.data());
-    integ_->reinit(t, y_.data(), q_.data(), relaxer_ ? h_before : 0.0);
+    integ_->reinit(t, y_.data(), q_.data(), relaxed ? h_before : 0.0);
     event_wall_ += wallNow() - w0;
     pending_ = cost;
     pending_h_ = h_before;
@@ -252,7 +275,7 @@ class Runner {
   std::optional<Integrator> integ_;
   std::optional<Relaxer> relaxer_;
   RunResult R_;
-  double event_loss_ = 0, broken_energy_ = 0, event_wall_ = 0;
+  double event_loss_ = 0, broken_energy_ = 0, event_wall_ = 0, initial_energy_ = 0;
   long last_nst_ = 0;
   std::optional<EventCost> pending_;
   double pending_h_ = 0, pending_wall0_ = 0, last_progress_ = 0, start_wall_ = 0;

@@ -33,6 +33,7 @@ struct Sample {
   double t = 0, displacement = 0;
   Measures m;
   double plate_work = 0, drag_loss = 0, maxwell_loss = 0, damping_loss = 0, event_loss = 0, broken_energy = 0;
+  double initial_energy = 0;  ///< stored energy of the settled start state (reference of the balance) [J]
 };
 
 struct EventRecord {
@@ -65,6 +66,7 @@ struct RunResult {
   double wall_s = 0;
   double explicit_step_s = 0;
   long relax_factorizations = 0;
+  long relax_failures = 0;  ///< event relaxations that did not converge (state kept unrelaxed)
 };
 
 struct RunSettings {

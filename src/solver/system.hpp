@@ -102,6 +102,8 @@ class System {
   const PlateMotion& plate() const { return plate_; }
   double plateZ(double t) const { return plate_z0_ - plate_.displacement(t); }
   bool bondAlive(int b) const { return alive_[b] != 0; }
+  /// True when particle p moves with a prescribed velocity (its rows are not force balances).
+  bool isPrescribed(int p) const { return !prescribed_.empty() && prescribed_[p]; }
   const BondLaw& bondLaw(int b) const { return law_[b]; }
   std::pair<int, int> bondEnds(int b) const { return {bi_[b], bj_[b]}; }
   /// Spring forces f^el of bond b (6) at state y.

@@ -129,6 +129,8 @@ void System::jacobian(double t, const double* y, double* vals, bool freeze_inter
   const int np = numParticles();
   std::fill(vals, vals + pattern_.nnz(), 0.0);
   for (int p = 0; p < np; ++p) F_[p].setZero(), T_[p].setZero();
+  for (std::size_t p = 0; p < fext_.size(); ++p) F_[p] += fext_[p];  // totals for the own terms below
+  for (std::size_t p = 0; p < text_.size(); ++p) T_[p] += text_[p];
 
   // Row scaling of a particle's (F, T) rows into its state rows: QS diag(1/c) and 1/2 W(g)/c_r, inertial 1/m, 1/I.
   auto rowScale = [&](int p) {

@@ -220,7 +220,7 @@ TEST(ModelRegistry, ResolveFillsDefaultsAndChecks) {
             "tensile_strength_Pa, shear_strength_Pa, damping_ratio, viscosity_Pa_s, tau_normal_s, tau_shear_s, "
             "tau_twist_s, tau_bending_s)");
   EXPECT_EQ(inputError([&] { resolveModelParams(*maxwell, {{"youngs_modulus_Pa", 0}}, "w"); }),
-            "w: youngs_modulus_Pa: 0 is out of range for model 'maxwell' (allowed: (0, inf] Pa)");
+            "w: youngs_modulus_Pa: 0 is out of range for model 'maxwell' (allowed: (0, 1e+13] Pa)");
   EXPECT_EQ(inputError([&] { resolveModelParams(*maxwell, {{"poisson_ratio", NAN}}, "w"); }),
             "w: poisson_ratio: nan is not a number (allowed: (-1, 0.5])");
   EXPECT_EQ(inputError([&] { resolveModelParams(*maxwell, {{"tau_shear_s", INFINITY}}, "w"); }), "");

@@ -1,0 +1,11 @@
+# Case regressions: every case listed here runs through the real binary and its solver_stats.json is compared
+# with the stored answer tests/cases/<name>.answer.json (values, tolerances and their origin are in that file).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+set(IBOND_REGRESSION_CASES titania_pin_short)
+foreach(name ${IBOND_REGRESSION_CASES})
+  set(out ${CMAKE_CURRENT_BINARY_DIR}/case_out/${name})
+  add_test(NAME case.${name}
+           COMMAND ${CMAKE_COMMAND} -E env
+                   sh -c "rm -rf '${out}' && '$<TARGET_FILE:ibond>' run '${CMAKE_SOURCE_DIR}/tests/cases/${name}.toml' --out '${out}' --no-plot --quiet && '${Python3_EXECUTABLE}' '${CMAKE_SOURCE_DIR}/tests/cases/compare_answer.py' '${out}/solver_stats.json' '${CMAKE_SOURCE_DIR}/tests/cases/${name}.answer.json'")
+  set_tests_properties(case.${name} PROPERTIES TIMEOUT 3000)
+endforeach()

@@ -1,0 +1,785 @@
+// Analytic Jacobians vs central finite differences (acceptance item: "for each bond and contact model and for the
+// assembled system, analytic vs central finite differences at random states, relative error < 1e-6, entries above a
+// noise floor").
+//
+// Levels:
+//   * bond law: AD Jacobian of the loads Q = bondLoads(bondKinematics<AD<12>>, springForces) w.r.t. (x_i, g_i, x_j, g_j)
+//     exactly as System::jacobian forms it, vs FD of the double version; the virtual-work matrix B vs FD of u under
+//     world-frame virtual rotations (Gibbs composition, itself verified first); Q = -dE/dq for E = 1/2 sum K (u-w)^2;
+//     du/dg (AD, used by the Maxwell rows) vs FD and vs B: du/dg 1/2 W(g) = B_theta.
+//   * Hertz law: hertzNormalForce (zeta > 0) in delta and rate; pinContact (face, rim, side) and plateContact
+//     geometry and wall-force derivatives vs FD.
+//   * assembled System: CSC values of jacobian() vs FD of rhs() for every column, on random small lattice agglomerates
+//     with active pin (face + rim), plate and sphere–sphere (broken bond) contacts; both modes, both bond models,
+//     freeze_internal, prescribed particles, external loads. FD entries outside the pattern must be below the floor.
+//
+// Error measure (all levels). Columns are scaled by a physical scale sigma_k of their state component (m: the particle
+// radius r or L0; rad: 1; m/s: r / t_c; rad/s: 1 / t_c with t_c = System::explicitCriticalStep(); Maxwell w: r, 1), so
+// that J_rk sigma_k is "the change of f_r for a typical change of y_k" and entries of one row are comparable. Rows are
+// grouped in blocks of three (one vector quantity: F, T, dx/dt, dg/dt, dv/dt, domega/dt, w_{n,s} or w_{t,b} of one
+// particle / bond). With M_b the largest |J sigma| of a row block (analytic or FD), the noise floor is
+//   floor_b = phi * M_b,   phi = kFloorLaw = 1e-8 (force laws), kFloorSystem = 1e-6 (assembled system),
+// and an entry in the pattern passes when |J_ad - J_fd| sigma_k <= 1e-6 * max(|J_fd| sigma_k, floor_b), i.e. relative
+// error 1e-6 above the floor and absolute error 1e-6 phi M_b below it; an entry outside the pattern passes when
+// |J_fd| sigma_k <= floor_b. Why phi = 1e-6 for the assembled system: its FD cannot resolve less. The normal stretch
+// u_n = L - L0 (and the Maxwell rows w_n' = (u_n - w_n) / tau) carries a roundoff of ~eps L in every evaluation, so
+// every FD entry of such a row has noise ~eps L / h ~ 4e-13 M_b at h = 1e-3 r (printed as "noise"), and a larger step
+// is not possible because of the contact curvature (h <= 0.033 delta). An entry below
+// ~1e6 x noise cannot be checked to 1e-6 relative by a double-precision FD, so it is checked absolutely (<= 1e-12 M_b).
+// At the force-law level (two particles near the origin) the noise is lower and phi = 1e-8 is used.
+// FD derivatives are Richardson-extrapolated central differences D = (4 D(h/2) - D(h)) / 3 (truncation O(h^4)), steps
+// h = c_k sigma_k chosen per component (see fdStep) so that truncation and roundoff both stay well below 1e-6.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cstdlib>
+#include <cmath>
+#include <functional>
+#include <iostream>
+#include <map>
+#include <numbers>
+#include <random>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "models/bond_kinematics.hpp"
+#include "models/hertz_contact.hpp"
+#include "models/maxwell_bond.hpp"
+#include "models/registry.hpp"
+#include "models/rotation.hpp"
+#include "solver/system.hpp"
+
+namespace ibond {
+namespace {
+
+using Eigen::MatrixXd;
+using Eigen::VectorXd;
+using Mat12 = Eigen::Matrix<double, 12, 12>;
+using Mat6x12 = Eigen::Matrix<double, 6, 12>;
+
+constexpr double kRelTol = 1e-6;
+constexpr double kFloorLaw = 1e-8;     // force-law level (two particles, origin-centred)
+constexpr double kFloorSystem = 1e-6;  // assembled system  // assembled system  // assembled system  // assembled system  // assembled system  // assembled system
+
+// ------------------------------------------------------------------------------------------------ helpers
+
+double uni(std::mt19937_64& rng, double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); }
+Vec3 uni3(std::mt19937_64& rng, double a) { return Vec3(uni(rng, -a, a), uni(rng, -a, a), uni(rng, -a, a)); }
+Vec3 randUnit(std::mt19937_64& rng) {
+  Vec3 v;
+  do v = uni3(rng, 1.0);
+  while (v.norm() < 0.1 || v.norm() > 1.0);
+  return v.normalized();
+}
+
+/// Gibbs vector of the rotation by |theta| about theta / |theta|.
+Vec3 gibbsOfRotationVector(const Vec3& theta) {
+  const double a = theta.norm();
+  return a == 0 ? Vec3::Zero() : Vec3(std::tan(a / 2) * theta / a);
+}
+/// Gibbs vector g with R(g) = R(g1) R(g2) (quaternion product of (1, g1) and (1, g2)).
+Vec3 composeGibbs(const Vec3& g1, const Vec3& g2) { return (g1 + g2 + g1.cross(g2)) / (1 - g1.dot(g2)); }
+
+/// Richardson-extrapolated central difference of a vector function along a scalar parameter: f(s) for s = +-h, +-h/2.
+VectorXd richardson(const std::function<VectorXd(double)>& f, double h) {
+  const VectorXd d1 = (f(h) - f(-h)) / (2 * h);
+  const VectorXd d2 = (f(h / 2) - f(-h / 2)) / h;
+  return (4 * d2 - d1) / 3;
+}
+
+/// Result of a scaled comparison (see the header comment).
+struct Comparison {
+  double worst = 0;           ///< max of |J_ad - J_fd| s / max(|J_fd| s, floor): must be <= kRelTol
+  double worst_rel = 0;       ///< max plain relative error |J_ad - J_fd| / |J_fd| over entries above the floor
+  double worst_outside = 0;   ///< max of |J_fd| s / floor outside the pattern: must be <= 1
+  double noise = 0;           ///< max |J_ad - J_fd| s / M_b over entries with |J_fd| s < 1e-5 M_b (FD noise level)
+  int checked = 0, above_floor = 0, outside_checked = 0;
+  std::string where;          ///< location of `worst`
+  std::string where_outside;
+};
+
+/// Compares analytic Ja with numerical Jn (same shape). colScale: sigma per column; rowBlock: block id per row;
+/// inPattern (optional): which entries the analytic Jacobian may fill (others must be ~0 in Jn).
+Comparison compareScaled(const MatrixXd& Ja, const MatrixXd& Jn, const VectorXd& colScale,
+                         const std::vector<int>& rowBlock, double floorRatio = kFloorLaw,
+                         const std::vector<std::vector<char>>* inPattern = nullptr,
+                         const std::vector<std::string>* rowNames = nullptr) {
+  const int nb = *std::max_element(rowBlock.begin(), rowBlock.end()) + 1;
+  std::vector<double> M(nb, 0.0);
+  for (int r = 0; r < Ja.rows(); ++r)
+    for (int c = 0; c < Ja.cols(); ++c)
+      M[rowBlock[r]] = std::max({M[rowBlock[r]], std::abs(Ja(r, c)) * colScale[c], std::abs(Jn(r, c)) * colScale[c]});
+  Comparison out;
+  for (int r = 0; r < Ja.rows(); ++r)
+    for (int c = 0; c < Ja.cols(); ++c) {
+      const double floor = floorRatio * M[rowBlock[r]];
+      const double a = Ja(r, c) * colScale[c], n = Jn(r, c) * colScale[c];
+      auto name = [&] {
+        std::ostringstream s;
+        s << "(row " << r << (rowNames ? " " + (*rowNames)[r] : "") << ", col " << c << "): analytic " << Ja(r, c)
+          << ", FD " << Jn(r, c) << ", scaled block max " << M[rowBlock[r]];
+        return s.str();
+      };
+      if (inPattern && !(*inPattern)[r][c]) {
+        ++out.outside_checked;
+        EXPECT_EQ(Ja(r, c), 0.0) << "analytic entry outside the pattern " << name();
+        const double m = floor > 0 ? std::abs(n) / floor : (n == 0 ? 0.0 : HUGE_VAL);
+        if (m > out.worst_outside) out.worst_outside = m, out.where_outside = name();
+        continue;
+      }
+      ++out.checked;
+      const double den = std::max(std::abs(n), floor);
+      const double m = den > 0 ? std::abs(a - n) / den : (a == n ? 0.0 : HUGE_VAL);
+      if (m > out.worst) out.worst = m, out.where = name();
+      if (M[rowBlock[r]] > 0 && std::abs(n) < 1e-5 * M[rowBlock[r]])
+        out.noise = std::max(out.noise, std::abs(a - n) / M[rowBlock[r]]);
+      if (std::abs(n) > floor && floor > 0) {
+        ++out.above_floor;
+        out.worst_rel = std::max(out.worst_rel, std::abs(a - n) / std::abs(n));
+      }
+    }
+  return out;
+}
+
+void expectPass(const Comparison& c, const std::string& what, double& reportMax, bool verbose = true) {
+  EXPECT_LE(c.worst, kRelTol) << what << ": worst entry " << c.where;
+  EXPECT_LE(c.worst_outside, 1.0) << what << ": FD derivative outside the pattern " << c.where_outside;
+  EXPECT_GT(c.above_floor, 0) << what << ": nothing checked above the floor";
+  reportMax = std::max(reportMax, c.worst);
+  if (!verbose) return;
+  std::cout << "[ jacobian ] " << what << ": " << c.checked << " entries (" << c.above_floor
+            << " above floor), max relative error " << c.worst_rel << ", max error measure " << c.worst;
+  if (c.outside_checked) std::cout << ", " << c.outside_checked << " outside pattern, max |FD|/floor " << c.worst_outside;
+  std::cout << ", noise " << c.noise;
+  std::cout << "\n";
+}
+
+ModelParams bondParams(const std::string& model, std::map<std::string, double> v) {
+  return resolveModelParams(*findModel("bond", model), v, "test_jacobian");
+}
+ModelParams hertzParams(double zeta) {
+  return resolveModelParams(*findModel("contact", "hertz"), {{"damping_ratio", zeta}}, "test_jacobian");
+}
+
+// ------------------------------------------------------------------------------------------------ rotations
+
+TEST(JacobianRotation, GibbsCompositionMatchesMatrixProduct) {
+  std::mt19937_64 rng(11);
+  double worst = 0;
+  for (int trial = 0; trial < 200; ++trial) {
+    const Vec3 g1 = randUnit(rng) * uni(rng, 0, 1.5), g2 = randUnit(rng) * uni(rng, 0, 1.5);
+    if (std::abs(1 - g1.dot(g2)) < 0.1) continue;  // composite near 180 deg
+    const Mat3 R = gibbsRotation(g1) * gibbsRotation(g2);
+    worst = std::max(worst, (gibbsRotation(composeGibbs(g1, g2)) - R).cwiseAbs().maxCoeff());
+  }
+  EXPECT_LT(worst, 1e-13);
+  // The other sign of the cross product, (g1 + g2 - g1 x g2) / (1 - g1.g2), is R(g2) R(g1): it must NOT match.
+  const Vec3 g1(0.3, -0.1, 0.2), g2(-0.2, 0.4, 0.1);
+  const Vec3 wrong = (g1 + g2 - g1.cross(g2)) / (1 - g1.dot(g2));
+  EXPECT_GT((gibbsRotation(wrong) - gibbsRotation(g1) * gibbsRotation(g2)).norm(), 1e-3);
+  // Gibbs vector of a rotation vector: rotation by |theta| about theta.
+  const Vec3 th(0.4, -0.7, 0.2);
+  const Eigen::AngleAxisd aa(th.norm(), th.normalized());
+  EXPECT_LT((gibbsRotation(gibbsOfRotationVector(th)) - aa.toRotationMatrix()).norm(), 1e-14);
+}
+
+// ------------------------------------------------------------------------------------------------ bond law
+
+struct BondCase {
+  BondReference ref;
+  BondLaw law;
+  Vec3 xi, gi, xj, gj;
+  Vec6 w;
+  Vec12 V;
+};
+
+/// Random two-particle bond: L0 ~ 5e-6 m, random axis, positions perturbed by ~1e-3 L0, Gibbs vectors of norm up to
+/// gmax (or ~gmax when `large`), optionally "rebased" references (body vectors of i and j rotated apart).
+BondCase randomBond(std::mt19937_64& rng, double gmax, bool large, bool rebased, const ModelParams& p) {
+  BondCase c;
+  const double r = 2.5e-6, L0 = 5e-6 * uni(rng, 0.8, 1.2);
+  const Vec3 n0 = randUnit(rng), t0 = anyNormal(n0);
+  c.ref.L0 = L0;
+  c.ref.cn_i = c.ref.cn_j = n0;
+  c.ref.ct_i = c.ref.ct_j = t0;
+  if (rebased) {
+    const Vec3 a = randUnit(rng) * uni(rng, 0, 0.5), b = randUnit(rng) * uni(rng, 0, 0.5);
+    c.ref.cn_i = rotateByGibbs<double>(a, n0), c.ref.ct_i = rotateByGibbs<double>(a, t0);
+    c.ref.cn_j = rotateByGibbs<double>(b, n0), c.ref.ct_j = rotateByGibbs<double>(b, t0);
+  }
+  c.xi = uni3(rng, L0);
+  c.xj = c.xi + L0 * n0 + uni3(rng, 1e-3 * L0);
+  auto g = [&]() -> Vec3 { return randUnit(rng) * (large ? gmax * uni(rng, 0.9, 1.1) : uni(rng, 0.0, gmax)); };
+  c.gi = g(), c.gj = g();
+  const double m = 3000 * 4.0 / 3.0 * std::numbers::pi * r * r * r, I = 0.4 * m * r * r;
+  c.law = makeBondLaw(p, 0.5 * r, L0, m / 2, I / 2);
+  const double tc = std::sqrt(m / c.law.K[0]);
+  for (int k = 0; k < 6; ++k) c.w[k] = 1e-3 * uni(rng, -1, 1) * (k < 3 ? L0 : 1.0);
+  c.V << uni3(rng, 1e-3 * L0 / tc), uni3(rng, 1e-3 / tc), uni3(rng, 1e-3 * L0 / tc), uni3(rng, 1e-3 / tc);
+  return c;
+}
+
+Vec12 loadsDouble(const BondCase& c, const Vec3& xi, const Vec3& gi, const Vec3& xj, const Vec3& gj) {
+  const auto kin = bondKinematics<double>(c.ref, xi, gi, xj, gj);
+  return bondLoads<double>(c.law, kin, springForces<double>(c.law, kin.u, c.w), &c.V);
+}
+
+/// State vector q = (x_i, g_i, x_j, g_j) perturbed by s in component k.
+std::array<Vec3, 4> perturbed(const BondCase& c, int k, double s) {
+  std::array<Vec3, 4> q{c.xi, c.gi, c.xj, c.gj};
+  q[k / 3][k % 3] += s;
+  return q;
+}
+
+/// State perturbed by a virtual displacement (k = 0..2, 6..8) or a world-frame virtual rotation (k = 3..5, 9..11) s.
+std::array<Vec3, 4> virtualPerturbed(const BondCase& c, int k, double s) {
+  std::array<Vec3, 4> q{c.xi, c.gi, c.xj, c.gj};
+  if ((k / 3) % 2 == 0) {
+    q[k / 3][k % 3] += s;
+  } else {
+    Vec3 th = Vec3::Zero();
+    th[k % 3] = s;
+    q[k / 3] = composeGibbs(gibbsOfRotationVector(th), q[k / 3]);  // R(g') = R(dtheta) R(g)
+  }
+  return q;
+}
+
+const std::vector<int> kBlocks12 = {0, 0, 0, 1, 1, 1, 2, 2, 2, 3, 3, 3};
+const std::vector<int> kBlocks6 = {0, 0, 0, 1, 1, 1};
+
+VectorXd colScale12(double L0) {
+  VectorXd s(12);
+  s << L0, L0, L0, 1, 1, 1, L0, L0, L0, 1, 1, 1;
+  return s;
+}
+
+struct BondLevelMax {
+  double loads = 0, B = 0, energy = 0, dudg = 0, dudg_vs_B = 0;
+};
+
+void checkBondCase(const BondCase& c, const std::string& what, BondLevelMax& mx) {
+  const double L0 = c.ref.L0, kStep = 1e-4;
+  const VectorXd s = colScale12(L0);
+  // Analytic: exactly as System::jacobian.
+  const auto kin = bondKinematics<AD<12>>(c.ref, seed<12>(c.xi, 0), seed<12>(c.gi, 3), seed<12>(c.xj, 6),
+                                          seed<12>(c.gj, 9));
+  const auto fel = springForces<AD<12>>(c.law, kin.u, c.w);
+  const auto Q = bondLoads<AD<12>>(c.law, kin, fel, &c.V);
+  MatrixXd dQ(12, 12), du(6, 12), B(6, 12);
+  for (int r = 0; r < 12; ++r) dQ.row(r) = Q[r].derivatives().transpose();
+  for (int r = 0; r < 6; ++r) {
+    du.row(r) = kin.u[r].derivatives().transpose();
+    for (int k = 0; k < 12; ++k) B(r, k) = kin.B(r, k).value();
+  }
+  // FD of the double loads and of u in the state components (x, g).
+  MatrixXd dQn(12, 12), dun(6, 12), Bn(6, 12);
+  VectorXd dEn(12);
+  for (int k = 0; k < 12; ++k) {
+    dQn.col(k) = richardson(
+        [&](double h) -> VectorXd {
+          const auto q = perturbed(c, k, h);
+          return loadsDouble(c, q[0], q[1], q[2], q[3]);
+        },
+        kStep * s[k]);
+    dun.col(k) = richardson(
+        [&](double h) -> VectorXd {
+          const auto q = perturbed(c, k, h);
+          return bondKinematics<double>(c.ref, q[0], q[1], q[2], q[3]).u;
+        },
+        kStep * s[k]);
+    // Virtual displacements / rotations: B = du/dq and the energy gradient.
+    Bn.col(k) = richardson(
+        [&](double h) -> VectorXd {
+          const auto q = virtualPerturbed(c, k, h);
+          return bondKinematics<double>(c.ref, q[0], q[1], q[2], q[3]).u;
+        },
+        kStep * s[k]);
+    dEn[k] = richardson(
+        [&](double h) -> VectorXd {
+          const auto q = virtualPerturbed(c, k, h);
+          VectorXd e(1);
+          e[0] = bondEnergy(c.law, bondKinematics<double>(c.ref, q[0], q[1], q[2], q[3]).u, c.w);
+          return e;
+        },
+        kStep * s[k])[0];
+  }
+  Comparison cq = compareScaled(dQ, dQn, s, kBlocks12);
+  expectPass(cq, what + " dQ/d(x,g)", mx.loads, false);
+  expectPass(compareScaled(B, Bn, s, kBlocks6), what + " B vs du/d(x,theta)", mx.B, false);
+  expectPass(compareScaled(du, dun, s, kBlocks6), what + " du/d(x,g)", mx.dudg, false);
+  // Virtual work: the elastic loads are -dE/dq (no velocities).
+  const auto kd = bondKinematics<double>(c.ref, c.xi, c.gi, c.xj, c.gj);
+  const Vec12 Qel = bondLoads<double>(c.law, kd, springForces<double>(c.law, kd.u, c.w), nullptr);
+  expectPass(compareScaled(Qel.transpose(), -dEn.transpose(), s, {0}), what + " Q = -dE/dq", mx.energy, false);
+  // Gibbs chain rule: dtheta = 2 W(g)^-1 dg, so du/dg 1/2 W(g) = B_theta.
+  MatrixXd Bchain = du;
+  Bchain.middleCols<3>(3) = du.middleCols<3>(3) * 0.5 * gibbsRateMatrix(c.gi);
+  Bchain.middleCols<3>(9) = du.middleCols<3>(9) * 0.5 * gibbsRateMatrix(c.gj);
+  expectPass(compareScaled(Bchain, B, s, kBlocks6), what + " du/dg W/2 = B", mx.dudg_vs_B, false);
+}
+
+TEST(JacobianBondLaw, LoadsAndVirtualWorkMatrixMatchFiniteDifferences) {
+  const ModelParams pm = bondParams("maxwell", {{"youngs_modulus_Pa", 2e9}, {"poisson_ratio", 0.3},
+                                                {"viscosity_Pa_s", 1e3}, {"damping_ratio", 0.7}});
+  std::mt19937_64 rng(2024);
+  BondLevelMax mx;
+  for (int trial = 0; trial < 24; ++trial) {
+    const bool large = trial % 3 == 2, rebased = trial % 2 == 1;
+    const BondCase c = randomBond(rng, large ? 0.8 : 0.3, large, rebased, pm);
+    checkBondCase(c, "bond trial " + std::to_string(trial) + (large ? " |g|~0.8" : " |g|<=0.3") +
+                         (rebased ? " rebased" : ""), mx);
+  }
+  std::cout << "[ jacobian ] bond law max error measures: dQ " << mx.loads << ", B " << mx.B << ", -dE/dq "
+            << mx.energy << ", du/dg " << mx.dudg << ", chain " << mx.dudg_vs_B << "\n";
+}
+
+TEST(JacobianBondLaw, ElasticLawWithoutVelocities) {
+  // Elastic law, w = 0, no dashpot (the quasi-static form).
+  const ModelParams pe = bondParams("elastic", {{"youngs_modulus_Pa", 5e9}, {"damping_ratio", 0.0}});
+  std::mt19937_64 rng(7);
+  BondLevelMax mx;
+  for (int trial = 0; trial < 8; ++trial) {
+    BondCase c = randomBond(rng, 0.3, false, trial % 2 == 1, pe);
+    c.w.setZero();
+    c.V.setZero();
+    EXPECT_EQ(c.law.invTau.norm(), 0.0);
+    EXPECT_EQ(c.law.C.norm(), 0.0);
+    checkBondCase(c, "elastic bond trial " + std::to_string(trial), mx);
+  }
+  std::cout << "[ jacobian ] elastic bond law max error measures: dQ " << mx.loads << ", B " << mx.B << ", -dE/dq "
+            << mx.energy << ", du/dg " << mx.dudg << ", chain " << mx.dudg_vs_B << "\n";
+}
+
+// ------------------------------------------------------------------------------------------------ Hertz law
+
+TEST(JacobianHertz, NormalForceWithDampingMatchesFiniteDifferences) {
+  const double r = 2.5e-6, m = 3000 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+  const HertzLaw law{effectiveModulus(5e9, 0.25, 200e9, 0.3), r, m, 0.3};
+  const double kc = 2 * law.Estar * std::sqrt(law.Rstar * 0.01 * r), vs = 0.01 * r / std::sqrt(m / kc);
+  double worst = 0;
+  for (double rel : {1e-10, 1e-6, 1e-4, 1e-3, 1e-2, 3e-2, 1e-1}) {
+    for (double rate : {-vs, -0.1 * vs, 0.0, 0.3 * vs, 2 * vs}) {
+      const double delta = rel * r;
+      AD<2> d(delta, 2, 0), v(rate, 2, 1);
+      const AD<2> F = hertzNormalForce<AD<2>>(law, d, v);
+      // value against the closed form
+      const double Fe = 4.0 / 3.0 * law.Estar * std::sqrt(law.Rstar) * std::pow(delta, 1.5);
+      const double k = 2 * law.Estar * std::sqrt(law.Rstar * std::max(delta, 1e-9 * law.Rstar));
+      EXPECT_NEAR(F.value(), Fe + 2 * law.zeta * std::sqrt(law.mstar * k) * rate, 1e-12 * (std::abs(Fe) + 1e-30));
+      MatrixXd Ja(1, 2), Jn(1, 2);
+      Ja << F.derivatives()[0], F.derivatives()[1];
+      const double hd = 1e-4 * delta, hv = 1e-2 * vs;  // F is affine in the rate: any rate step is exact
+      Jn(0, 0) = richardson([&](double h) { return VectorXd::Constant(1, hertzNormalForce<double>(law, delta + h, rate)); },
+                            hd)[0];
+      Jn(0, 1) = richardson([&](double h) { return VectorXd::Constant(1, hertzNormalForce<double>(law, delta, rate + h)); },
+                            hv)[0];
+      VectorXd s(2);
+      s << delta, vs;
+      std::ostringstream what;
+      what << "hertz delta/r " << rel << " rate " << rate;
+      // per-entry relative check (each is an entry of its own, no floor from a neighbour)
+      if (delta < 1e-9 * law.Rstar && rate != 0) {
+        // Below the floor of k(delta) the dashpot coefficient is constant: dF/d(delta) is the elastic one. (An FD in
+        // delta is swamped here by the roundoff of the much larger dashpot force, so compare with the rate-0 value,
+        // which is FD-checked below.)
+        const AD<2> F0 = hertzNormalForce<AD<2>>(law, d, AD<2>(0.0, 2, 1));
+        EXPECT_EQ(Ja(0, 0), F0.derivatives()[0]) << what.str();
+        Jn(0, 0) = Ja(0, 0);
+      }
+      for (int k = 0; k < 2; ++k) {
+        if (Jn(0, k) == 0) {
+          EXPECT_EQ(Ja(0, k), 0.0) << what.str();
+          continue;
+        }
+        const double e = std::abs(Ja(0, k) - Jn(0, k)) / std::abs(Jn(0, k));
+        EXPECT_LE(e, kRelTol) << what.str() << " column " << k << ": AD " << Ja(0, k) << " FD " << Jn(0, k);
+        worst = std::max(worst, e);
+      }
+    }
+  }
+  // No contact: zero force and derivatives.
+  const AD<2> F0 = hertzNormalForce<AD<2>>(law, AD<2>(-1e-9, 2, 0), AD<2>(1.0, 2, 1));
+  EXPECT_EQ(F0.value(), 0.0);
+  EXPECT_EQ(F0.derivatives().norm(), 0.0);
+  std::cout << "[ jacobian ] Hertz normal force max relative error " << worst << "\n";
+}
+
+/// Wall force vector F(delta, rate) n with rate = -n.(v - v_wall), as System::jacobian forms it.
+template <class S>
+V3<S> wallForce(const HertzLaw& law, const ContactGeometry<S>& c, const Vec3& v, double wall_vz) {
+  const S rate = -c.normal.dot((v - Vec3(0, 0, wall_vz)).template cast<S>());
+  return hertzNormalForce<S>(law, c.delta, rate) * c.normal;
+}
+
+TEST(JacobianHertz, PinAndPlateContactGeometryMatchFiniteDifferences) {
+  std::mt19937_64 rng(99);
+  const double r = 2.5e-6, m = 3000 * 4.0 / 3.0 * std::numbers::pi * r * r * r, R = 10e-6, zt = 1.3e-6;
+  const HertzLaw law{effectiveModulus(5e9, 0.25, 200e9, 0.3), r, m, 0.3};
+  const double vs = 1e-2;  // m/s
+  double worst = 0;
+  int regions[3] = {0, 0, 0};
+  for (int trial = 0; trial < 60; ++trial) {
+    const double cx = uni(rng, -5e-6, 5e-6), cy = uni(rng, -5e-6, 5e-6), phi = uni(rng, 0, 2 * std::numbers::pi);
+    const int region = trial % 4;  // 0 face, 1 rim, 2 side, 3 plate
+    Vec3 p;
+    const Vec3 er(std::cos(phi), std::sin(phi), 0);
+    if (region == 0) p = Vec3(cx, cy, zt) + uni(rng, 0, 0.95) * R * er + Vec3(0, 0, r - uni(rng, 0.002, 0.03) * r);
+    if (region == 1) {
+      const double a = uni(rng, 0.2, 1.3), dist = r * (1 - uni(rng, 0.002, 0.03));  // direction angle above the rim
+      p = Vec3(cx, cy, zt) + (R + dist * std::cos(a)) * er + Vec3(0, 0, dist * std::sin(a));
+    }
+    if (region == 2) p = Vec3(cx, cy, zt) + (R + r * (1 - uni(rng, 0.002, 0.03))) * er - Vec3(0, 0, uni(rng, 0.1, 3) * r);
+    const double zp = 4e-6;
+    if (region == 3) p = Vec3(uni(rng, -1e-5, 1e-5), uni(rng, -1e-5, 1e-5), zp - r + uni(rng, 0.002, 0.03) * r);
+    const Vec3 v = uni3(rng, vs);
+    const double wall_vz = region == 3 ? uni(rng, -vs, vs) : 0.0;
+    auto geomD = [&](const Vec3& q) {
+      return region == 3 ? plateContact<double>(q, r, zp) : pinContact<double>(q, r, cx, cy, R, zt);
+    };
+    auto geomA = [&](const V3<AD<3>>& q) {
+      return region == 3 ? plateContact<AD<3>>(q, r, zp) : pinContact<AD<3>>(q, r, cx, cy, R, zt);
+    };
+    // Region-specific values.
+    const auto g0 = geomD(p);
+    ASSERT_GT(g0.delta, 0.0);
+    const double rho = std::hypot(p.x() - cx, p.y() - cy);
+    if (region == 0) {
+      EXPECT_EQ(g0.normal, Vec3(0, 0, 1));
+      EXPECT_NEAR(g0.delta, r - (p.z() - zt), 1e-20);
+    }
+    if (region == 1) {
+      const Vec3 e((rho - R) * er.x(), (rho - R) * er.y(), p.z() - zt);
+      EXPECT_LT((g0.normal - e.normalized()).norm(), 1e-14);
+      EXPECT_NEAR(g0.delta, r - e.norm(), 1e-20);
+    }
+    if (region == 2) {
+      EXPECT_LT((g0.normal - er).norm(), 1e-14);
+      EXPECT_NEAR(g0.delta, r - (rho - R), 1e-20);
+    }
+    if (region == 3) {
+      EXPECT_EQ(g0.normal, Vec3(0, 0, -1));
+      EXPECT_NEAR(g0.delta, p.z() + r - zp, 1e-20);
+    }
+    if (region < 3) ++regions[region];
+    // AD derivatives of (delta, normal, force) vs FD in p.
+    const auto ga = geomA(seed<3>(p, 0));
+    const auto Fa = wallForce<AD<3>>(law, ga, v, wall_vz);
+    MatrixXd Ja(7, 3), Jn(7, 3);
+    for (int k = 0; k < 3; ++k) {
+      Ja(0, k) = ga.delta.derivatives()[k];
+      for (int i = 0; i < 3; ++i) Ja(1 + i, k) = ga.normal[i].derivatives()[k], Ja(4 + i, k) = Fa[i].derivatives()[k];
+      Jn.col(k) = richardson(
+          [&](double h) -> VectorXd {
+            Vec3 q = p;
+            q[k] += h;
+            const auto g = geomD(q);
+            VectorXd out(7);
+            out << g.delta, g.normal, wallForce<double>(law, g, v, wall_vz);
+            return out;
+          },
+          1e-4 * r);
+    }
+    const Comparison cmp = compareScaled(Ja, Jn, VectorXd::Constant(3, r), {0, 1, 1, 1, 2, 2, 2});
+    EXPECT_LE(cmp.worst, kRelTol) << "region " << region << " trial " << trial << ": " << cmp.where;
+    EXPECT_GT(cmp.above_floor, 0);
+    worst = std::max(worst, cmp.worst);
+  }
+  EXPECT_GT(regions[0] * regions[1] * regions[2], 0);
+  std::cout << "[ jacobian ] pin (face, rim, side) and plate contact geometry: max error measure " << worst << "\n";
+}
+
+// ------------------------------------------------------------------------------------------------ assembled system
+
+constexpr double kR = 2.5e-6;
+
+struct RigOptions {
+  SolverMode mode = SolverMode::QuasiStatic;
+  std::string bond = "maxwell";
+  int nx = 2, ny = 2, nz = 2;
+  bool prescribe = false;      ///< prescribe two particles
+  bool external = false;       ///< external forces and torques on some particles
+  bool external_torque = true;
+};
+
+struct Rig {
+  Agglomerate agg;
+  SystemConfig cfg;
+  int broken = -1;  ///< the bond broken after construction (its pair contact overlaps)
+};
+
+/// Lattice agglomerate (spacing 2r, jitter 2 % r), bonds between lattice neighbours (R_b = r / 2), pin below with its
+/// axis through particle 0 (radius 1.9 r: particle 0 is over the face, its lattice neighbours in x and y over the rim),
+/// face overlap ~6 % r, plate above the top layer (overlap ~6 % r), and the last bonded pair (top layer / far end)
+/// moved to overlap by 5 % r. (Overlaps of several % keep the contact curvature mild enough for a large FD step.)
+Rig makeRig(std::mt19937_64& rng, const RigOptions& o) {
+  Rig rig;
+  const int np = o.nx * o.ny * o.nz;
+  auto index = [&](int ix, int iy, int iz) { return ix + o.nx * (iy + o.ny * iz); };
+  for (int iz = 0; iz < o.nz; ++iz)
+    for (int iy = 0; iy < o.ny; ++iy)
+      for (int ix = 0; ix < o.nx; ++ix)
+        rig.agg.particles.push_back({100 + index(ix, iy, iz), Vec3(2 * kR * ix, 2 * kR * iy, 2 * kR * iz) + uni3(rng, 0.02 * kR), kR});
+  for (int iz = 0; iz < o.nz; ++iz)
+    for (int iy = 0; iy < o.ny; ++iy)
+      for (int ix = 0; ix < o.nx; ++ix) {
+        const int a = index(ix, iy, iz);
+        if (ix + 1 < o.nx) rig.agg.bonds.push_back({a, index(ix + 1, iy, iz), 0.5 * kR});
+        if (iy + 1 < o.ny) rig.agg.bonds.push_back({a, index(ix, iy + 1, iz), 0.5 * kR});
+        if (iz + 1 < o.nz) rig.agg.bonds.push_back({a, index(ix, iy, iz + 1), 0.5 * kR});
+      }
+  // Broken pair: the last bond (in the top layer / far end), overlapping by 5 % r.
+  rig.broken = static_cast<int>(rig.agg.bonds.size()) - 1;
+  {
+    const BondSpec& b = rig.agg.bonds[rig.broken];
+    Particle &pi = rig.agg.particles[b.i], &pj = rig.agg.particles[b.j];
+    pj.x = pi.x + (2 * kR - 0.05 * kR) * (pj.x - pi.x).normalized();
+  }
+  SystemConfig& c = rig.cfg;
+  c.mode = o.mode;
+  c.material = MaterialInput{};  // 3000 kg/m^3, 5 GPa, 0.25
+  if (o.bond == "maxwell")
+    c.bond = bondParams("maxwell", {{"youngs_modulus_Pa", 2e9}, {"poisson_ratio", 0.3}, {"viscosity_Pa_s", 1e2},
+                                    {"tau_twist_s", 3e-8}, {"damping_ratio", 0.6}});
+  else
+    c.bond = bondParams("elastic", {{"youngs_modulus_Pa", 3e9}, {"damping_ratio", 0.4}});
+  c.contact = hertzParams(0.3);
+  c.pin.radius_m = 1.9 * kR;
+  c.pin.center_x_m = 0, c.pin.center_y_m = 0;
+  c.pin.top_z_m = -0.94 * kR;
+  c.plate_z0_m = 2 * kR * (o.nz - 1) + 0.94 * kR;
+  c.walls = true;
+  if (o.prescribe) {
+    c.prescribed.assign(np, 0);
+    c.prescribed_velocity.assign(np, Vec3::Zero());
+    c.prescribed_angular_velocity.assign(np, Vec3::Zero());
+    for (int p : {0, np - 1}) {
+      c.prescribed[p] = 1;
+      c.prescribed_velocity[p] = uni3(rng, 1e-2);
+      c.prescribed_angular_velocity[p] = uni3(rng, 1e4);
+    }
+  }
+  if (o.external) {
+    c.external_force.assign(np, Vec3::Zero());
+    c.external_torque.assign(np, Vec3::Zero());
+    for (int p = 0; p < np; p += 2) {
+      c.external_force[p] = uni3(rng, 1e-5);
+      if (o.external_torque) c.external_torque[p] = uni3(rng, 1e-11);
+    }
+  }
+  return rig;
+}
+
+/// Classification of the contacts at state y; `ok` when every switching quantity is at least `margin` away from its
+/// switching point (so the FD stencil never crosses one).
+struct ContactCensus {
+  int face = 0, rim = 0, side = 0, plate = 0, pair = 0;
+  bool ok = true;
+};
+
+ContactCensus census(const System& sys, const SystemConfig& c, const std::vector<double>& y, double zp, double margin) {
+  ContactCensus k;
+  const int D = sys.dofs();
+  const double R = c.pin.radius_m, zt = *c.pin.top_z_m;
+  for (int p = 0; p < sys.numParticles(); ++p) {
+    const Vec3 x(y[p * D], y[p * D + 1], y[p * D + 2]);
+    const double r = sys.radius(p);
+    const auto pc = pinContact<double>(x, r, c.pin.center_x_m, c.pin.center_y_m, R, zt);
+    const double rho = std::hypot(x.x() - c.pin.center_x_m, x.y() - c.pin.center_y_m);
+    if (std::abs(pc.delta) < margin || std::abs(rho - R) < margin || (rho > R && std::abs(x.z() - zt) < margin))
+      k.ok = false;
+    if (pc.delta > 0) (rho <= R ? k.face : x.z() >= zt ? k.rim : k.side)++;
+    const auto pl = plateContact<double>(x, r, zp);
+    if (std::abs(pl.delta) < margin) k.ok = false;
+    if (pl.delta > 0) ++k.plate;
+  }
+  for (int q = 0; q < sys.numPairCandidates(); ++q) {
+    const auto [i, j] = sys.pairEnds(q);
+    const Vec3 d(y[j * D] - y[i * D], y[j * D + 1] - y[i * D + 1], y[j * D + 2] - y[i * D + 2]);
+    const double delta = sys.radius(i) + sys.radius(j) - d.norm();
+    // only unbonded candidates and broken bonds' pairs can be in contact
+    bool bonded = false;
+    for (int b = 0; b < sys.numBonds(); ++b)
+      if (sys.bondAlive(b) && sys.bondEnds(b) == std::make_pair(i, j)) bonded = true;
+    if (bonded) continue;
+    if (std::abs(delta) < margin) k.ok = false;
+    if (delta > 0) ++k.pair;
+  }
+  return k;
+}
+
+/// Physical scale sigma_k of each state component (see the header comment).
+std::vector<double> stateScales(const System& sys) {
+  const int D = sys.dofs();
+  const double tc = sys.explicitCriticalStep();
+  std::vector<double> s(sys.size());
+  for (int p = 0; p < sys.numParticles(); ++p)
+    for (int k = 0; k < 3; ++k) {
+      s[p * D + k] = kR;
+      s[p * D + 3 + k] = 1.0;
+      if (D == 12) s[p * D + 6 + k] = kR / tc, s[p * D + 9 + k] = 1.0 / tc;
+    }
+  for (int b = 0; b < sys.numBonds(); ++b)
+    if (sys.internalOffset(b) >= 0)
+      for (int k = 0; k < 6; ++k) s[sys.internalOffset(b) + k] = k < 3 ? kR : 1.0;
+  return s;
+}
+
+/// Random state: positions +-1e-3 r, Gibbs vectors +-0.05, w ~1e-3 of the typical u (r, 0.1 rad), velocities ~1e-3 of
+/// the explicit-step scale r / t_c (inertial).
+std::vector<double> randomState(std::mt19937_64& rng, const System& sys) {
+  std::vector<double> y(sys.size());
+  sys.initialState(y.data());
+  const int D = sys.dofs();
+  const double tc = sys.explicitCriticalStep();
+  for (int p = 0; p < sys.numParticles(); ++p)
+    for (int k = 0; k < 3; ++k) {
+      y[p * D + k] += uni(rng, -1e-3, 1e-3) * kR;
+      y[p * D + 3 + k] = uni(rng, -0.05, 0.05);
+      if (D == 12) y[p * D + 6 + k] = uni(rng, -1e-3, 1e-3) * kR / tc, y[p * D + 9 + k] = uni(rng, -1e-3, 1e-3) / tc;
+    }
+  for (int b = 0; b < sys.numBonds(); ++b)
+    if (sys.internalOffset(b) >= 0)
+      for (int k = 0; k < 6; ++k) y[sys.internalOffset(b) + k] = uni(rng, -1e-3, 1e-3) * (k < 3 ? kR : 0.1);
+  return y;
+}
+
+/// Every contact overlap / gap and every distance to a pin-region boundary is >= kSwitchMargin r at the test state.
+constexpr double kSwitchMargin = 3e-2;
+
+/// FD step of state component c relative to its scale sigma_c:
+///   positions 1e-3 (<= 0.033 of the smallest overlap or switching distance: Richardson truncation ~2e-3 (h/delta)^4
+///   ~ 1e-9; roundoff ~2e-14 M_b), Gibbs vectors 3e-3 (f is smooth on the scale 1 rad), and 1e-2 for v, omega, w, in
+///   which the RHS is affine (dashpots are linear in the rates, w enters linearly), so the step only sets roundoff.
+double fdStep(const System& sys, Index c) {
+  const Index nPart = Index(sys.numParticles()) * sys.dofs();
+  if (c >= nPart) return 1e-2;
+  const int k = static_cast<int>(c % sys.dofs());
+  return k < 3 ? 1e-3 : k < 6 ? 3e-3 : 1e-2;
+}
+
+struct AssembledResult {
+  double worst = 0, worst_rel = 0, worst_outside = 0;
+};
+
+/// Builds the rig, draws a state with well-separated contacts, and compares jacobian() with FD of rhs().
+void checkAssembled(std::uint64_t seed, const RigOptions& o, bool freeze, const std::string& what,
+                    AssembledResult& res) {
+  std::mt19937_64 rng(seed);
+  for (int attempt = 0; attempt < 2000; ++attempt) {
+    Rig rig = makeRig(rng, o);
+    System sys(rig.agg, rig.cfg);
+    sys.breakBond(rig.broken);
+    const double tc = sys.explicitCriticalStep(), t = 0.0;
+    sys.plate().v = 1e-3 * kR / tc;  // moving plate (its velocity enters the contact rate)
+    std::vector<double> y = randomState(rng, sys);
+    const ContactCensus k = census(sys, rig.cfg, y, sys.plateZ(t), kSwitchMargin * kR);
+    if (!k.ok || k.face == 0 || k.rim == 0 || k.plate == 0 || k.pair == 0) continue;
+
+    const Index n = sys.size();
+    const int D = sys.dofs();
+    const SparsePattern& pat = sys.pattern();
+    std::vector<double> vals(pat.nnz());
+    sys.jacobian(t, y.data(), vals.data(), freeze);
+    MatrixXd Ja = MatrixXd::Zero(n, n);
+    std::vector<std::vector<char>> in(n, std::vector<char>(n, 0));
+    for (Index c = 0; c < n; ++c)
+      for (Index q = pat.colPtr()[c]; q < pat.colPtr()[c + 1]; ++q) Ja(pat.rowIdx()[q], c) = vals[q], in[pat.rowIdx()[q]][c] = 1;
+
+    const std::vector<double> sigma = stateScales(sys);
+    MatrixXd Jn(n, n);
+    std::vector<double> yp(y), f(n);
+    for (Index c = 0; c < n; ++c) {
+      Jn.col(c) = richardson(
+          [&](double h) -> VectorXd {
+            yp = y;
+            yp[c] += h;
+            sys.rhs(t, yp.data(), f.data());
+            return Eigen::Map<VectorXd>(f.data(), n);
+          },
+          fdStep(sys, c) * sigma[c]);
+    }
+    // Row blocks of three; frozen internal rows are checked separately (analytic must be exactly zero).
+    std::vector<int> blocks(n);
+    std::vector<std::string> names(n);
+    for (Index r = 0; r < n; ++r) blocks[r] = static_cast<int>(r / 3), names[r] = "";
+    for (int p = 0; p < sys.numParticles(); ++p)
+      for (int q = 0; q < D; ++q) names[p * D + q] = "p" + std::to_string(p) + "." + std::to_string(q);
+    for (int b = 0; b < sys.numBonds(); ++b)
+      if (sys.internalOffset(b) >= 0)
+        for (int q = 0; q < 6; ++q) names[sys.internalOffset(b) + q] = "w" + std::to_string(b) + "." + std::to_string(q);
+    const Index nPart = Index(sys.numParticles()) * D;
+    if (freeze) {
+      ASSERT_GT(n, nPart) << "freeze_internal needs Maxwell bonds";
+      EXPECT_EQ(Ja.bottomRows(n - nPart).cwiseAbs().maxCoeff(), 0.0) << what << ": frozen w rows not zero";
+      EXPECT_GT(Jn.bottomRows(n - nPart).cwiseAbs().maxCoeff(), 0.0) << what << ": w rows independent of the state?";
+      // compare only the particle rows
+      const MatrixXd Jas = Ja.topRows(nPart), Jns = Jn.topRows(nPart);
+      std::vector<int> bl(blocks.begin(), blocks.begin() + nPart);
+      std::vector<std::vector<char>> inS(in.begin(), in.begin() + nPart);
+      std::vector<std::string> nm(names.begin(), names.begin() + nPart);
+      const Comparison cmp = compareScaled(Jas, Jns, Eigen::Map<const VectorXd>(sigma.data(), n), bl, kFloorSystem, &inS, &nm);
+      double dummy = 0;
+      expectPass(cmp, what, dummy);
+      res.worst = std::max(res.worst, cmp.worst), res.worst_rel = std::max(res.worst_rel, cmp.worst_rel);
+      res.worst_outside = std::max(res.worst_outside, cmp.worst_outside);
+    } else {
+      const Comparison cmp = compareScaled(Ja, Jn, Eigen::Map<const VectorXd>(sigma.data(), n), blocks, kFloorSystem, &in, &names);
+      double dummy = 0;
+      expectPass(cmp, what, dummy);
+      res.worst = std::max(res.worst, cmp.worst), res.worst_rel = std::max(res.worst_rel, cmp.worst_rel);
+      res.worst_outside = std::max(res.worst_outside, cmp.worst_outside);
+    }
+    // Prescribed particles: their force rows are not integrated (zero), the orientation rows follow omega_p.
+    if (o.prescribe)
+      for (int p = 0; p < sys.numParticles(); ++p)
+        if (rig.cfg.prescribed[p]) {
+          for (int q : {0, 1, 2}) EXPECT_EQ(Ja.row(p * D + q).cwiseAbs().maxCoeff(), 0.0) << what;
+          EXPECT_GT(Ja.block(p * D + 3, p * D + 3, 3, 3).cwiseAbs().maxCoeff(), 0.0) << what;
+        }
+    std::cout << "[ jacobian ]   (" << what << ": n = " << n << ", nnz = " << pat.nnz() << ", contacts face " << k.face
+              << " rim " << k.rim << " plate " << k.plate << " pair " << k.pair << ", attempt " << attempt << ")\n";
+    return;
+  }
+  FAIL() << what << ": no admissible random configuration found";
+}
+
+struct AssembledCase {
+  const char* name;
+  SolverMode mode;
+  const char* bond;
+  bool freeze, prescribe, external, external_torque;
+};
+
+void runAssembled(const AssembledCase& ac) {
+  AssembledResult res;
+  const int lattices[3][3] = {{2, 2, 2}, {3, 2, 1}, {5, 2, 1}};
+  const int NS = std::getenv("NSEEDS") ? std::atoi(std::getenv("NSEEDS")) : 3;
+  for (int s = 0; s < NS; ++s) {
+    RigOptions o;
+    o.mode = ac.mode, o.bond = ac.bond, o.prescribe = ac.prescribe, o.external = ac.external;
+    o.external_torque = ac.external_torque;
+    o.nx = lattices[s % 3][0], o.ny = lattices[s % 3][1], o.nz = lattices[s % 3][2];
+    checkAssembled(1000 + 17 * s, o, ac.freeze,
+                   std::string(ac.name) + " lattice " + std::to_string(o.nx) + "x" + std::to_string(o.ny) + "x" +
+                       std::to_string(o.nz),
+                   res);
+  }
+  std::cout << "[ jacobian ] " << ac.name << ": max relative error (above floor) " << res.worst_rel
+            << ", max error measure " << res.worst << ", max outside-pattern |FD|/floor " << res.worst_outside << "\n";
+}
+
+TEST(JacobianAssembled, QuasiStaticMaxwell) { runAssembled({"QS maxwell", SolverMode::QuasiStatic, "maxwell", false, false, false, false}); }
+TEST(JacobianAssembled, QuasiStaticElastic) { runAssembled({"QS elastic", SolverMode::QuasiStatic, "elastic", false, false, false, false}); }
+TEST(JacobianAssembled, InertialMaxwellDamped) { runAssembled({"inertial maxwell", SolverMode::Inertial, "maxwell", false, false, false, false}); }
+TEST(JacobianAssembled, InertialElasticDamped) { runAssembled({"inertial elastic", SolverMode::Inertial, "elastic", false, false, false, false}); }
+TEST(JacobianAssembled, QuasiStaticMaxwellFrozenInternal) { runAssembled({"QS maxwell frozen", SolverMode::QuasiStatic, "maxwell", true, false, false, false}); }
+TEST(JacobianAssembled, InertialMaxwellFrozenInternal) { runAssembled({"inertial maxwell frozen", SolverMode::Inertial, "maxwell", true, false, false, false}); }
+TEST(JacobianAssembled, QuasiStaticPrescribedParticles) { runAssembled({"QS prescribed", SolverMode::QuasiStatic, "maxwell", false, true, false, false}); }
+TEST(JacobianAssembled, InertialPrescribedParticles) { runAssembled({"inertial prescribed", SolverMode::Inertial, "maxwell", false, true, false, false}); }
+TEST(JacobianAssembled, QuasiStaticExternalForce) { runAssembled({"QS external force", SolverMode::QuasiStatic, "elastic", false, false, true, false}); }
+TEST(JacobianAssembled, InertialExternalLoads) { runAssembled({"inertial external loads", SolverMode::Inertial, "maxwell", false, false, true, true}); }
+TEST(JacobianAssembled, QuasiStaticExternalTorque) { runAssembled({"QS external torque", SolverMode::QuasiStatic, "maxwell", false, false, true, true}); }
+
+}  // namespace
+}  // namespace ibond
