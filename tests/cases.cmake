@@ -1,11 +1,12 @@
-# Case regressions: every case listed here runs through the real binary and its solver_stats.json is compared
+# Case regressions: every case in cases/ runs through the real binary and its solver_stats.json is compared
 # with the stored answer tests/cases/<name>.answer.json (values, tolerances and their origin are in that file).
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
-set(IBOND_REGRESSION_CASES titania_pin_short)
-foreach(name ${IBOND_REGRESSION_CASES})
+file(GLOB IBOND_CASE_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cases/*.toml)
+foreach(case_file ${IBOND_CASE_FILES})
+  get_filename_component(name ${case_file} NAME_WE)
   set(out ${CMAKE_CURRENT_BINARY_DIR}/case_out/${name})
   add_test(NAME case.${name}
            COMMAND ${CMAKE_COMMAND} -E env
-                   sh -c "rm -rf '${out}' && '$<TARGET_FILE:ibond>' run '${CMAKE_SOURCE_DIR}/tests/cases/${name}.toml' --out '${out}' --no-plot --quiet && '${Python3_EXECUTABLE}' '${CMAKE_SOURCE_DIR}/tests/cases/compare_answer.py' '${out}/solver_stats.json' '${CMAKE_SOURCE_DIR}/tests/cases/${name}.answer.json'")
+                   sh -c "rm -rf '${out}' && '$<TARGET_FILE:ibond>' run '${case_file}' --out '${out}' --no-plot --quiet && '${Python3_EXECUTABLE}' '${CMAKE_SOURCE_DIR}/tests/cases/compare_answer.py' '${out}/solver_stats.json' '${CMAKE_SOURCE_DIR}/tests/cases/${name}.answer.json'")
   set_tests_properties(case.${name} PROPERTIES TIMEOUT 3000)
 endforeach()

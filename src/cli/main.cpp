@@ -46,7 +46,9 @@ int runCase(const std::string& case_file, const std::string& out_dir, bool plot,
                  summary["energy_J"]["balance_error_relative_to_max_plate_work"].get<double>());
   if (plot) {
     const std::string script = std::string(IBOND_SOURCE_DIR) + "/scripts/plot_force_displacement.py";
-    const std::string cmd = "python3 '" + script + "' '" + out_dir + "'";
+    // Debian's interpreter carries python3-matplotlib; another python3 first on PATH may not.
+    const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+    const std::string cmd = python + " '" + script + "' '" + out_dir + "'";
     if (std::system(cmd.c_str()) != 0)
       std::fprintf(stderr, "ibond: warning: plotting failed (%s); the CSV results are complete\n", cmd.c_str());
   }
