@@ -97,6 +97,19 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
                  {"time_per_breakage_event_s_mean", mean(walls)},
                  {"relaxation_factorizations", r.relax_factorizations},
                  {"relaxation_failures", r.relax_failures}};
+  {  // which components limited the step size (largest weighted local error per step)
+    const StepLimiters& L = r.limiters;
+    std::vector<std::pair<long, int>> top;
+    for (int p = 0; p < static_cast<int>(L.per_particle.size()); ++p)
+      if (L.per_particle[p] > 0) top.emplace_back(L.per_particle[p], p);
+    std::sort(top.rbegin(), top.rend());
+    json tj = json::array();
+    for (std::size_t k = 0; k < std::min<std::size_t>(5, top.size()); ++k)
+      tj.push_back({{"particle_id", sys.particleIds()[top[k].second]}, {"steps", top[k].first}});
+    j["step_limiting_components"] = {{"position", L.position},           {"rotation", L.rotation},
+                                     {"velocity", L.velocity},           {"angular_velocity", L.angular_velocity},
+                                     {"maxwell_internal", L.maxwell},    {"top_particles", tj}};
+  }
   const Timers& t = r.timers;
   j["time_s"] = {{"wall", r.wall_s},
                  {"rhs", t.rhs},

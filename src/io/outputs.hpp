@@ -4,7 +4,8 @@
 //   events.csv              every root event: time_s, plate_displacement_m, kind, id_a, id_b, target,
 //                           tensile_stress_Pa, shear_stress_Pa, cascade_generation
 //   solver_stats.json       CVODE counters (summed over re-initialisations), step sizes vs the explicit critical
-//                           step, event costs, time split, energy balance, key results
+//                           step, event costs, time split, energy balance, key results, and which state
+//                           components limited the step size (largest weighted local error per step)
 //   final_particles.csv     id, x_m, y_m, z_m, radius_m (readable as particles.csv)
 //   final_bonds.csv         i, j, radius_m, broken, break_time_s, break_mode
 #pragma once

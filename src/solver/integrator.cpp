@@ -176,6 +176,16 @@ std::vector<int> Integrator::rootsFound() const {
   return r;
 }
 
+std::vector<double> Integrator::weightedLocalErrors() const {
+  VectorPtr ele = makeVector(n_, ctx_.get()), ewt = makeVector(n_, ctx_.get());
+  check(CVodeGetEstLocalErrors(mem_, ele.get()), "CVodeGetEstLocalErrors", last_message_);
+  check(CVodeGetErrWeights(mem_, ewt.get()), "CVodeGetErrWeights", last_message_);
+  const double *e = N_VGetArrayPointer(ele.get()), *w = N_VGetArrayPointer(ewt.get());
+  std::vector<double> r(n_);
+  for (long k = 0; k < n_; ++k) r[k] = e[k] * w[k];
+  return r;
+}
+
 double Integrator::lastStep() const {
   double h = 0;
   CVodeGetLastStep(mem_, &h);

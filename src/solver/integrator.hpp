@@ -58,6 +58,9 @@ class Integrator {
   void interpolateQuadratures(double t, double* q) const;
   std::vector<int> rootsFound() const;
   double lastStep() const;
+  /// Local error estimate of the last step times the error weights, per component (|.| > 1 limits the step):
+  /// which state components set the step size.
+  std::vector<double> weightedLocalErrors() const;
   IntegratorStats stats() const;  ///< summed over re-initialisations
   Timers& timers() { return timers_; }
   const Timers& timers() const { return timers_; }

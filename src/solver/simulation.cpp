@@ -1,6 +1,7 @@
 // The run loop: protocol segments, sampling, event handling and statistics (see simulation.hpp).
 #include "solver/simulation.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -46,6 +47,7 @@ class Runner {
     R_.bond_break_time.assign(sys.numBonds(), std::numeric_limits<double>::quiet_NaN());
     R_.bond_break_mode.assign(sys.numBonds(), "");
     R_.explicit_step_s = sys.explicitCriticalStep();
+    R_.limiters.per_particle.assign(sys.numParticles(), 0);
   }
 
   RunResult run() {
@@ -114,10 +116,26 @@ class Runner {
       throw SolverError("more than solver.max_steps = " + std::to_string(s_.solver.max_steps) + " CVODE steps");
     const double h = integ_->lastStep();
     R_.step_sizes.push_back(h);
+    noteLimiter();
     if (pending_) {
       ++pending_->steps_to_recover;
       if (h >= 0.5 * pending_h_) closePending();
     }
+  }
+
+  void noteLimiter() {
+    const std::vector<double> e = integ_->weightedLocalErrors();
+    const Index k = std::max_element(e.begin(), e.end(), [](double a, double b) { return std::abs(a) < std::abs(b); }) -
+                    e.begin();
+    const Index D = sys_.dofs(), nparticle = Index(sys_.numParticles()) * D;
+    StepLimiters& L = R_.limiters;
+    if (k >= nparticle) {
+      ++L.maxwell;
+      return;
+    }
+    const Index c = k % D;
+    ++(c < 3 ? L.position : c < 6 ? L.rotation : c < 9 ? L.velocity : L.angular_velocity);
+    ++L.per_particle[k / D];
   }
 
   void closePending() {

@@ -53,6 +53,13 @@ struct EventCost {
   int relax_iterations = 0;
 };
 
+/// Which state components set the step size: for every accepted step, the component with the largest weighted
+/// local error estimate (CVODE's |e_k| w_k), counted by kind and by particle.
+struct StepLimiters {
+  long position = 0, rotation = 0, velocity = 0, angular_velocity = 0, maxwell = 0;
+  std::vector<long> per_particle;  ///< counts by particle index (position/rotation/velocity components)
+};
+
 struct RunResult {
   std::vector<Sample> samples;
   std::vector<EventRecord> events;
@@ -67,6 +74,7 @@ struct RunResult {
   double explicit_step_s = 0;
   long relax_factorizations = 0;
   long relax_failures = 0;  ///< event relaxations that did not converge (state kept unrelaxed)
+  StepLimiters limiters;
 };
 
 struct RunSettings {

@@ -56,8 +56,6 @@ namespace {
 
 using Eigen::MatrixXd;
 using Eigen::VectorXd;
-using Mat12 = Eigen::Matrix<double, 12, 12>;
-using Mat6x12 = Eigen::Matrix<double, 6, 12>;
 
 constexpr double kRelTol = 1e-6;
 constexpr double kFloor = 1e-6;  // noise floor / row-block max (see the header comment)
@@ -160,6 +158,31 @@ ModelParams bondParams(const std::string& model, std::map<std::string, double> v
 }
 ModelParams hertzParams(double zeta) {
   return resolveModelParams(*findModel("contact", "hertz"), {{"damping_ratio", zeta}}, "test_jacobian");
+}
+
+TEST(JacobianComparator, DetectsErrorsAboveAndBelowTheFloor) {
+  // The measure must fail on a 2e-6 relative error of an entry above the floor, on an absolute error of 2e-12 M_b of a
+  // tiny entry, and on an FD derivative outside the pattern; it must pass 1e-12 M_b below the floor.
+  MatrixXd Jn(3, 3);
+  Jn << 1.0, 1e-3, 1e-9, 0.5, 0.0, 0.0, 0.2, 1e-7, 0.0;
+  const VectorXd s = VectorXd::Ones(3);
+  const std::vector<int> blocks = {0, 0, 0};
+  EXPECT_EQ(compareScaled(Jn, Jn, s, blocks).worst, 0.0);
+  MatrixXd Ja = Jn;
+  Ja(0, 1) *= 1 + 2e-6;
+  EXPECT_GT(compareScaled(Ja, Jn, s, blocks).worst, kRelTol);
+  Ja = Jn;
+  Ja(0, 2) += 0.5e-12;  // below the floor (1e-6 M_b), within 1e-12 M_b
+  EXPECT_LE(compareScaled(Ja, Jn, s, blocks).worst, kRelTol);
+  Ja(0, 2) += 1.5e-12;
+  EXPECT_GT(compareScaled(Ja, Jn, s, blocks).worst, kRelTol);
+  std::vector<std::vector<char>> in(3, std::vector<char>(3, 1));
+  in[2][2] = 0;
+  MatrixXd Jo = Jn;
+  Jo(2, 2) = 2e-6;  // FD derivative outside the pattern, above the floor
+  EXPECT_GT(compareScaled(Jn, Jo, s, blocks, kFloor, &in).worst_outside, 1.0);
+  Jo(2, 2) = 0.5e-6;  // below the floor
+  EXPECT_LE(compareScaled(Jn, Jo, s, blocks, kFloor, &in).worst_outside, 1.0);
 }
 
 // ------------------------------------------------------------------------------------------------ rotations
@@ -377,8 +400,6 @@ TEST(JacobianHertz, NormalForceWithDampingMatchesFiniteDifferences) {
                             hd)[0];
       Jn(0, 1) = richardson([&](double h) { return VectorXd::Constant(1, hertzNormalForce<double>(law, delta, rate + h)); },
                             hv)[0];
-      VectorXd s(2);
-      s << delta, vs;
       std::ostringstream what;
       what << "hertz delta/r " << rel << " rate " << rate;
       // per-entry relative check (each is an entry of its own, no floor from a neighbour)
@@ -663,7 +684,15 @@ double fdStep(const System& sys, Index c) {
 }
 
 struct AssembledResult {
-  double worst = 0, worst_rel = 0, worst_outside = 0;
+  double worst = 0, worst_rel = 0, worst_outside = 0, noise = 0;
+  long checked = 0, above_floor = 0, outside = 0;
+  int rigs = 0, face = 0, rim = 0, plate = 0, pair = 0;
+  void add(const Comparison& c, const ContactCensus& k) {
+    worst = std::max(worst, c.worst), worst_rel = std::max(worst_rel, c.worst_rel);
+    worst_outside = std::max(worst_outside, c.worst_outside), noise = std::max(noise, c.noise);
+    checked += c.checked, above_floor += c.above_floor, outside += c.outside_checked;
+    ++rigs, face += k.face, rim += k.rim, plate += k.plate, pair += k.pair;
+  }
 };
 
 /// Builds the rig, draws a state with well-separated contacts, and compares jacobian() with FD of rhs().
@@ -724,25 +753,29 @@ void checkAssembled(std::uint64_t seed, const RigOptions& o, bool freeze, const 
       std::vector<std::string> nm(names.begin(), names.begin() + nPart);
       const Comparison cmp = compareScaled(Jas, Jns, Eigen::Map<const VectorXd>(sigma.data(), n), bl, kFloor, &inS, &nm);
       double dummy = 0;
-      expectPass(cmp, what, dummy);
-      res.worst = std::max(res.worst, cmp.worst), res.worst_rel = std::max(res.worst_rel, cmp.worst_rel);
-      res.worst_outside = std::max(res.worst_outside, cmp.worst_outside);
+      expectPass(cmp, what, dummy, false);
+      res.add(cmp, k);
     } else {
       const Comparison cmp = compareScaled(Ja, Jn, Eigen::Map<const VectorXd>(sigma.data(), n), blocks, kFloor, &in, &names);
       double dummy = 0;
-      expectPass(cmp, what, dummy);
-      res.worst = std::max(res.worst, cmp.worst), res.worst_rel = std::max(res.worst_rel, cmp.worst_rel);
-      res.worst_outside = std::max(res.worst_outside, cmp.worst_outside);
+      expectPass(cmp, what, dummy, false);
+      res.add(cmp, k);
     }
-    // Prescribed particles: their force rows are not integrated (zero), the orientation rows follow omega_p.
-    if (o.prescribe)
-      for (int p = 0; p < sys.numParticles(); ++p)
-        if (rig.cfg.prescribed[p]) {
-          for (int q : {0, 1, 2}) EXPECT_EQ(Ja.row(p * D + q).cwiseAbs().maxCoeff(), 0.0) << what;
-          EXPECT_GT(Ja.block(p * D + 3, p * D + 3, 3, 3).cwiseAbs().maxCoeff(), 0.0) << what;
+    // Prescribed particles: dx/dt (and dv/dt, domega/dt) rows are constants (zero rows), dg/dt = 1/2 W(g) omega_p
+    // depends on g only.
+    if (o.prescribe) {
+      for (int p = 0; p < sys.numParticles(); ++p) {
+        if (!rig.cfg.prescribed[p]) continue;
+        for (int q = 0; q < D; ++q) {
+          if (q >= 3 && q < 6) continue;
+          EXPECT_EQ(Ja.row(p * D + q).cwiseAbs().maxCoeff(), 0.0) << what << " row " << q;
         }
-    std::cout << "[ jacobian ]   (" << what << ": n = " << n << ", nnz = " << pat.nnz() << ", contacts face " << k.face
-              << " rim " << k.rim << " plate " << k.plate << " pair " << k.pair << ", attempt " << attempt << ")\n";
+        EXPECT_GT(Ja.block(p * D + 3, p * D + 3, 3, 3).cwiseAbs().maxCoeff(), 0.0) << what;
+        MatrixXd others = Ja.middleRows(p * D + 3, 3);
+        others.middleCols(p * D + 3, 3).setZero();
+        EXPECT_EQ(others.cwiseAbs().maxCoeff(), 0.0) << what << ": dg/dt of a prescribed particle couples to others";
+      }
+    }
     return;
   }
   FAIL() << what << ": no admissible random configuration found";
@@ -768,8 +801,11 @@ void runAssembled(const AssembledCase& ac) {
                        std::to_string(o.nz),
                    res);
   }
-  std::cout << "[ jacobian ] " << ac.name << ": max relative error (above floor) " << res.worst_rel
-            << ", max error measure " << res.worst << ", max outside-pattern |FD|/floor " << res.worst_outside << "\n";
+  std::cout << "[ jacobian ] " << ac.name << ": " << res.rigs << " rigs (contacts: face " << res.face << ", rim " << res.rim
+            << ", plate " << res.plate << ", pair " << res.pair << "), " << res.checked << " pattern entries ("
+            << res.above_floor << " above floor), " << res.outside << " outside; max relative error (above floor) "
+            << res.worst_rel << ", max error measure " << res.worst << ", max outside-pattern |FD|/floor "
+            << res.worst_outside << ", noise " << res.noise << "\n";
 }
 
 TEST(JacobianAssembled, QuasiStaticMaxwell) { runAssembled({"QS maxwell", SolverMode::QuasiStatic, "maxwell", false, false, false, false}); }
