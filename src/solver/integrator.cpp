@@ -176,14 +176,13 @@ std::vector<int> Integrator::rootsFound() const {
   return r;
 }
 
-std::vector<double> Integrator::weightedLocalErrors() const {
-  VectorPtr ele = makeVector(n_, ctx_.get()), ewt = makeVector(n_, ctx_.get());
-  check(CVodeGetEstLocalErrors(mem_, ele.get()), "CVodeGetEstLocalErrors", last_message_);
-  check(CVodeGetErrWeights(mem_, ewt.get()), "CVodeGetErrWeights", last_message_);
-  const double *e = N_VGetArrayPointer(ele.get()), *w = N_VGetArrayPointer(ewt.get());
-  std::vector<double> r(n_);
-  for (long k = 0; k < n_; ++k) r[k] = e[k] * w[k];
-  return r;
+const std::vector<double>& Integrator::weightedLocalErrors() {
+  if (!ele_) ele_ = makeVector(n_, ctx_.get()), ewt_ = makeVector(n_, ctx_.get()), weighted_.resize(n_);
+  check(CVodeGetEstLocalErrors(mem_, ele_.get()), "CVodeGetEstLocalErrors", last_message_);
+  check(CVodeGetErrWeights(mem_, ewt_.get()), "CVodeGetErrWeights", last_message_);
+  const double *e = N_VGetArrayPointer(ele_.get()), *w = N_VGetArrayPointer(ewt_.get());
+  for (long k = 0; k < n_; ++k) weighted_[k] = e[k] * w[k];
+  return weighted_;
 }
 
 double Integrator::lastStep() const {

@@ -60,7 +60,7 @@ class Integrator {
   double lastStep() const;
   /// Local error estimate of the last step times the error weights, per component (|.| > 1 limits the step):
   /// which state components set the step size.
-  std::vector<double> weightedLocalErrors() const;
+  const std::vector<double>& weightedLocalErrors();
   IntegratorStats stats() const;  ///< summed over re-initialisations
   Timers& timers() { return timers_; }
   const Timers& timers() const { return timers_; }
@@ -83,6 +83,8 @@ class Integrator {
   long n_;
   ContextPtr ctx_;
   VectorPtr y_, q_, atol_;
+  VectorPtr ele_, ewt_;             // local error estimate and weights (weightedLocalErrors)
+  std::vector<double> weighted_;
   MatrixPtr A_;
   LinSolPtr ls_;
   void* mem_ = nullptr;

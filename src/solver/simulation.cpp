@@ -124,7 +124,7 @@ class Runner {
   }
 
   void noteLimiter() {
-    const std::vector<double> e = integ_->weightedLocalErrors();
+    const std::vector<double>& e = integ_->weightedLocalErrors();
     const Index k = std::max_element(e.begin(), e.end(), [](double a, double b) { return std::abs(a) < std::abs(b); }) -
                     e.begin();
     const Index D = sys_.dofs(), nparticle = Index(sys_.numParticles()) * D;
