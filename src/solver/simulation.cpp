@@ -161,18 +161,20 @@ class Runner {
     return m.bond_energy_J + m.contact_energy_J + m.kinetic_energy_J;
   }
 
-  void breakBond(double t, int b, bool shear, int generation) {
+  /// Removes bond b at the current state, whose stored energy is e_before; returns the stored energy after.
+  double breakBond(double t, int b, bool shear, int generation, double e_before) {
     const auto st = bondStresses(sys_.bondLaw(b), sys_.bondSpringForces(b, y_.data()));
     // Energy lost with the bond: the stored energy before minus after removal at the same state (includes the
     // Hertz energy of a sphere–sphere contact that takes over if the pair overlaps).
-    const double e0 = storedEnergy(t, y_.data());
     sys_.breakBond(b);
-    broken_energy_ += e0 - storedEnergy(t, y_.data());
+    const double e_after = storedEnergy(t, y_.data());
+    broken_energy_ += e_before - e_after;
     R_.bond_break_time[b] = t;
     R_.bond_break_mode[b] = shear ? "shear" : "tensile";
     EventRecord e{t, sys_.plate().displacement(t), shear ? "bond_shear" : "bond_tensile", b, -1, "bond",
                   st[0], st[1], generation};
     R_.events.push_back(e);
+    return e_after;
   }
 
   /// The most overloaded intact bond (root value < 0), or -1.
@@ -233,13 +235,14 @@ class Runner {
     const double w0 = wallNow(), h_before = integ_->lastStep();
     EventCost cost;
     cost.t = t;
-    for (const auto& [b, shear] : broke) breakBond(t, b, shear, 0);
+    double e = storedEnergy(t, y_.data());  // stored energy of the current state, kept up to date below
+    for (const auto& [b, shear] : broke) e = breakBond(t, b, shear, 0, e);
     cost.bonds = static_cast<int>(broke.size());
     bool relaxed = false;
     if (relaxer_) {
       std::vector<double> y_before;
       for (int generation = 1;; ++generation) {
-        const double e0 = storedEnergy(t, y_.data());
+        const double e0 = e;
         y_before = y_;
         const RelaxationStats rs = relaxer_->relax(t, y_.data(), h_before);
         cost.relax_iterations += rs.iterations;
@@ -249,18 +252,18 @@ class Runner {
           ++R_.relax_failures;
           break;
         }
-        event_loss_ += e0 - storedEnergy(t, y_.data());
+        e = storedEnergy(t, y_.data());
+        event_loss_ += e0 - e;
         relaxed = true;
         const auto [b, shear] = mostOverloaded(t);
         if (b < 0) break;
-        breakBond(t, b, shear, generation);
+        e = breakBond(t, b, shear, generation, e);
         ++cost.bonds;
         relaxed = false;
       }
       if (relaxed) {
-        const double e0 = storedEnergy(t, y_.data());
         relaxed = relaxer_->startOnSlowManifold(t, y_.data(), h_before);
-        event_loss_ += e0 - storedEnergy(t, y_.data());
+        if (relaxed) event_loss_ += e - storedEnergy(t, y_.data());
       }
     }
     sys_.rebase(y_.data());

@@ -108,8 +108,6 @@ class System {
   std::pair<int, int> bondEnds(int b) const { return {bi_[b], bj_[b]}; }
   /// Spring forces f^el of bond b (6) at state y.
   Vec6 bondSpringForces(int b, const double* y) const;
-  /// Stored energy of bond b at state y [J].
-  double bondEnergy(int b, const double* y) const;
   /// Removes bond b from the force balance (its pattern entries stay as explicit zeros).
   void breakBond(int b);
   /// Rebase every orientation: R_ref <- R(g) R_ref, g <- 0 (state and bond references updated).
@@ -124,6 +122,7 @@ class System {
  private:
   struct Slots;  // CSC slots of one two-particle interaction
   void buildPattern();
+  void resetLoads();
   template <class Tally>
   void accumulateLoads(double t, const double* y, double* ydot, Tally& tally);
 

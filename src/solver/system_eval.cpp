@@ -22,15 +22,20 @@ struct Tally {
 
 }  // namespace
 
+// Particle load accumulators start from the external loads.
+void System::resetLoads() {
+  for (std::size_t p = 0; p < F_.size(); ++p) F_[p].setZero(), T_[p].setZero();
+  for (std::size_t p = 0; p < fext_.size(); ++p) F_[p] += fext_[p];
+  for (std::size_t p = 0; p < text_.size(); ++p) T_[p] += text_[p];
+}
+
 // One pass over all interactions: particle loads into F_, T_; Maxwell rates into ydot (if given); tallies.
 template <class Tl>
 void System::accumulateLoads(double t, const double* y, double* ydot, Tl& tally) {
   constexpr bool kTally = !std::is_same_v<Tl, std::nullptr_t>;
   const bool inertial = D_ == 12;
   const int np = numParticles();
-  for (int p = 0; p < np; ++p) F_[p].setZero(), T_[p].setZero();
-  for (std::size_t p = 0; p < fext_.size(); ++p) F_[p] += fext_[p];
-  for (std::size_t p = 0; p < text_.size(); ++p) T_[p] += text_[p];
+  resetLoads();
   auto vel = [&](int p) { return Map3(y + Index(p) * D_ + 6); };
   auto omg = [&](int p) { return Map3(y + Index(p) * D_ + 9); };
 
@@ -128,9 +133,7 @@ void System::jacobian(double t, const double* y, double* vals, bool freeze_inter
   const int rowOff = inertial ? 6 : 0;  // rows of the force/torque balance: dx/dt, dg/dt (QS) or dv/dt, dw/dt
   const int np = numParticles();
   std::fill(vals, vals + pattern_.nnz(), 0.0);
-  for (int p = 0; p < np; ++p) F_[p].setZero(), T_[p].setZero();
-  for (std::size_t p = 0; p < fext_.size(); ++p) F_[p] += fext_[p];  // totals for the own terms below
-  for (std::size_t p = 0; p < text_.size(); ++p) T_[p] += text_[p];
+  resetLoads();  // the totals are needed by the own terms below
 
   // Row scaling of a particle's (F, T) rows into its state rows: QS diag(1/c) and 1/2 W(g)/c_r, inertial 1/m, 1/I.
   auto rowScale = [&](int p) {
@@ -339,13 +342,6 @@ Vec6 System::bondSpringForces(int b, const double* y) const {
   const auto kin = bondKinematics<double>(ref_[b], Map3(yi), Map3(yi + 3), Map3(yj), Map3(yj + 3));
   const Vec6 w = woff_[b] >= 0 ? Vec6(Eigen::Map<const Vec6>(y + woff_[b])) : Vec6::Zero();
   return springForces<double>(law_[b], kin.u, w);
-}
-
-double System::bondEnergy(int b, const double* y) const {
-  const double *yi = y + Index(bi_[b]) * D_, *yj = y + Index(bj_[b]) * D_;
-  const auto kin = bondKinematics<double>(ref_[b], Map3(yi), Map3(yi + 3), Map3(yj), Map3(yj + 3));
-  const Vec6 w = woff_[b] >= 0 ? Vec6(Eigen::Map<const Vec6>(y + woff_[b])) : Vec6::Zero();
-  return ibond::bondEnergy(law_[b], kin.u, w);
 }
 
 void System::quadratureRates(double t, const double* y, double* q) {
