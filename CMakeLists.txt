@@ -27,7 +27,7 @@ add_library(ibond_lib STATIC ${IBOND_MODEL_SOURCES} ${IBOND_CORE_SOURCES})
 target_include_directories(ibond_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR} ${KLU_INCLUDE_DIR})
 target_link_libraries(ibond_lib PUBLIC
   Eigen3::Eigen
-  SUNDIALS::cvodes_shared SUNDIALS::sunlinsolklu_shared SUNDIALS::sunmatrixsparse_shared SUNDIALS::nvecserial_shared
+  SUNDIALS::cvodes_shared SUNDIALS::idas_shared SUNDIALS::sunlinsolklu_shared SUNDIALS::sunmatrixsparse_shared SUNDIALS::nvecserial_shared
   ${KLU_LIBRARY} tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
 
 file(GLOB IBOND_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)

@@ -64,6 +64,9 @@ struct SegmentInput {
 };
 
 enum class SolverMode { QuasiStatic, Inertial };
+/// Which SUNDIALS integrator: auto = IDAS in the quasi-static mode (slaved particle coordinates out of the error
+/// test), CVODES in the inertial mode.
+enum class IntegratorChoice { Auto, Cvode, Ida };
 
 struct SolverInput {
   SolverMode mode = SolverMode::QuasiStatic;
@@ -75,6 +78,8 @@ struct SolverInput {
   double max_step_s = 1e-2;
   double relaxation_time_s = 1e-7;         ///< quasi-static mode: relaxation time of the stiffest bond mode
   int max_order = 5;
+  IntegratorChoice integrator = IntegratorChoice::Auto;
+  int max_newton_iterations = 0;           ///< per step attempt; 0: the SUNDIALS default (CVODES 3, IDAS 4)
   bool relax_at_events = true;             ///< quasi-static mode: Newton relaxation after breakage
   std::string klu_ordering = "amd";       ///< amd | colamd | natural
   double contact_search_gap_ratio = 0.0;   ///< sphere–sphere contact candidates besides bonded pairs: gap < ratio (r_i + r_j)

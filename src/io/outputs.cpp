@@ -57,6 +57,13 @@ std::string eventsCsv(const RunResult& r) {
   return out;
 }
 
+std::string stepsCsv(const RunResult& r) {
+  std::string out = "time_s,step_size_s,newton_convergence_failures,error_test_failures\n";
+  for (const StepRecord& s : r.step_log)
+    out += fmt::format("{:.15g},{:.6g},{},{}\n", s.t, s.h, s.newton_conv_fails, s.err_test_fails);
+  return out;
+}
+
 }  // namespace
 
 nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Segment>& segs, const RunResult& r) {
@@ -65,6 +72,7 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
   j["case"] = c.file.string();
   j["title"] = c.title;
   j["mode"] = sys.mode() == SolverMode::QuasiStatic ? "quasi-static" : "inertial";
+  j["integrator"] = r.integrator;
   j["particles"] = sys.numParticles();
   j["bonds"] = sys.numBonds();
   j["equations"] = sys.size();
@@ -75,7 +83,7 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
     bonds_broken += e.kind.rfind("bond_", 0) == 0;
     contact_events += e.kind.rfind("contact_", 0) == 0;
   }
-  j["cvode"] = {{"steps", s.steps},           {"rhs_evals", s.rhs_evals},
+  j["integrator_counters"] = {{"steps", s.steps},           {"rhs_evals", s.rhs_evals},
                 {"jacobian_evals", s.jac_evals}, {"linear_setups", s.lin_setups},
                 {"newton_iterations", s.newton_iters}, {"newton_convergence_failures", s.newton_conv_fails},
                 {"error_test_failures", s.err_test_fails}, {"root_function_evals", s.root_evals},
@@ -119,7 +127,7 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
                  {"root_functions", t.roots},
                  {"event_handling", t.events},
                  {"klu_share_of_wall", (t.klu_setup + t.klu_solve) / r.wall_s},
-                 {"cvode_klu_factorizations", t.klu_factorizations}};
+                 {"integrator_klu_factorizations", t.klu_factorizations}};
   if (!r.samples.empty()) {
     const Sample& e = r.samples.back();
     const Balance b = balance(e);
@@ -162,6 +170,7 @@ void writeOutputs(const std::filesystem::path& dir, const Case& c, const Agglome
   std::filesystem::create_directories(dir);
   writeFileAtomic(dir / "force_displacement.csv", forceDisplacementCsv(r));
   writeFileAtomic(dir / "events.csv", eventsCsv(r));
+  writeFileAtomic(dir / "steps.csv", stepsCsv(r));
   writeFileAtomic(dir / "solver_stats.json", runSummary(c, sys, segs, r).dump(2) + "\n");
   std::string parts = "id,x_m,y_m,z_m,radius_m\n";
   const int D = sys.dofs();

@@ -1,11 +1,18 @@
-// ibond::Integrator — a thin C++ wrapper over CVODES (BDF, Newton, SUNLinSol_KLU on a CSC SUNSparseMatrix).
-// RAII for every SUNDIALS handle; callbacks are std::function; exceptions thrown in a callback are caught before
-// they reach C, CVODE gets -1 (unrecoverable) and the exception is re-thrown from advance(). Every return flag is
-// checked. Counters are summed over re-initialisations (CVodeReInit resets CVODE's own).
-// Quadratures (CVODES, under error control with rtol and quadrature_atol) integrate the energy rates of the balance.
+// ibond::Integrator — a thin C++ interface over the two SUNDIALS BDF integrators ibond uses, both with Newton
+// iteration and SUNLinSol_KLU on a CSC SUNSparseMatrix built from the system's analytic Jacobian:
+//   CVODES  y' = f(t, y)                      (cvode_integrator.cpp): the inertial mode, and the quasi-static mode
+//                                               when every component is to be under error control;
+//   IDAS    F(t, y, y') = f(t, y) - y' = 0    (ida_integrator.cpp): the same ODE written implicitly, so that
+//           components may be excluded from the local error test (IDASetSuppressAlg): the quasi-static mode's
+//           slaved particle coordinates (see simulation.hpp). The Newton iteration still converges them.
+// Both: RAII for every SUNDIALS handle; callbacks are std::function; an exception thrown in a callback is caught
+// before it reaches C (SUNDIALS gets -1, unrecoverable) and re-thrown from the call that returned. Every return
+// flag is checked. Counters are summed over re-initialisations. Quadratures (under error control with
+// quadrature_rtol / quadrature_atol) integrate the energy rates of the balance.
 #pragma once
 #include <exception>
 #include <functional>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -19,20 +26,25 @@ struct IntegratorStats {
        err_test_fails = 0, root_evals = 0, reinits = 0;
 };
 
+enum class IntegratorKind { Cvode, Ida };
+
 class Integrator {
  public:
   struct Callbacks {
     std::function<void(double t, const double* y, double* ydot)> rhs;
-    std::function<void(double t, const double* y, double* csc_values)> jacobian;
+    std::function<void(double t, const double* y, double* csc_values)> jacobian;  ///< df/dy
     std::function<void(double t, const double* y, double* g)> roots;  ///< may be empty (no roots)
     std::function<void(double t, const double* y, double* q)> quadratures;  ///< may be empty
   };
   struct Options {
     double rtol = 1e-6;
     std::vector<double> atol;  ///< per component
+    /// Per component: 1 = in the local error test, 0 = excluded (IDAS only; empty = all in the test).
+    std::vector<char> error_controlled;
     double max_step = 0;       ///< 0: no limit
     int max_order = 5;
-    long max_steps = 100000;   ///< per advance() call
+    int max_newton_iterations = 0;  ///< per step attempt; 0: the SUNDIALS default (CVODES 3, IDAS 4)
+    long max_steps = 100000;   ///< per step() call
     std::string klu_ordering = "amd";
     int num_roots = 0;
     std::vector<int> root_directions;
@@ -42,56 +54,74 @@ class Integrator {
   };
   enum class Status { Step, Root, StopTime };
 
-  Integrator(const SparsePattern& pattern, Callbacks cb, Options opt, double t0, const double* y0);
-  ~Integrator();
+  virtual ~Integrator() = default;
   Integrator(const Integrator&) = delete;
   Integrator& operator=(const Integrator&) = delete;
 
-  /// One internal step (CV_ONE_STEP) towards tstop; t and y receive the reached time and state (at a root: the
-  /// root time and the interpolated state).
-  Status step(double& t, double* y);
-  void setStopTime(double tstop);
-  /// Re-initialises at (t, y) keeping the quadratures q; h0 > 0 sets the first step (0: CVODE's estimate).
-  void reinit(double t, const double* y, const double* q, double h0);
+  /// One internal step towards the stop time; t and y receive the reached time and state (at a root: the root
+  /// time and the interpolated state).
+  virtual Status step(double& t, double* y) = 0;
+  virtual void setStopTime(double tstop) = 0;
+  /// Re-initialises at (t, y) keeping the quadratures q; h0 > 0 sets the first step (0: the integrator's estimate).
+  virtual void reinit(double t, const double* y, const double* q, double h0) = 0;
   /// Interpolated state / quadratures at t within the last step.
-  void interpolate(double t, double* y) const;
-  void interpolateQuadratures(double t, double* q) const;
-  std::vector<int> rootsFound() const;
-  double lastStep() const;
-  /// Local error estimate of the last step times the error weights, per component (|.| > 1 limits the step):
-  /// which state components set the step size.
-  const std::vector<double>& weightedLocalErrors();
+  virtual void interpolate(double t, double* y) const = 0;
+  virtual void interpolateQuadratures(double t, double* q) const = 0;
+  virtual std::vector<int> rootsFound() const = 0;
+  virtual double lastStep() const = 0;
+  /// Local error estimate of the last step times the error weights, per component (|.| > 1 limits the step;
+  /// components outside the error test give 0): which state components set the step size.
+  virtual const std::vector<double>& weightedLocalErrors() = 0;
   IntegratorStats stats() const;  ///< summed over re-initialisations
   Timers& timers() { return timers_; }
   const Timers& timers() const { return timers_; }
   long numEquations() const { return n_; }
 
- private:
-  static int rhsC(double t, N_Vector y, N_Vector yd, void* self);
-  static int jacC(double t, N_Vector y, N_Vector fy, SUNMatrix J, void* self, N_Vector, N_Vector, N_Vector);
-  static int rootC(double t, N_Vector y, double* g, void* self);
-  static int quadC(double t, N_Vector y, N_Vector q, void* self);
-  static void errC(int code, const char* module, const char* fn, char* msg, void* self);
+ protected:
+  Integrator(const SparsePattern& pattern, Callbacks cb, Options opt);
+  virtual IntegratorStats current() const = 0;  ///< counters since the last re-initialisation
+  /// Runs f inside a C callback: 0 on success, -1 (unrecoverable) with the exception kept for call().
   template <class F>
-  int guard(F&& f);
-  void call(int flag, const char* what);
-  IntegratorStats current() const;
+  int guard(F&& f) {
+    try {
+      f();
+      return 0;
+    } catch (...) {
+      pending_ = std::current_exception();
+      return -1;
+    }
+  }
+  /// Checks a SUNDIALS flag: re-throws a pending callback exception, or throws SolverError with the message.
+  void call(int flag, const char* what) const;
+  void finishInterval();  ///< before a re-initialisation: books the counters of the interval
 
   const SparsePattern& pattern_;
   Callbacks cb_;
   Options opt_;
   long n_;
   ContextPtr ctx_;
-  VectorPtr y_, q_, atol_;
-  VectorPtr ele_, ewt_;             // local error estimate and weights (weightedLocalErrors)
-  std::vector<double> weighted_;
-  MatrixPtr A_;
-  LinSolPtr ls_;
-  void* mem_ = nullptr;
-  IntegratorStats done_;  // counters of finished re-initialisation intervals
   Timers timers_;
-  std::exception_ptr pending_;
   std::string last_message_;
+  FlagNameFn flag_name_ = nullptr;
+  std::vector<double> weighted_;
+
+ private:
+  IntegratorStats done_;  // counters of finished re-initialisation intervals
+  mutable std::exception_ptr pending_;
 };
+
+/// Wall clock [s] for the time split.
+double wallClock();
+
+std::unique_ptr<Integrator> makeCvodeIntegrator(const SparsePattern& pattern, Integrator::Callbacks cb,
+                                                Integrator::Options opt, double t0, const double* y0);
+std::unique_ptr<Integrator> makeIdaIntegrator(const SparsePattern& pattern, Integrator::Callbacks cb,
+                                              Integrator::Options opt, double t0, const double* y0);
+inline std::unique_ptr<Integrator> makeIntegrator(IntegratorKind kind, const SparsePattern& pattern,
+                                                  Integrator::Callbacks cb, Integrator::Options opt, double t0,
+                                                  const double* y0) {
+  return kind == IntegratorKind::Ida ? makeIdaIntegrator(pattern, std::move(cb), std::move(opt), t0, y0)
+                                     : makeCvodeIntegrator(pattern, std::move(cb), std::move(opt), t0, y0);
+}
 
 }  // namespace ibond

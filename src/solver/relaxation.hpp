@@ -7,7 +7,7 @@
 // || h_ref f_s ||_WRMS < tol, i.e. the residual velocity moves no component by more than tol of its error weight
 // within the first restart step h_ref.
 // Slow-manifold start: at equilibrium f_s = 0, but the loaded solution drifts, ydot_s = -J_ss^-1 (df_s/dt + J_sw
-// w'). The state is shifted by J_ss^-1 (ydot_s - f_s) so that f_s(y0) equals that drift: CVODE's first predictor is
+// w'). The state is shifted by J_ss^-1 (ydot_s - f_s) so that f_s(y0) equals that drift: the BDF first predictor is
 // then right and BDF restarts at a large step instead of climbing back from ~t_relax.
 #pragma once
 #include <vector>

@@ -2,7 +2,6 @@
 #include "solver/simulation.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -13,8 +12,10 @@
 namespace ibond {
 namespace {
 
-double wallNow() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+IntegratorKind integratorKind(SolverMode mode, IntegratorChoice c) {
+  if (c == IntegratorChoice::Cvode) return IntegratorKind::Cvode;
+  if (c == IntegratorChoice::Ida) return IntegratorKind::Ida;
+  return mode == SolverMode::QuasiStatic ? IntegratorKind::Ida : IntegratorKind::Cvode;
 }
 
 /// Everything the loop carries between steps.
@@ -37,11 +38,19 @@ class Runner {
     o.atol = atol;
     o.max_step = s.solver.max_step_s;
     o.max_order = s.solver.max_order;
+    o.max_newton_iterations = s.solver.max_newton_iterations;
+    const IntegratorKind kind = integratorKind(sys.mode(), s.solver.integrator);
+    if (kind == IntegratorKind::Ida && sys.mode() == SolverMode::QuasiStatic) {
+      // The overdamped particle coordinates are slaved to the Maxwell variables and the plate (they relax in
+      // t_relax << h): out of the local error test, converged by Newton at every step (see simulation.hpp).
+      o.error_controlled = sys.slavedCoordinatesMask();
+    }
     o.klu_ordering = s.solver.klu_ordering;
     o.num_roots = sys.numRoots();
     o.root_directions = sys.rootDirections();
     o.num_quadratures = kNumQuadratures;
-    integ_.emplace(sys.pattern(), cb, o, segs[0].t_start, y_.data());
+    integ_ = makeIntegrator(kind, sys.pattern(), cb, o, segs[0].t_start, y_.data());
+    R_.integrator = kind == IntegratorKind::Ida ? "idas" : "cvodes";
     if (sys.mode() == SolverMode::QuasiStatic && s.solver.relax_at_events)
       relaxer_.emplace(sys, s.solver.rtol, atol, s.solver.klu_ordering);
     R_.bond_break_time.assign(sys.numBonds(), std::numeric_limits<double>::quiet_NaN());
@@ -51,7 +60,7 @@ class Runner {
   }
 
   RunResult run() {
-    const double w0 = wallNow();
+    const double w0 = wallClock();
     double t = segs_[0].t_start;
     if (relaxer_ && sys_.plate().displacement(t) > 0) settle(t);
     record(t, y_.data(), q_.data());
@@ -69,7 +78,7 @@ class Runner {
     R_.stats = integ_->stats();
     R_.timers = integ_->timers();
     R_.timers.events += event_wall_;
-    R_.wall_s = wallNow() - w0;
+    R_.wall_s = wallClock() - w0;
     return std::move(R_);
   }
 
@@ -94,7 +103,7 @@ class Runner {
     int next = 1;
     for (;;) {
       const auto status = integ_->step(t, y_.data());
-      noteStep();
+      noteStep(t);
       for (; next <= s_.samples_per_segment; ++next) {
         const double ts = next == s_.samples_per_segment ? seg.t_end : seg.t_start + next * dt;
         if (ts > t) break;
@@ -108,14 +117,16 @@ class Runner {
     }
   }
 
-  void noteStep() {
-    const long nst = integ_->stats().steps;
+  void noteStep(double t) {
+    const IntegratorStats st = integ_->stats();
+    const long nst = st.steps;
     if (nst == last_nst_) return;
     last_nst_ = nst;
     if (nst > s_.solver.max_steps)
-      throw SolverError("more than solver.max_steps = " + std::to_string(s_.solver.max_steps) + " CVODE steps");
+      throw SolverError("more than solver.max_steps = " + std::to_string(s_.solver.max_steps) + " integrator steps");
     const double h = integ_->lastStep();
     R_.step_sizes.push_back(h);
+    R_.step_log.push_back({t, h, st.newton_conv_fails, st.err_test_fails});
     noteLimiter();
     if (pending_) {
       ++pending_->steps_to_recover;
@@ -140,7 +151,7 @@ class Runner {
 
   void closePending() {
     if (!pending_) return;
-    pending_->wall_s = wallNow() - pending_wall0_;
+    pending_->wall_s = wallClock() - pending_wall0_;
     R_.event_costs.push_back(*pending_);
     pending_.reset();
   }
@@ -232,7 +243,7 @@ class Runner {
       return;
     }
     closePending();
-    const double w0 = wallNow(), h_before = integ_->lastStep();
+    const double w0 = wallClock(), h_before = integ_->lastStep();
     EventCost cost;
     cost.t = t;
     double e = storedEnergy(t, y_.data());  // stored energy of the current state, kept up to date below
@@ -247,7 +258,7 @@ class Runner {
         const RelaxationStats rs = relaxer_->relax(t, y_.data(), h_before);
         cost.relax_iterations += rs.iterations;
         R_.relax_factorizations += rs.factorizations;
-        if (!rs.converged) {  // keep the unrelaxed state: CVODE resolves the transient itself
+        if (!rs.converged) {  // keep the unrelaxed state: the integrator resolves the transient
           y_ = y_before;
           ++R_.relax_failures;
           break;
@@ -268,7 +279,7 @@ class Runner {
     }
     sys_.rebase(y_.data());
     integ_->reinit(t, y_.data(), q_.data(), relaxed ? h_before : 0.0);
-    event_wall_ += wallNow() - w0;
+    event_wall_ += wallClock() - w0;
     pending_ = cost;
     pending_h_ = h_before;
     pending_wall0_ = w0;
@@ -276,7 +287,7 @@ class Runner {
 
   void progress(double t) {
     if (!s_.progress) return;
-    const double now = wallNow();
+    const double now = wallClock();
     if (now - last_progress_ < 2.0) return;
     if (last_progress_ == 0) start_wall_ = now;
     last_progress_ = now;
@@ -293,7 +304,7 @@ class Runner {
   const RunSettings& s_;
   Index n_;
   std::vector<double> y_, ys_, q_, qs_;
-  std::optional<Integrator> integ_;
+  std::unique_ptr<Integrator> integ_;
   std::optional<Relaxer> relaxer_;
   RunResult R_;
   double event_loss_ = 0, broken_energy_ = 0, event_wall_ = 0, initial_energy_ = 0;

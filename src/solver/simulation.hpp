@@ -1,4 +1,11 @@
-// A compression test run: the protocol segments integrated by CVODE, events handled, curve and statistics recorded.
+// A compression test run: the protocol segments integrated, events handled, curve and statistics recorded.
+//
+// Integrator (integrator.hpp): IDAS in the quasi-static mode, CVODES in the inertial mode (solver.integrator).
+// In the quasi-static mode the particle coordinates are slaved: they relax in t_relax << h towards the
+// equilibrium set by the Maxwell variables w and the plate, so they are taken out of IDAS' local error test
+// (Newton still converges them at every step) and the step size follows w and the event times. Under CVODES
+// every kink of the quasi-static path (contact onset, a freed particle) cut the step through the error test:
+// measured on the default case, 2 520 steps against 749 (scripts/bench).
 //
 // Event handling (the cost this design is built around):
 //  - contact onset/release (sphere–pin, sphere–plate, sphere–sphere): the force is continuous at delta = 0 and
@@ -8,8 +15,8 @@
 //    the new topology is relaxed to equilibrium at the event time (relaxation.hpp), bonds overloaded in the
 //    relaxed state break one at a time, most overloaded first, each followed by a new relaxation (the cascade is
 //    resolved before integration resumes), the dissipated energy is booked, the state is put on the slow manifold
-//    and CVODE restarts at the step it had before the event. In the inertial mode the ringing is physical and
-//    CVODE restarts from its own initial-step estimate;
+//    and the integrator restarts at the step it had before the event. In the inertial mode the ringing is
+//    physical and CVODES restarts from its own initial-step estimate;
 //  - rotation rebase (|g| = 1) and protocol segment ends (plate velocity jumps): re-initialisation.
 // The KLU symbolic analysis is never redone: broken bonds keep their pattern entries as explicit zeros.
 #pragma once
@@ -60,15 +67,23 @@ struct StepLimiters {
   std::vector<long> per_particle;  ///< counts by particle index (position/rotation/velocity components)
 };
 
+/// One accepted step: the time reached, its size and the failure counters so far (steps.csv).
+struct StepRecord {
+  double t = 0, h = 0;
+  long newton_conv_fails = 0, err_test_fails = 0;
+};
+
 struct RunResult {
   std::vector<Sample> samples;
   std::vector<EventRecord> events;
   std::vector<EventCost> event_costs;
-  std::vector<double> step_sizes;       ///< every accepted CVODE step [s]
+  std::vector<double> step_sizes;       ///< every accepted step [s]
+  std::vector<StepRecord> step_log;
   std::vector<double> bond_break_time;  ///< per bond, NaN if intact
   std::vector<std::string> bond_break_mode;
   std::vector<double> final_state;
   IntegratorStats stats;
+  std::string integrator;  ///< "cvodes" or "idas"
   Timers timers;
   double wall_s = 0;
   double explicit_step_s = 0;

@@ -45,10 +45,10 @@ LinSolPtr makeKlu(N_Vector y, SUNMatrix A, const std::string& ordering, SUNConte
   return owner;
 }
 
-void check(int flag, const char* what, const std::string& detail) {
+void check(int flag, const char* what, const std::string& detail, FlagNameFn names) {
   if (flag >= 0) return;
   std::string msg = std::string(what) + " failed: ";
-  const char* name = CVodeGetReturnFlagName(flag);
+  const char* name = (names ? names : CVodeGetReturnFlagName)(flag);
   msg += name ? name : "flag";
   free(const_cast<char*>(name));
   msg += " (" + std::to_string(flag) + ")";

@@ -33,8 +33,12 @@ void copyPattern(const SparsePattern& p, SUNMatrix A);
 /// KLU on A with the given ordering ("amd", "colamd", "natural").
 LinSolPtr makeKlu(N_Vector y, SUNMatrix A, const std::string& ordering, SUNContext ctx);
 
-/// Throws SolverError("<what> failed: <flag name> (<flag>) <detail>") when flag < 0.
-void check(int flag, const char* what, const std::string& detail = "");
+/// The package's flag-name function (CVodeGetReturnFlagName, IDAGetReturnFlagName): a malloc'ed string.
+using FlagNameFn = char* (*)(long int);
+
+/// Throws SolverError("<what> failed: <flag name> (<flag>) <detail>") when flag < 0; names come from `names`
+/// (CVODES' when null).
+void check(int flag, const char* what, const std::string& detail = "", FlagNameFn names = nullptr);
 
 /// Wall-clock time accumulated per category [s] (used for the time split in solver_stats.json).
 struct Timers {

@@ -1,4 +1,4 @@
-// The agglomerate as one ODE system y' = f(t, y) for CVODE, with its analytic sparse Jacobian and root functions.
+// The agglomerate as one ODE system y' = f(t, y) for CVODES / IDAS (integrator.hpp), with its analytic sparse Jacobian and root functions.
 //
 // State (SI units), particle p first, then the Maxwell internal variables of every bond b:
 //   quasi-static mode (D = 6):  [x_p (m), g_p (1)]                        overdamped, no inertia:
@@ -15,6 +15,7 @@
 // geometric terms) into CSC slots precomputed at construction. Broken bonds keep their pattern entries as
 // explicit zeros (the KLU symbolic analysis stays valid) and their frozen w states (dw/dt = 0).
 #pragma once
+#include <algorithm>
 #include <array>
 #include <string>
 #include <vector>
@@ -83,6 +84,13 @@ class System {
   Index internalOffset(int b) const { return woff_[b]; }
   const SparsePattern& pattern() const { return pattern_; }
   void initialState(double* y) const;
+  /// Per component: 0 for the particle coordinates, 1 for the Maxwell variables — the local error test of the
+  /// quasi-static mode under IDAS (the coordinates are slaved, see simulation.hpp).
+  std::vector<char> slavedCoordinatesMask() const {
+    std::vector<char> m(n_, 1);
+    std::fill(m.begin(), m.begin() + Index(numParticles()) * D_, 0);
+    return m;
+  }
   /// Absolute tolerance per component (m, rad, m/s, rad/s) into atol.
   void absoluteTolerances(const SolverInput& s, double* atol) const;
 

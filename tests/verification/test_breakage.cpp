@@ -5,7 +5,7 @@
 // velocity v along the axis) carries f_n = K_n v tau (1 - e^{-t/tau}), K_n = E A / L0, no moment, so its tensile
 // stress is sigma(t) = f_n / A = E v tau (1 - e^{-t/tau}) / L0 and it breaks when sigma = sigma_max:
 //   t_b = -tau ln(1 - sigma_max L0 / (E v tau))        (tau = eta / E).
-// 1. One bond: |t_num - t_b| / t_b < 1e-8 (rtol 1e-10), stress at the event = sigma_max (1e-6).
+// 1. One bond: |t_num - t_b| / t_b < 1e-8 (rtol 1e-11; the quasi-static default integrator, IDAS), stress at the event = sigma_max (1e-6).
 // 2. A chain of 10 bonds, 11 particles on a line with unequal spacings L0_k (a shuffled grading), particle k
 //    prescribed with velocity k v: every bond stretches at the rate v, its stress is E v tau (1 - e^{-t/tau}) / L0_k,
 //    so bond k breaks at t_k = -tau ln(1 - sigma_max L0_k / (E v tau)) (the shortest first). The bond strength is
@@ -68,7 +68,7 @@ Line makeLine(const std::vector<double>& x) {
 
 RunSettings settings(bool relax) {
   RunSettings rs;
-  rs.solver.rtol = 1e-10;
+  rs.solver.rtol = 1e-11;
   rs.solver.atol_position_m = 1e-22;
   rs.solver.atol_angle_rad = 1e-16;
   rs.solver.relax_at_events = relax;

@@ -10,7 +10,8 @@
 // velocity (normal: along the bond axis n0; shear: along t0 / s0) or angular velocity (twist: about n0; bending:
 // about t0 / s0). The exact measures of that motion are u_n = v t, u_s = L0 v t / sqrt(L0^2 + v^2 t^2) and
 // u_t = u_b = sin(Omega t); the total deformation is kept at 1e-3 (L0 or rad) over 5 tau, so u is linear to
-// ~5e-7 and the closed forms above apply. The integration runs in the quasi-static mode with rtol 1e-9.
+// ~5e-7 and the closed forms above apply. The integration runs in the quasi-static mode with rtol 1e-9, by CVODES
+// and (constant rate) by IDAS with the particle coordinates out of the error test, as the quasi-static default.
 // Tolerances: every sample (200 over 5 tau) within 1e-4 relative of the closed form (the brief), and within
 // 1e-6 relative of the exact convolution f = K (u - w), w = 1/tau int_0^t e^{-(t-s)/tau} u(s) ds, evaluated by
 // composite Simpson quadrature for the exact (slightly nonlinear) u(t).
@@ -85,9 +86,10 @@ struct Trace {
   std::vector<Vec6> f;  // spring forces of bond 0
 };
 
-/// Integrates the system from y0 over [0, t_end] with CVODES and samples the spring forces at n equidistant times
-/// (CVODE's interpolant, as runSimulation samples).
-Trace integrate(System& sys, std::vector<double> y, double t_end, int n) {
+/// Integrates the system from y0 over [0, t_end] with CVODES or IDAS and samples the spring forces at n equidistant
+/// times (the integrator's interpolant, as runSimulation samples). IDAS runs as in the quasi-static mode: the
+/// particle coordinates out of the local error test, the Maxwell variables in it.
+Trace integrate(System& sys, std::vector<double> y, double t_end, int n, IntegratorKind kind = IntegratorKind::Cvode) {
   SolverInput si;
   si.rtol = 1e-9;
   si.atol_position_m = 1e-21;
@@ -101,7 +103,9 @@ Trace integrate(System& sys, std::vector<double> y, double t_end, int n) {
   o.rtol = si.rtol;
   o.atol = atol;
   o.max_step = t_end / 20;
-  Integrator integ(sys.pattern(), cb, o, 0.0, y.data());
+  if (kind == IntegratorKind::Ida) o.error_controlled = sys.slavedCoordinatesMask();
+  const auto ip = makeIntegrator(kind, sys.pattern(), cb, o, 0.0, y.data());
+  Integrator& integ = *ip;
   integ.setStopTime(t_end);
   Trace tr;
   std::vector<double> ys(sys.size());
@@ -156,7 +160,9 @@ TEST(MaxwellAnalytic, LawConstantsMatchSection) {
 
 /// Constant stretch rate, one mode at a time: f_k = K r tau (1 - e^{-t/tau}) over 5 tau.
 TEST(MaxwellAnalytic, ConstantRateAllModes) {
+  for (IntegratorKind kind : {IntegratorKind::Cvode, IntegratorKind::Ida})
   for (int k = 0; k < 6; ++k) {
+    const char* iname = kind == IntegratorKind::Ida ? " (IDAS)" : " (CVODES)";
     Pair p = makePair("maxwell");
     const double tau = relaxTime(k), K = stiffness(k), t_end = 5 * tau;
     const bool angular = k >= 3;
@@ -166,7 +172,7 @@ TEST(MaxwellAnalytic, ConstantRateAllModes) {
     System sys(p.agg, p.cfg);
     std::vector<double> y0(sys.size());
     sys.initialState(y0.data());
-    const Trace tr = integrate(sys, y0, t_end, 200);
+    const Trace tr = integrate(sys, y0, t_end, 200, kind);
 
     std::function<double(double)> u;
     if (k == 0) u = [rate](double t) { return rate * t; };
@@ -185,13 +191,13 @@ TEST(MaxwellAnalytic, ConstantRateAllModes) {
         for (int j = 0; j < 6; ++j)
           if (j != k) err_other = std::max(err_other, std::abs(tr.f[i][j]) / closed);
     }
-    std::cout << "[maxwell rate] " << modeName(k) << ": max rel. error vs closed form " << err_closed
+    std::cout << "[maxwell rate] " << modeName(k) << iname << ": max rel. error vs closed form " << err_closed
               << ", vs exact convolution " << err_exact << "\n";
-    EXPECT_LT(err_closed, 1e-4) << modeName(k);
-    EXPECT_LT(err_exact, 1e-6) << modeName(k);
-    EXPECT_LT(err_other, 1e-9) << modeName(k);
+    EXPECT_LT(err_closed, 1e-4) << modeName(k) << iname;
+    EXPECT_LT(err_exact, 1e-6) << modeName(k) << iname;
+    EXPECT_LT(err_other, 1e-9) << modeName(k) << iname;
     // Sanity: the force approaches the plateau K r tau (1 - e^{-5}).
-    EXPECT_NEAR(tr.f.back()[k], K * rate * tau * (1 - std::exp(-5.0)), 1e-4 * K * rate * tau) << modeName(k);
+    EXPECT_NEAR(tr.f.back()[k], K * rate * tau * (1 - std::exp(-5.0)), 1e-4 * K * rate * tau) << modeName(k) << iname;
   }
 }
 

@@ -1,0 +1,176 @@
+// CVODES wrapper: y' = f(t, y), BDF + Newton + KLU, one internal step per step() (CV_ONE_STEP). See integrator.hpp.
+#include <cvodes/cvodes.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include "solver/integrator.hpp"
+
+namespace ibond {
+namespace {
+
+class CvodeIntegrator final : public Integrator {
+ public:
+  CvodeIntegrator(const SparsePattern& pattern, Callbacks cb, Options opt, double t0, const double* y0)
+      : Integrator(pattern, std::move(cb), std::move(opt)) {
+    flag_name_ = CVodeGetReturnFlagName;
+    if (!opt_.error_controlled.empty())
+      for (char c : opt_.error_controlled)
+        if (!c) throw SolverError("CVODES integrator: every component must be under error control (use IDAS)");
+    y_ = makeVector(n_, ctx_.get());
+    std::copy(y0, y0 + n_, N_VGetArrayPointer(y_.get()));
+    atol_ = makeVector(n_, ctx_.get());
+    std::copy(opt_.atol.begin(), opt_.atol.end(), N_VGetArrayPointer(atol_.get()));
+    mem_ = CVodeCreate(CV_BDF, ctx_.get());
+    if (!mem_) throw SolverError("CVodeCreate failed");
+    call(CVodeSetErrHandlerFn(mem_, errC, this), "CVodeSetErrHandlerFn");
+    call(CVodeInit(mem_, rhsC, t0, y_.get()), "CVodeInit");
+    call(CVodeSetUserData(mem_, this), "CVodeSetUserData");
+    call(CVodeSVtolerances(mem_, opt_.rtol, atol_.get()), "CVodeSVtolerances");
+    call(CVodeSetMaxOrd(mem_, opt_.max_order), "CVodeSetMaxOrd");
+    call(CVodeSetMaxNumSteps(mem_, opt_.max_steps), "CVodeSetMaxNumSteps");
+    if (opt_.max_step > 0) call(CVodeSetMaxStep(mem_, opt_.max_step), "CVodeSetMaxStep");
+    A_ = makeSparseMatrix(pattern_, ctx_.get());
+    ls_ = makeTimedSolver(makeKlu(y_.get(), A_.get(), opt_.klu_ordering, ctx_.get()), &timers_, ctx_.get());
+    call(CVodeSetLinearSolver(mem_, ls_.get(), A_.get()), "CVodeSetLinearSolver");
+    call(CVodeSetJacFn(mem_, jacC), "CVodeSetJacFn");
+    if (opt_.max_newton_iterations > 0)
+      call(CVodeSetMaxNonlinIters(mem_, opt_.max_newton_iterations), "CVodeSetMaxNonlinIters");
+    if (opt_.num_roots > 0 && cb_.roots) {
+      call(CVodeRootInit(mem_, opt_.num_roots, rootC), "CVodeRootInit");
+      if (!opt_.root_directions.empty())
+        call(CVodeSetRootDirection(mem_, opt_.root_directions.data()), "CVodeSetRootDirection");
+    }
+    if (opt_.num_quadratures > 0 && cb_.quadratures) {
+      q_ = makeVector(opt_.num_quadratures, ctx_.get());
+      call(CVodeQuadInit(mem_, quadC, q_.get()), "CVodeQuadInit");
+      call(CVodeQuadSStolerances(mem_, opt_.quadrature_rtol, opt_.quadrature_atol), "CVodeQuadSStolerances");
+      call(CVodeSetQuadErrCon(mem_, SUNTRUE), "CVodeSetQuadErrCon");
+    }
+  }
+  ~CvodeIntegrator() override {
+    if (mem_) CVodeFree(&mem_);
+  }
+
+  Status step(double& t, double* y) override {
+    double tret = 0;
+    const int flag = CVode(mem_, t + 1.0, y_.get(), &tret, CV_ONE_STEP);  // tout only gives the direction
+    call(flag, "CVode");
+    t = tret;
+    const double* src = N_VGetArrayPointer(y_.get());
+    std::copy(src, src + n_, y);
+    if (flag == CV_ROOT_RETURN) return Status::Root;
+    if (flag == CV_TSTOP_RETURN) return Status::StopTime;
+    return Status::Step;
+  }
+
+  void setStopTime(double tstop) override { call(CVodeSetStopTime(mem_, tstop), "CVodeSetStopTime"); }
+
+  void reinit(double t, const double* y, const double* q, double h0) override {
+    finishInterval();
+    std::copy(y, y + n_, N_VGetArrayPointer(y_.get()));
+    call(CVodeReInit(mem_, t, y_.get()), "CVodeReInit");
+    if (q_) {
+      std::copy(q, q + opt_.num_quadratures, N_VGetArrayPointer(q_.get()));
+      call(CVodeQuadReInit(mem_, q_.get()), "CVodeQuadReInit");
+    }
+    call(CVodeSetInitStep(mem_, h0), "CVodeSetInitStep");
+  }
+
+  void interpolate(double t, double* y) const override {
+    N_Vector v = N_VMake_Serial(n_, y, ctx_.get());
+    const int flag = CVodeGetDky(mem_, t, 0, v);
+    N_VDestroy(v);
+    call(flag, "CVodeGetDky");
+  }
+
+  void interpolateQuadratures(double t, double* q) const override {
+    if (!q_) return;
+    N_Vector v = N_VMake_Serial(opt_.num_quadratures, q, ctx_.get());
+    const int flag = CVodeGetQuadDky(mem_, t, 0, v);
+    N_VDestroy(v);
+    call(flag, "CVodeGetQuadDky");
+  }
+
+  std::vector<int> rootsFound() const override {
+    std::vector<int> r(opt_.num_roots, 0);
+    if (opt_.num_roots > 0) call(CVodeGetRootInfo(mem_, r.data()), "CVodeGetRootInfo");
+    return r;
+  }
+
+  double lastStep() const override {
+    double h = 0;
+    CVodeGetLastStep(mem_, &h);
+    return h;
+  }
+
+  const std::vector<double>& weightedLocalErrors() override {
+    if (!ele_) ele_ = makeVector(n_, ctx_.get()), ewt_ = makeVector(n_, ctx_.get()), weighted_.resize(n_);
+    call(CVodeGetEstLocalErrors(mem_, ele_.get()), "CVodeGetEstLocalErrors");
+    call(CVodeGetErrWeights(mem_, ewt_.get()), "CVodeGetErrWeights");
+    const double *e = N_VGetArrayPointer(ele_.get()), *w = N_VGetArrayPointer(ewt_.get());
+    for (long k = 0; k < n_; ++k) weighted_[k] = e[k] * w[k];
+    return weighted_;
+  }
+
+ private:
+  IntegratorStats current() const override {
+    IntegratorStats s;
+    long nge = 0;
+    CVodeGetNumSteps(mem_, &s.steps);
+    CVodeGetNumRhsEvals(mem_, &s.rhs_evals);
+    CVodeGetNumJacEvals(mem_, &s.jac_evals);
+    CVodeGetNumLinSolvSetups(mem_, &s.lin_setups);
+    CVodeGetNumNonlinSolvIters(mem_, &s.newton_iters);
+    CVodeGetNumNonlinSolvConvFails(mem_, &s.newton_conv_fails);
+    CVodeGetNumErrTestFails(mem_, &s.err_test_fails);
+    if (opt_.num_roots > 0) CVodeGetNumGEvals(mem_, &nge);
+    s.root_evals = nge;
+    return s;
+  }
+
+  static CvodeIntegrator* self(void* p) { return static_cast<CvodeIntegrator*>(p); }
+  static int rhsC(double t, N_Vector y, N_Vector yd, void* p) {
+    CvodeIntegrator* s = self(p);
+    const double t0 = wallClock();
+    const int r = s->guard([&] { s->cb_.rhs(t, N_VGetArrayPointer(y), N_VGetArrayPointer(yd)); });
+    s->timers_.rhs += wallClock() - t0;
+    return r;
+  }
+  static int jacC(double t, N_Vector y, N_Vector, SUNMatrix J, void* p, N_Vector, N_Vector, N_Vector) {
+    CvodeIntegrator* s = self(p);
+    const double t0 = wallClock();
+    const int r = s->guard([&] {
+      copyPattern(s->pattern_, J);  // SUNMatZero cleared the index arrays
+      s->cb_.jacobian(t, N_VGetArrayPointer(y), SUNSparseMatrix_Data(J));
+    });
+    s->timers_.jacobian += wallClock() - t0;
+    return r;
+  }
+  static int rootC(double t, N_Vector y, double* g, void* p) {
+    CvodeIntegrator* s = self(p);
+    const double t0 = wallClock();
+    const int r = s->guard([&] { s->cb_.roots(t, N_VGetArrayPointer(y), g); });
+    s->timers_.roots += wallClock() - t0;
+    return r;
+  }
+  static int quadC(double t, N_Vector y, N_Vector q, void* p) {
+    CvodeIntegrator* s = self(p);
+    return s->guard([&] { s->cb_.quadratures(t, N_VGetArrayPointer(y), N_VGetArrayPointer(q)); });
+  }
+  static void errC(int code, const char* module, const char* fn, char* msg, void* p) {
+    if (code < 0) self(p)->last_message_ = std::string(module) + "::" + fn + ": " + msg;
+  }
+
+  VectorPtr y_, q_, atol_, ele_, ewt_;
+  MatrixPtr A_;
+  LinSolPtr ls_;
+  void* mem_ = nullptr;
+};
+
+}  // namespace
+
+std::unique_ptr<Integrator> makeCvodeIntegrator(const SparsePattern& pattern, Integrator::Callbacks cb,
+                                                Integrator::Options opt, double t0, const double* y0) {
+  return std::make_unique<CvodeIntegrator>(pattern, std::move(cb), std::move(opt), t0, y0);
+}
+
+}  // namespace ibond

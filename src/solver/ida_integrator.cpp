@@ -1,0 +1,231 @@
+// IDAS wrapper: the ODE y' = f(t, y) written as the implicit system F(t, y, y') = f(t, y) - y' = 0 and integrated
+// by IDAS (variable-order BDF, Newton, KLU), one internal step per step() (IDA_ONE_STEP). See integrator.hpp.
+//   iteration matrix   dF/dy + c_j dF/dy' = J - c_j I,   J = df/dy (the system's analytic Jacobian), c_j = alpha/h
+//   error test         over the components with error_controlled = 1 only (IDASetId + IDASetSuppressAlg);
+//                      the Newton iteration converges every component under the full error weights.
+//   consistent start   y'(t0) = f(t0, y0) (exact for an ODE); the same at every re-initialisation.
+//   first step         unless given: h0 = min(1e-3 s, max_step, 0.5 / ||y'||) in the WRMS norm of ALL components
+//                      (IDAS' own rule, but without the mask: with the slaved components out of the norm a
+//                      start from rest, y'_controlled = 0, would give 1e-3 s whatever the motion).
+#include <idas/idas.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "solver/integrator.hpp"
+
+namespace ibond {
+namespace {
+
+class IdaIntegrator final : public Integrator {
+ public:
+  IdaIntegrator(const SparsePattern& pattern, Callbacks cb, Options opt, double t0, const double* y0)
+      : Integrator(pattern, std::move(cb), std::move(opt)) {
+    flag_name_ = IDAGetReturnFlagName;
+    const auto& cp = pattern_.colPtr();
+    const auto& ri = pattern_.rowIdx();
+    diag_.assign(n_, -1);
+    for (Index c = 0; c < n_; ++c)
+      for (Index k = cp[c]; k < cp[c + 1]; ++k)
+        if (ri[k] == c) diag_[c] = k;
+    for (Index c = 0; c < n_; ++c)
+      if (diag_[c] < 0) throw SolverError("IDAS integrator: the Jacobian pattern lacks diagonal entry " + std::to_string(c));
+    y_ = makeVector(n_, ctx_.get());
+    yp_ = makeVector(n_, ctx_.get());
+    setState(t0, y0);
+    atol_ = makeVector(n_, ctx_.get());
+    std::copy(opt_.atol.begin(), opt_.atol.end(), N_VGetArrayPointer(atol_.get()));
+    mem_ = IDACreate(ctx_.get());
+    if (!mem_) throw SolverError("IDACreate failed");
+    call(IDASetErrHandlerFn(mem_, errC, this), "IDASetErrHandlerFn");
+    call(IDAInit(mem_, resC, t0, y_.get(), yp_.get()), "IDAInit");
+    call(IDASetUserData(mem_, this), "IDASetUserData");
+    call(IDASVtolerances(mem_, opt_.rtol, atol_.get()), "IDASVtolerances");
+    call(IDASetMaxOrd(mem_, opt_.max_order), "IDASetMaxOrd");
+    call(IDASetMaxNumSteps(mem_, opt_.max_steps), "IDASetMaxNumSteps");
+    if (opt_.max_step > 0) call(IDASetMaxStep(mem_, opt_.max_step), "IDASetMaxStep");
+    mask_.assign(n_, 1.0);
+    if (!opt_.error_controlled.empty()) {
+      id_ = makeVector(n_, ctx_.get());
+      double* id = N_VGetArrayPointer(id_.get());
+      for (Index k = 0; k < n_; ++k) id[k] = mask_[k] = opt_.error_controlled[k] ? 1.0 : 0.0;
+      call(IDASetId(mem_, id_.get()), "IDASetId");
+      call(IDASetSuppressAlg(mem_, SUNTRUE), "IDASetSuppressAlg");
+    }
+    A_ = makeSparseMatrix(pattern_, ctx_.get());
+    ls_ = makeTimedSolver(makeKlu(y_.get(), A_.get(), opt_.klu_ordering, ctx_.get()), &timers_, ctx_.get());
+    call(IDASetLinearSolver(mem_, ls_.get(), A_.get()), "IDASetLinearSolver");
+    call(IDASetJacFn(mem_, jacC), "IDASetJacFn");
+    call(IDASetInitStep(mem_, firstStep()), "IDASetInitStep");
+    if (opt_.max_newton_iterations > 0)
+      call(IDASetMaxNonlinIters(mem_, opt_.max_newton_iterations), "IDASetMaxNonlinIters");
+    if (opt_.num_roots > 0 && cb_.roots) {
+      call(IDARootInit(mem_, opt_.num_roots, rootC), "IDARootInit");
+      if (!opt_.root_directions.empty())
+        call(IDASetRootDirection(mem_, opt_.root_directions.data()), "IDASetRootDirection");
+    }
+    if (opt_.num_quadratures > 0 && cb_.quadratures) {
+      q_ = makeVector(opt_.num_quadratures, ctx_.get());
+      call(IDAQuadInit(mem_, quadC, q_.get()), "IDAQuadInit");
+      call(IDAQuadSStolerances(mem_, opt_.quadrature_rtol, opt_.quadrature_atol), "IDAQuadSStolerances");
+      call(IDASetQuadErrCon(mem_, SUNTRUE), "IDASetQuadErrCon");
+    }
+  }
+  ~IdaIntegrator() override {
+    if (mem_) IDAFree(&mem_);
+  }
+
+  Status step(double& t, double* y) override {
+    double tret = 0;
+    const int flag = IDASolve(mem_, t + 1.0, &tret, y_.get(), yp_.get(), IDA_ONE_STEP);  // tout: direction only
+    call(flag, "IDASolve");
+    t = tret;
+    const double* src = N_VGetArrayPointer(y_.get());
+    std::copy(src, src + n_, y);
+    if (flag == IDA_ROOT_RETURN) return Status::Root;
+    if (flag == IDA_TSTOP_RETURN) return Status::StopTime;
+    return Status::Step;
+  }
+
+  void setStopTime(double tstop) override { call(IDASetStopTime(mem_, tstop), "IDASetStopTime"); }
+
+  void reinit(double t, const double* y, const double* q, double h0) override {
+    finishInterval();
+    setState(t, y);
+    call(IDAReInit(mem_, t, y_.get(), yp_.get()), "IDAReInit");
+    if (q_) {
+      std::copy(q, q + opt_.num_quadratures, N_VGetArrayPointer(q_.get()));
+      call(IDAQuadReInit(mem_, q_.get()), "IDAQuadReInit");
+    }
+    call(IDASetInitStep(mem_, h0 > 0 ? h0 : firstStep()), "IDASetInitStep");
+  }
+
+  void interpolate(double t, double* y) const override {
+    N_Vector v = N_VMake_Serial(n_, y, ctx_.get());
+    const int flag = IDAGetDky(mem_, t, 0, v);
+    N_VDestroy(v);
+    call(flag, "IDAGetDky");
+  }
+
+  void interpolateQuadratures(double t, double* q) const override {
+    if (!q_) return;
+    N_Vector v = N_VMake_Serial(opt_.num_quadratures, q, ctx_.get());
+    const int flag = IDAGetQuadDky(mem_, t, 0, v);
+    N_VDestroy(v);
+    call(flag, "IDAGetQuadDky");
+  }
+
+  std::vector<int> rootsFound() const override {
+    std::vector<int> r(opt_.num_roots, 0);
+    if (opt_.num_roots > 0) call(IDAGetRootInfo(mem_, r.data()), "IDAGetRootInfo");
+    return r;
+  }
+
+  double lastStep() const override {
+    double h = 0;
+    IDAGetLastStep(mem_, &h);
+    return h;
+  }
+
+  const std::vector<double>& weightedLocalErrors() override {
+    if (!ele_) ele_ = makeVector(n_, ctx_.get()), ewt_ = makeVector(n_, ctx_.get()), weighted_.resize(n_);
+    call(IDAGetEstLocalErrors(mem_, ele_.get()), "IDAGetEstLocalErrors");
+    call(IDAGetErrWeights(mem_, ewt_.get()), "IDAGetErrWeights");
+    const double *e = N_VGetArrayPointer(ele_.get()), *w = N_VGetArrayPointer(ewt_.get());
+    for (long k = 0; k < n_; ++k) weighted_[k] = e[k] * w[k] * mask_[k];
+    return weighted_;
+  }
+
+ private:
+  /// y <- y0, y' <- f(t, y0).
+  void setState(double t, const double* y0) {
+    std::copy(y0, y0 + n_, N_VGetArrayPointer(y_.get()));
+    cb_.rhs(t, y0, N_VGetArrayPointer(yp_.get()));
+  }
+
+  double firstStep() const {
+    const double *y = N_VGetArrayPointer(y_.get()), *yp = N_VGetArrayPointer(yp_.get());
+    double s = 0;
+    for (Index k = 0; k < n_; ++k) {
+      const double e = yp[k] / (opt_.atol[k] + opt_.rtol * std::abs(y[k]));
+      s += e * e;
+    }
+    const double norm = std::sqrt(s / double(n_));
+    double h = 1e-3;
+    if (opt_.max_step > 0) h = std::min(h, opt_.max_step);
+    return norm * h > 0.5 ? 0.5 / norm : h;
+  }
+
+  IntegratorStats current() const override {
+    IntegratorStats s;
+    long nge = 0;
+    IDAGetNumSteps(mem_, &s.steps);
+    IDAGetNumResEvals(mem_, &s.rhs_evals);
+    IDAGetNumJacEvals(mem_, &s.jac_evals);
+    IDAGetNumLinSolvSetups(mem_, &s.lin_setups);
+    IDAGetNumNonlinSolvIters(mem_, &s.newton_iters);
+    IDAGetNumNonlinSolvConvFails(mem_, &s.newton_conv_fails);
+    IDAGetNumErrTestFails(mem_, &s.err_test_fails);
+    if (opt_.num_roots > 0) IDAGetNumGEvals(mem_, &nge);
+    s.root_evals = nge;
+    return s;
+  }
+
+  static IdaIntegrator* self(void* p) { return static_cast<IdaIntegrator*>(p); }
+  static int resC(double t, N_Vector y, N_Vector yp, N_Vector r, void* p) {
+    IdaIntegrator* s = self(p);
+    const double t0 = wallClock();
+    const int rc = s->guard([&] {
+      double* rr = N_VGetArrayPointer(r);
+      const double* ypp = N_VGetArrayPointer(yp);
+      s->cb_.rhs(t, N_VGetArrayPointer(y), rr);
+      for (Index k = 0; k < s->n_; ++k) rr[k] -= ypp[k];
+    });
+    s->timers_.rhs += wallClock() - t0;
+    return rc;
+  }
+  static int jacC(double t, double cj, N_Vector y, N_Vector, N_Vector, SUNMatrix J, void* p, N_Vector, N_Vector,
+                  N_Vector) {
+    IdaIntegrator* s = self(p);
+    const double t0 = wallClock();
+    const int r = s->guard([&] {
+      copyPattern(s->pattern_, J);  // SUNMatZero cleared the index arrays
+      double* v = SUNSparseMatrix_Data(J);
+      s->cb_.jacobian(t, N_VGetArrayPointer(y), v);
+      for (Index c = 0; c < s->n_; ++c) v[s->diag_[c]] -= cj;
+    });
+    s->timers_.jacobian += wallClock() - t0;
+    return r;
+  }
+  static int rootC(double t, N_Vector y, N_Vector, double* g, void* p) {
+    IdaIntegrator* s = self(p);
+    const double t0 = wallClock();
+    const int r = s->guard([&] { s->cb_.roots(t, N_VGetArrayPointer(y), g); });
+    s->timers_.roots += wallClock() - t0;
+    return r;
+  }
+  static int quadC(double t, N_Vector y, N_Vector, N_Vector q, void* p) {
+    IdaIntegrator* s = self(p);
+    return s->guard([&] { s->cb_.quadratures(t, N_VGetArrayPointer(y), N_VGetArrayPointer(q)); });
+  }
+  static void errC(int code, const char* module, const char* fn, char* msg, void* p) {
+    if (code < 0) self(p)->last_message_ = std::string(module) + "::" + fn + ": " + msg;
+  }
+
+  std::vector<Index> diag_;    // CSC position of the diagonal entry of each column
+  std::vector<double> mask_;   // 1 = in the error test
+  VectorPtr y_, yp_, q_, atol_, id_, ele_, ewt_;
+  MatrixPtr A_;
+  LinSolPtr ls_;
+  void* mem_ = nullptr;
+};
+
+}  // namespace
+
+std::unique_ptr<Integrator> makeIdaIntegrator(const SparsePattern& pattern, Integrator::Callbacks cb,
+                                              Integrator::Options opt, double t0, const double* y0) {
+  return std::make_unique<IdaIntegrator>(pattern, std::move(cb), std::move(opt), t0, y0);
+}
+
+}  // namespace ibond
