@@ -88,10 +88,12 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
                 {"newton_iterations", s.newton_iters}, {"newton_convergence_failures", s.newton_conv_fails},
                 {"error_test_failures", s.err_test_fails}, {"root_function_evals", s.root_evals},
                 {"root_events", static_cast<long>(r.events.size())}, {"reinitialisations", s.reinits}};
-  const double hmed = median(r.step_sizes);
+  std::vector<double> sizes;
+  for (const StepRecord& st : r.step_log) sizes.push_back(st.h);
+  const double hmed = median(sizes);
   j["step_size_s"] = {{"median", hmed},
-                      {"min", r.step_sizes.empty() ? 0 : *std::min_element(r.step_sizes.begin(), r.step_sizes.end())},
-                      {"max", r.step_sizes.empty() ? 0 : *std::max_element(r.step_sizes.begin(), r.step_sizes.end())}};
+                      {"min", sizes.empty() ? 0 : *std::min_element(sizes.begin(), sizes.end())},
+                      {"max", sizes.empty() ? 0 : *std::max_element(sizes.begin(), sizes.end())}};
   j["explicit_critical_step_s"] = r.explicit_step_s;
   j["median_step_over_explicit_critical_step"] = hmed / r.explicit_step_s;
   std::vector<double> steps, walls;

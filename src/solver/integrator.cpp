@@ -1,13 +1,7 @@
 // The plumbing shared by the CVODES and IDAS wrappers (see integrator.hpp).
 #include "solver/integrator.hpp"
 
-#include <chrono>
-
 namespace ibond {
-
-double wallClock() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 Integrator::Integrator(const SparsePattern& pattern, Callbacks cb, Options opt)
     : pattern_(pattern), cb_(std::move(cb)), opt_(std::move(opt)), n_(pattern.size()), ctx_(makeContext()) {

@@ -110,9 +110,6 @@ class Integrator {
   mutable std::exception_ptr pending_;
 };
 
-/// Wall clock [s] for the time split.
-double wallClock();
-
 std::unique_ptr<Integrator> makeCvodeIntegrator(const SparsePattern& pattern, Integrator::Callbacks cb,
                                                 Integrator::Options opt, double t0, const double* y0);
 std::unique_ptr<Integrator> makeIdaIntegrator(const SparsePattern& pattern, Integrator::Callbacks cb,

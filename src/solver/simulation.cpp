@@ -125,7 +125,6 @@ class Runner {
     if (nst > s_.solver.max_steps)
       throw SolverError("more than solver.max_steps = " + std::to_string(s_.solver.max_steps) + " integrator steps");
     const double h = integ_->lastStep();
-    R_.step_sizes.push_back(h);
     R_.step_log.push_back({t, h, st.newton_conv_fails, st.err_test_fails});
     noteLimiter();
     if (pending_) {
@@ -295,7 +294,7 @@ class Runner {
     long broken = 0;
     for (double bt : R_.bond_break_time) broken += !std::isnan(bt);
     std::fprintf(stderr, "[%5.1f%%] t = %.4g s, d = %.4g m, bonds broken %ld, steps %zu, elapsed %.1f s\n",
-                 100 * (t - t0) / (t1 - t0), t, sys_.plate().displacement(t), broken, R_.step_sizes.size(),
+                 100 * (t - t0) / (t1 - t0), t, sys_.plate().displacement(t), broken, R_.step_log.size(),
                  now - start_wall_);
   }
 

@@ -77,8 +77,7 @@ struct RunResult {
   std::vector<Sample> samples;
   std::vector<EventRecord> events;
   std::vector<EventCost> event_costs;
-  std::vector<double> step_sizes;       ///< every accepted step [s]
-  std::vector<StepRecord> step_log;
+  std::vector<StepRecord> step_log;     ///< every accepted step
   std::vector<double> bond_break_time;  ///< per bond, NaN if intact
   std::vector<std::string> bond_break_mode;
   std::vector<double> final_state;

@@ -63,24 +63,21 @@ struct Timed {
   Timers* t;
 };
 Timed* timed(SUNLinearSolver S) { return static_cast<Timed*>(S->content); }
-double now() {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
-}
 
 SUNLinearSolver_Type tType(SUNLinearSolver S) { return SUNLinSolGetType(timed(S)->inner); }
 SUNLinearSolver_ID tId(SUNLinearSolver S) { return SUNLinSolGetID(timed(S)->inner); }
 int tInit(SUNLinearSolver S) { return SUNLinSolInitialize(timed(S)->inner); }
 int tSetup(SUNLinearSolver S, SUNMatrix A) {
-  const double t0 = now();
+  const double t0 = wallClock();
   const int r = SUNLinSolSetup(timed(S)->inner, A);
-  timed(S)->t->klu_setup += now() - t0;
+  timed(S)->t->klu_setup += wallClock() - t0;
   ++timed(S)->t->klu_factorizations;
   return r;
 }
 int tSolve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype tol) {
-  const double t0 = now();
+  const double t0 = wallClock();
   const int r = SUNLinSolSolve(timed(S)->inner, A, x, b, tol);
-  timed(S)->t->klu_solve += now() - t0;
+  timed(S)->t->klu_solve += wallClock() - t0;
   return r;
 }
 sunindextype tLastFlag(SUNLinearSolver S) { return SUNLinSolLastFlag(timed(S)->inner); }
@@ -96,6 +93,10 @@ int tFree(SUNLinearSolver S) {
 }
 
 }  // namespace
+
+double wallClock() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
 
 LinSolPtr makeTimedSolver(LinSolPtr inner, Timers* t, SUNContext ctx) {
   SUNLinearSolver S = SUNLinSolNewEmpty(ctx);

@@ -40,6 +40,9 @@ using FlagNameFn = char* (*)(long int);
 /// (CVODES' when null).
 void check(int flag, const char* what, const std::string& detail = "", FlagNameFn names = nullptr);
 
+/// Wall clock [s] (steady clock) for the time split.
+double wallClock();
+
 /// Wall-clock time accumulated per category [s] (used for the time split in solver_stats.json).
 struct Timers {
   double rhs = 0, jacobian = 0, klu_setup = 0, klu_solve = 0, roots = 0, events = 0;
