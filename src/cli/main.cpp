@@ -17,6 +17,7 @@
 #include "io/outputs.hpp"
 #include "io/setup.hpp"
 #include "models/registry.hpp"
+#include "solver/settle.hpp"
 #include "solver/simulation.hpp"
 
 namespace {
@@ -32,7 +33,9 @@ int runCase(const std::string& case_file, const std::string& out_dir, bool plot,
     std::fprintf(stderr, "ibond: %s: %d particles, %d bonds, %ld equations, Jacobian nnz %ld, mode %s\n",
                  case_file.c_str(), sys.numParticles(), sys.numBonds(), long(sys.size()), long(sys.pattern().nnz()),
                  c.solver.mode == SolverMode::QuasiStatic ? "quasi-static" : "inertial");
-  RunSettings rs{c.solver, c.output.samples_per_segment, !quiet};
+  RunSettings rs{c.solver, c.output.samples_per_segment, !quiet, {}};
+  if (setup.config.mode == SolverMode::Inertial && setup.segments.front().d_start > 0)
+    rs.start_state = settledInertialStart(a, setup.config, c.solver, setup.segments.front());
   const RunResult r = runSimulation(sys, setup.segments, rs);
   writeOutputs(out_dir, c, a, sys, setup.segments, r);
   const auto summary = runSummary(c, sys, setup.segments, r);

@@ -45,7 +45,7 @@ struct PinInput {
 
 struct PlateInput {
   double initial_gap_m = 0;  ///< plate face starts at max(z + r) + gap
-  /// Quasi-static mode: before t = 0 the plate is lowered by this much and the agglomerate settles to
+  /// Before t = 0 the plate is lowered by this much and the agglomerate settles to static
   /// equilibrium (resting stably on the pin); the protocol starts from there (d(0) = preload - gap).
   double preload_displacement_m = 0;
   double youngs_modulus_Pa = 200e9;

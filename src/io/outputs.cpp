@@ -24,15 +24,6 @@ double mean(const std::vector<double>& v) {
   return v.empty() ? std::nan("") : s / v.size();
 }
 
-/// Energy balance of a sample: W_plate + E_stored(0) = E_stored + dissipated + lost with broken bonds.
-struct Balance {
-  double stored, dissipated, error;
-};
-Balance balance(const Sample& s) {
-  const double stored = s.m.bond_energy_J + s.m.contact_energy_J + s.m.kinetic_energy_J;
-  const double diss = s.drag_loss + s.maxwell_loss + s.damping_loss + s.event_loss;
-  return {stored, diss, s.plate_work + s.initial_energy - stored - diss - s.broken_energy};
-}
 
 std::string forceDisplacementCsv(const RunResult& r) {
   std::string out =
@@ -44,7 +35,7 @@ std::string forceDisplacementCsv(const RunResult& r) {
                        "{:.12g},{:.12g},{:.6g}\n",
                        s.t, s.displacement, s.m.plate_force_N, s.m.pin_force_N, s.m.intact_bonds, s.m.contacts,
                        s.m.bond_energy_J, s.m.contact_energy_J, s.m.kinetic_energy_J, s.plate_work, s.drag_loss,
-                       s.maxwell_loss, s.damping_loss, s.event_loss, s.broken_energy, balance(s).error);
+                       s.maxwell_loss, s.damping_loss, s.event_loss, s.broken_energy, energyBalance(s).error);
   return out;
 }
 
@@ -132,7 +123,7 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
                  {"integrator_klu_factorizations", t.klu_factorizations}};
   if (!r.samples.empty()) {
     const Sample& e = r.samples.back();
-    const Balance b = balance(e);
+    const EnergyBalance b = energyBalance(e);
     double wmax = 0;  // the largest plate work reached (the net work of a load-unload cycle can be ~0)
     for (const Sample& s : r.samples) wmax = std::max(wmax, std::abs(s.plate_work));
     j["energy_J"] = {{"plate_work", e.plate_work},

@@ -8,6 +8,7 @@
 #include <optional>
 
 #include "solver/relaxation.hpp"
+#include "solver/settle.hpp"
 
 namespace ibond {
 namespace {
@@ -26,6 +27,14 @@ class Runner {
         qs_(kNumQuadratures, 0.0) {
     std::vector<double> atol(n_);
     sys.initialState(y_.data());
+    if (!s.start_state.empty()) {
+      if (Index(s.start_state.size()) != n_)
+        throw SolverError("start state has " + std::to_string(s.start_state.size()) + " components, the system " +
+                          std::to_string(n_));
+      y_ = s.start_state;
+    } else if (sys.mode() == SolverMode::Inertial && segs[0].d_start > 0) {
+      throw SolverError("an inertial run under a preload needs its settled start state (settledInertialStart)");
+    }
     sys.absoluteTolerances(s.solver, atol.data());
     setSegment(0);
     Integrator::Callbacks cb;
@@ -51,8 +60,10 @@ class Runner {
     o.num_quadratures = kNumQuadratures;
     integ_ = makeIntegrator(kind, sys.pattern(), cb, o, segs[0].t_start, y_.data());
     R_.integrator = kind == IntegratorKind::Ida ? "idas" : "cvodes";
-    if (sys.mode() == SolverMode::QuasiStatic && s.solver.relax_at_events)
-      relaxer_.emplace(sys, s.solver.rtol, atol, s.solver.klu_ordering);
+    // Quasi-static mode: the relaxer settles the preloaded start and (relax_at_events) relaxes breakage events.
+    // The inertial mode starts from s.start_state, settled on a quasi-static twin (settle.hpp).
+    if (sys.mode() == SolverMode::QuasiStatic) relaxer_.emplace(sys, s.solver.rtol, atol, s.solver.klu_ordering);
+    relax_at_events_ = relaxer_ && s.solver.relax_at_events;
     R_.bond_break_time.assign(sys.numBonds(), std::numeric_limits<double>::quiet_NaN());
     R_.bond_break_mode.assign(sys.numBonds(), "");
     R_.explicit_step_s = sys.explicitCriticalStep();
@@ -63,13 +74,14 @@ class Runner {
     const double w0 = wallClock();
     double t = segs_[0].t_start;
     if (relaxer_ && sys_.plate().displacement(t) > 0) settle(t);
+    if (!s_.start_state.empty()) initial_energy_ = storedEnergy(t, y_.data());
     record(t, y_.data(), q_.data());
     for (std::size_t k = 0; k < segs_.size(); ++k) {
       if (k > 0) {
         integ_->interpolateQuadratures(t, q_.data());
         setSegment(k);
         sys_.rebase(y_.data());
-        integ_->reinit(t, y_.data(), q_.data(), integ_->lastStep());
+        integ_->reinit(t, y_.data(), q_.data(), restartStep(integ_->lastStep()));
       }
       runSegment(k, t);
     }
@@ -85,13 +97,18 @@ class Runner {
  private:
   /// Settling under the preload before t0: relax, book the settled energy as the reference of the balance.
   void settle(double t) {
-    const RelaxationStats rs = relaxer_->relax(t, y_.data(), s_.solver.max_step_s, 1e-2, 200);
-    if (!rs.converged)
-      throw SolverError("settling under the preload did not converge (residual " + std::to_string(rs.residual) +
-                        " after " + std::to_string(rs.iterations) + " iterations)");
-    R_.relax_factorizations += rs.factorizations;
+    R_.relax_factorizations += settleUnderPreload(*relaxer_, t, y_.data(), s_.solver.max_step_s);
     initial_energy_ = storedEnergy(t, y_.data());
     integ_->reinit(t, y_.data(), q_.data(), 0.0);
+  }
+
+  /// First step after a re-initialisation that changes the forcing (plate velocity jump, breakage without
+  /// relaxation). Quasi-static: the slow variables are continuous, keep h_before. Inertial: the jump excites the
+  /// fast (ringing) modes physically, so start on their scale, a tenth of the explicit critical step, and let
+  /// CVODES grow the step as they decay (starting at h_before failed its error test repeatedly at the start of
+  /// a hold on a 5-particle case; tests/verification/test_qs_vs_inertial.cpp).
+  double restartStep(double h_before) const {
+    return sys_.mode() == SolverMode::Inertial ? std::min(h_before, 0.1 * R_.explicit_step_s) : h_before;
   }
 
   void setSegment(std::size_t k) { sys_.plate() = {segs_[k].t_start, segs_[k].d_start, segs_[k].v}; }
@@ -249,7 +266,7 @@ class Runner {
     for (const auto& [b, shear] : broke) e = breakBond(t, b, shear, 0, e);
     cost.bonds = static_cast<int>(broke.size());
     bool relaxed = false;
-    if (relaxer_) {
+    if (relax_at_events_) {
       std::vector<double> y_before;
       for (int generation = 1;; ++generation) {
         const double e0 = e;
@@ -277,7 +294,7 @@ class Runner {
       }
     }
     sys_.rebase(y_.data());
-    integ_->reinit(t, y_.data(), q_.data(), relaxed ? h_before : 0.0);
+    integ_->reinit(t, y_.data(), q_.data(), relaxed ? h_before : restartStep(h_before));
     event_wall_ += wallClock() - w0;
     pending_ = cost;
     pending_h_ = h_before;
@@ -305,6 +322,7 @@ class Runner {
   std::vector<double> y_, ys_, q_, qs_;
   std::unique_ptr<Integrator> integ_;
   std::optional<Relaxer> relaxer_;
+  bool relax_at_events_ = false;
   RunResult R_;
   double event_loss_ = 0, broken_energy_ = 0, event_wall_ = 0, initial_energy_ = 0;
   long last_nst_ = 0;

@@ -43,6 +43,16 @@ struct Sample {
   double initial_energy = 0;  ///< stored energy of the settled start state (reference of the balance) [J]
 };
 
+/// Energy balance of a sample: W_plate + E_stored(0) = E_stored + dissipated + lost with broken bonds [J].
+struct EnergyBalance {
+  double stored, dissipated, error;
+};
+inline EnergyBalance energyBalance(const Sample& s) {
+  const double stored = s.m.bond_energy_J + s.m.contact_energy_J + s.m.kinetic_energy_J;
+  const double diss = s.drag_loss + s.maxwell_loss + s.damping_loss + s.event_loss;
+  return {stored, diss, s.plate_work + s.initial_energy - stored - diss - s.broken_energy};
+}
+
 struct EventRecord {
   double t = 0, displacement = 0;
   std::string kind;  ///< bond_tensile, bond_shear, contact_on, contact_off, rebase, segment_end
@@ -95,6 +105,8 @@ struct RunSettings {
   SolverInput solver;
   int samples_per_segment = 200;
   bool progress = false;  ///< progress lines on stderr
+  /// Start state (settle.hpp: the inertial mode under a preload); empty: System::initialState.
+  std::vector<double> start_state;
 };
 
 RunResult runSimulation(System& sys, const std::vector<Segment>& segments, const RunSettings& s);

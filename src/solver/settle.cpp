@@ -1,0 +1,41 @@
+// Settled start of a preloaded inertial run (see settle.hpp).
+#include "solver/settle.hpp"
+
+#include <string>
+
+#include "core/errors.hpp"
+#include "solver/relaxation.hpp"
+
+namespace ibond {
+
+long settleUnderPreload(Relaxer& relaxer, double t, double* y, double h_ref) {
+  const RelaxationStats rs = relaxer.relax(t, y, h_ref, 1e-2, 200);
+  if (!rs.converged)
+    throw SolverError("settling under the preload did not converge (residual " + std::to_string(rs.residual) +
+                      " after " + std::to_string(rs.iterations) + " iterations)");
+  return rs.factorizations;
+}
+
+std::vector<double> settledInertialStart(const Agglomerate& agglomerate, const SystemConfig& inertial_config,
+                                         const SolverInput& solver, const Segment& first) {
+  SystemConfig qc = inertial_config;
+  qc.mode = SolverMode::QuasiStatic;
+  System twin(agglomerate, qc);
+  System target(agglomerate, inertial_config);
+  twin.plate() = {first.t_start, first.d_start, first.v};
+  std::vector<double> yq(twin.size()), atol(twin.size()), y(target.size());
+  twin.initialState(yq.data());
+  target.initialState(y.data());
+  twin.absoluteTolerances(solver, atol.data());
+  Relaxer relaxer(twin, solver.rtol, atol, solver.klu_ordering);
+  settleUnderPreload(relaxer, first.t_start, yq.data(), solver.max_step_s);
+  const int Dq = twin.dofs(), Dt = target.dofs();
+  for (int p = 0; p < twin.numParticles(); ++p)
+    for (int k = 0; k < Dq; ++k) y[Index(p) * Dt + k] = yq[Index(p) * Dq + k];  // x, g; velocities stay 0
+  for (int b = 0; b < twin.numBonds(); ++b)
+    if (twin.internalOffset(b) >= 0)
+      for (int k = 0; k < 6; ++k) y[target.internalOffset(b) + k] = yq[twin.internalOffset(b) + k];
+  return y;
+}
+
+}  // namespace ibond

@@ -1,0 +1,33 @@
+// The settled start of a preloaded inertial run.
+//
+// With [plate] preload_displacement_m > 0 the agglomerate first settles to static equilibrium under the preload
+// (F_i = 0, T_i = 0 for every particle, Maxwell variables w at their initial values). The quasi-static mode does
+// this inside the run (Relaxer, pseudo-transient continuation on the overdamped equations). The inertial mode
+// starts from the same equilibrium, at rest: the same relaxation runs on a quasi-static twin of the system (same
+// agglomerate, laws and rig; drag instead of inertia, which does not change the equilibrium), and its particle
+// coordinates (x_i, Gibbs vector g_i) and Maxwell variables are copied into the inertial layout with v_i = 0 and
+// omega_i = 0. Both systems start from the same reference rotations, so g copies unchanged. This is the settling
+// stage an explicit DEM code runs before the test, done in one Newton relaxation; without it the plate would
+// overlap the top particles by the preload at t = 0 and launch them.
+#pragma once
+#include <vector>
+
+#include "core/types.hpp"
+#include "io/case.hpp"
+#include "solver/simulation.hpp"
+#include "solver/system.hpp"
+
+namespace ibond {
+
+class Relaxer;
+
+/// Relaxes y in place to equilibrium at t under the plate position at t (both modes' settling); returns the
+/// KLU factorisations used. Throws SolverError when the relaxation does not converge.
+long settleUnderPreload(Relaxer& relaxer, double t, double* y, double h_ref);
+
+/// State vector in the layout of `inertial_config` (mode inertial) at first.t_start, settled under the plate
+/// position of the first segment. Throws SolverError when the relaxation does not converge.
+std::vector<double> settledInertialStart(const Agglomerate& agglomerate, const SystemConfig& inertial_config,
+                                         const SolverInput& solver, const Segment& first);
+
+}  // namespace ibond
