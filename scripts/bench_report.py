@@ -1,10 +1,13 @@
-"""Tabulates two runs of one case (solver_stats.json + force_displacement.csv): CVODES (before) and IDAS (after).
+"""Tabulates runs of one case (solver_stats.json + force_displacement.csv + events.csv), one per solver variant,
+the last being the default (the reference of the ratios).
 
-Columns: wall time [s], steps, Newton convergence failures, error-test failures, KLU factorisations, median step
-[s] and its ratio to the explicit critical step, steps per breakage event (median), bonds broken, peak force [N],
-energy balance error (fraction of the plate work), and the RMS difference of the two plate-force curves [N] over
-the loading segment's samples before the first breakage (where both follow the same path; after it the cascade is
-path dependent). Writes <out>/results.json and <out>/results.md atomically.
+Usage: bench_report.py CASE OUTDIR NAME=RUNDIR [NAME=RUNDIR ...]
+Rows: wall time [s], steps, Newton convergence failures, error-test failures, KLU factorisations (integrator +
+event relaxations), median step [s] and its ratio to the explicit critical step, steps and wall time per
+breakage event (median), bonds broken, peak force [N], energy balance error (fraction of the plate work), and the
+RMS difference [N] of each plate-force curve from the default's over the samples before the first breakage
+(where all follow the same path; after it the cascade is path dependent). Writes OUTDIR/results.json and
+OUTDIR/results.md atomically.
 """
 import csv
 import json
@@ -31,38 +34,52 @@ def row(s):
         "steps": c["steps"],
         "newton_convergence_failures": c["newton_convergence_failures"],
         "error_test_failures": c["error_test_failures"],
-        "klu_factorizations": s["time_s"]["integrator_klu_factorizations"] + s["events"]["relaxation_factorizations"],
+        "klu_factorizations_integrator": s["time_s"]["integrator_klu_factorizations"],
+        "klu_factorizations_event_relaxation": e["relaxation_factorizations"],
         "median_step_s": s["step_size_s"]["median"],
         "median_step_over_explicit": s["median_step_over_explicit_critical_step"],
+        "breakage_events": e["breakage_events"],
         "steps_per_breakage_event_median": e["steps_per_breakage_event_median"],
+        "wall_s_per_breakage_event_median": e["time_per_breakage_event_s_median"],
         "bonds_broken": e["bonds_broken"],
         "peak_force_N": s["results"]["peak_force_N"],
         "energy_balance_error": s["energy_J"]["balance_error_relative_to_max_plate_work"],
     }
 
 
+def rms_before_break(a, b):
+    (_, ra, ta), (_, rb, tb) = a, b
+    t_cut = min(ta, tb)
+    d = [float(x["plate_force_N"]) - float(y["plate_force_N"]) for x, y in zip(ra, rb) if float(x["time_s"]) < t_cut]
+    return (sum(v * v for v in d) / len(d)) ** 0.5 if d else float("nan")
+
+
+def fmt(v):
+    return f"{v:.4g}" if isinstance(v, float) else str(v)
+
+
 def main():
-    case_file, before, after, out = sys.argv[1:5]
-    (sb, rb, tb), (sa, ra, ta) = load(before), load(after)
-    t_cut = min(tb, ta)
-    diffs = [float(x["plate_force_N"]) - float(y["plate_force_N"])
-             for x, y in zip(rb, ra) if float(x["time_s"]) < t_cut]
-    rms = (sum(d * d for d in diffs) / len(diffs)) ** 0.5 if diffs else float("nan")
-    B, A = row(sb), row(sa)
-    res = {"case": case_file, "before": B, "after": A,
-           "wall_time_ratio_before_over_after": B["wall_s"] / A["wall_s"],
-           "step_ratio_before_over_after": B["steps"] / A["steps"],
-           "pre_breakage_rms_force_difference_N": rms,
-           "pre_breakage_rms_over_peak": rms / max(B["peak_force_N"], 1e-300)}
-    keys = list(B.keys())
-    md = [f"# Quasi-static integrator benchmark: {case_file}", "",
-          "| quantity | before (CVODES) | after (IDAS, slaved coordinates out of the error test) |",
-          "|---|---|---|"]
-    for k in keys[1:]:
-        md.append(f"| {k} | {B[k]:.6g} | {A[k]:.6g} |" if isinstance(B[k], float) else f"| {k} | {B[k]} | {A[k]} |")
-    md += ["", f"wall-time ratio before/after: {res['wall_time_ratio_before_over_after']:.2f}; "
-           f"step ratio: {res['step_ratio_before_over_after']:.2f}; RMS plate-force difference before the first "
-           f"breakage: {rms:.3g} N ({res['pre_breakage_rms_over_peak']:.2g} of the peak force)", ""]
+    case_file, out = sys.argv[1:3]
+    runs = [arg.split("=", 1) for arg in sys.argv[3:]]
+    loaded = {name: load(d) for name, d in runs}
+    names = [name for name, _ in runs]
+    ref = names[-1]
+    rows = {n: row(loaded[n][0]) for n in names}
+    R = rows[ref]
+    for n in names:
+        rows[n]["wall_time_ratio_over_default"] = rows[n]["wall_s"] / R["wall_s"]
+        rows[n]["step_ratio_over_default"] = rows[n]["steps"] / R["steps"]
+        rms = rms_before_break(loaded[n], loaded[ref])
+        rows[n]["pre_breakage_rms_force_difference_over_peak"] = rms / max(R["peak_force_N"], 1e-300)
+    res = {"case": case_file, "default": ref, "runs": rows}
+    keys = list(R.keys())
+    md = [f"# Quasi-static solver benchmark: {case_file}", "",
+          "Variants (scripts/bench): cvode = CVODES, all components under the error test; ida-no-chord = IDAS with "
+          "the slaved coordinates out of the error test, one factorisation per event-relaxation iteration; "
+          f"ida = the default (chord steps in the event relaxation). Ratios are against `{ref}`.", "",
+          "| quantity | " + " | ".join(names) + " |", "|---" * (len(names) + 1) + "|"]
+    md += [f"| {k} | " + " | ".join(fmt(rows[n][k]) for n in names) + " |" for k in keys]
+    md.append("")
     for name, text in (("results.json", json.dumps(res, indent=2) + "\n"), ("results.md", "\n".join(md))):
         tmp = os.path.join(out, name + ".tmp")
         with open(tmp, "w") as f:

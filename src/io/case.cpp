@@ -86,6 +86,7 @@ std::vector<Field> solverFields(SolverInput& s) {
                                s.integrator),
       integer("max_newton_iterations", closed(0, 100), s.max_newton_iterations),
       boolean("relax_at_events", s.relax_at_events),
+      boolean("relaxation_chord_steps", s.relaxation_chord_steps),
       choice<std::string>("klu_ordering", {{"amd", "amd"}, {"colamd", "colamd"}, {"natural", "natural"}},
                           s.klu_ordering),
       real("contact_search_gap_ratio", "1", closed(0, 10), s.contact_search_gap_ratio),

@@ -81,6 +81,7 @@ struct SolverInput {
   IntegratorChoice integrator = IntegratorChoice::Auto;
   int max_newton_iterations = 0;           ///< per step attempt; 0: the SUNDIALS default (CVODES 3, IDAS 4)
   bool relax_at_events = true;             ///< quasi-static mode: Newton relaxation after breakage
+  bool relaxation_chord_steps = true;      ///< the relaxation keeps its factorisation while it converges fast
   std::string klu_ordering = "amd";       ///< amd | colamd | natural
   double contact_search_gap_ratio = 0.0;   ///< sphere–sphere contact candidates besides bonded pairs: gap < ratio (r_i + r_j)
   long max_steps = 2000000;

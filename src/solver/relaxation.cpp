@@ -7,10 +7,17 @@
 #include <cmath>
 
 namespace ibond {
+namespace {
+/// A kept factorisation is used for chord steps while each contracts the residual at least this much.
+constexpr double kChordContraction = 0.25;
+/// Smallest fraction of a blown-up SER step tried by backtracking (1/2, 1/4, 1/8).
+constexpr double kMinBacktrack = 0.125;  // (exact in binary)
+}  // namespace
 
-Relaxer::Relaxer(System& sys, double rtol, std::vector<double> atol, const std::string& klu_ordering)
+Relaxer::Relaxer(System& sys, double rtol, std::vector<double> atol, const std::string& klu_ordering,
+                 bool chord_steps)
     : sys_(sys), rtol_(rtol), atol_(std::move(atol)), ns_(Index(sys.numParticles()) * sys.dofs()),
-      ctx_(makeContext()) {
+      ctx_(makeContext()), chord_steps_(chord_steps) {
   const Index n = sys.size();
   x_ = makeVector(n, ctx_.get());
   b_ = makeVector(n, ctx_.get());
@@ -20,6 +27,7 @@ Relaxer::Relaxer(System& sys, double rtol, std::vector<double> atol, const std::
   jac_.resize(sys.pattern().nnz());
   f_.resize(n);
   ytry_.resize(n);
+  ftry_.resize(n);
 }
 
 double Relaxer::norm(const double* v, const double* y, double scale) const {
@@ -62,7 +70,8 @@ RelaxationStats Relaxer::relax(double t, double* y, double h_ref, double tol, in
   const Index n = sys_.size();
   particleRhs(t, y, f_.data());
   double res = norm(f_.data(), y, h_ref);
-  double dtau = h_ref;
+  double dtau = h_ref;   // the pseudo-time step of the next factorisation
+  bool refactor = true;  // false: keep the factorisation (of an earlier y, at dtau_) for a chord step
   std::vector<double> delta(n);
   while (st.iterations < max_iter) {
     if (res < tol) {
@@ -70,24 +79,48 @@ RelaxationStats Relaxer::relax(double t, double* y, double h_ref, double tol, in
       break;
     }
     ++st.iterations;
-    factor(t, y, dtau);
-    ++st.factorizations;
-    for (Index k = 0; k < n; ++k) delta[k] = dtau * f_[k];
-    solve(delta.data());
-    for (Index k = 0; k < n; ++k) ytry_[k] = y[k] + (k < ns_ ? delta[k] : 0.0);
-    std::vector<double>& ftry = delta;  // reuse storage
-    particleRhs(t, ytry_.data(), ftry.data());
-    const double rtry = norm(ftry.data(), ytry_.data(), h_ref);
-    // Switched evolution relaxation (SER): accept unless the residual blows up; dtau follows the residual ratio,
-    // so a mechanism (a fragment or the whole body rolling into a new contact) is followed in pseudo time.
-    if (std::isfinite(rtry) && rtry < 10 * res) {
+    const bool fresh = refactor;
+    if (fresh) {
+      factor(t, y, dtau);
+      ++st.factorizations;
+    }
+    for (Index k = 0; k < n; ++k) delta[k] = dtau_ * f_[k];
+    solve(delta.data());  // (I - dtau_ J) delta = dtau_ f_s
+    const auto trial = [&](double alpha) {  // residual at y + alpha delta (particle rows), into ytry_ / ftry_
+      for (Index k = 0; k < n; ++k) ytry_[k] = y[k] + (k < ns_ ? alpha * delta[k] : 0.0);
+      particleRhs(t, ytry_.data(), ftry_.data());
+      const double r = norm(ftry_.data(), ytry_.data(), h_ref);
+      return std::isfinite(r) ? r : HUGE_VAL;
+    };
+    double rtry = trial(1.0);
+    // Fresh factorisation: switched evolution relaxation (SER), accept unless the residual blows up; the next
+    // dtau follows the residual ratio (so a mechanism, a fragment or the whole body rolling into a new contact,
+    // is followed in pseudo time). A blown-up step is first backtracked along the same direction to 1/2, 1/4,
+    // 1/8 of it (residual evaluations only, no new factorisation; the next dtau is scaled by the fraction taken);
+    // only if no fraction lowers the residual is dtau cut x10. While a step contracts the
+    // residual by kChordContraction or better, the factorisation is kept for chord (modified-Newton) steps at
+    // the same dtau; the first chord step that contracts less is discarded and redone on a fresh factorisation.
+    double alpha = 1.0;
+    bool accept = fresh ? rtry < 10 * res : rtry < kChordContraction * res;
+    while (fresh && !accept && alpha > kMinBacktrack) {
+      alpha *= 0.5;
+      accept = (rtry = trial(alpha)) < res;
+    }
+    if (accept) {
       std::copy(ytry_.begin(), ytry_.end(), y);
-      std::copy(ftry.begin(), ftry.end(), f_.begin());
-      dtau = std::clamp(dtau * res / rtry, dtau / 10, std::min(dtau * 10, 1e12 * h_ref));
+      std::copy(ftry_.begin(), ftry_.end(), f_.begin());
+      if (fresh) {
+        const double ratio = alpha < 1 ? alpha : res / rtry;
+        dtau = std::clamp(dtau * ratio, dtau / 10, std::min(dtau * 10, 1e12 * h_ref));
+      }
+      refactor = !chord_steps_ || !(rtry < kChordContraction * res);
       res = rtry;
     } else {
-      dtau /= 10;
-      if (dtau < 1e-12 * h_ref) break;
+      if (fresh) {
+        dtau /= 10;
+        if (dtau < 1e-12 * h_ref) break;
+      }
+      refactor = true;
     }
   }
   st.residual = res;

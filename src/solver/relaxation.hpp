@@ -3,7 +3,10 @@
 //
 // Pseudo-transient continuation (Kelley & Keyes 1998) on the overdamped right-hand side f_s (particle rows):
 //   (I - dtau J_ss) delta = dtau f_s(y),  y <- y + delta,   dtau grows x10 per accepted step (Newton as dtau -> inf),
-// shrinks x10 when the residual grows. It is robust to free fragments (singular stiffness). Converged when
+// shrinks x10 when the residual grows. It is robust to free fragments (singular stiffness). The factorisation
+// of I - dtau J is kept for chord (modified-Newton) steps while each contracts the residual x4 or better, and
+// renewed at the SER dtau when one does not (that chord step is discarded): measured on the default case, 148
+// instead of 627 factorisations for the same events, 0.22 s instead of ~2 s per breakage event. Converged when
 // || h_ref f_s ||_WRMS < tol, i.e. the residual velocity moves no component by more than tol of its error weight
 // within the first restart step h_ref.
 // Slow-manifold start: at equilibrium f_s = 0, but the loaded solution drifts, ydot_s = -J_ss^-1 (df_s/dt + J_sw
@@ -26,7 +29,9 @@ struct RelaxationStats {
 
 class Relaxer {
  public:
-  Relaxer(System& sys, double rtol, std::vector<double> atol, const std::string& klu_ordering);
+  /// chord_steps: keep the factorisation while it converges fast (false: one factorisation per iteration).
+  Relaxer(System& sys, double rtol, std::vector<double> atol, const std::string& klu_ordering,
+          bool chord_steps = true);
   /// Relaxes y in place to equilibrium at time t (plate at its position at t).
   RelaxationStats relax(double t, double* y, double h_ref, double tol = 1e-2, int max_iter = 200);
   /// Shifts the (relaxed) y onto the slow manifold of the running plate (see header comment). Returns false and
@@ -47,8 +52,9 @@ class Relaxer {
   VectorPtr x_, b_;
   MatrixPtr A_;
   LinSolPtr ls_;
-  std::vector<double> jac_, f_, ytry_;
+  std::vector<double> jac_, f_, ytry_, ftry_;
   double dtau_ = 0;
+  bool chord_steps_ = true;
 };
 
 }  // namespace ibond

@@ -27,7 +27,7 @@ std::vector<double> settledInertialStart(const Agglomerate& agglomerate, const S
   twin.initialState(yq.data());
   target.initialState(y.data());
   twin.absoluteTolerances(solver, atol.data());
-  Relaxer relaxer(twin, solver.rtol, atol, solver.klu_ordering);
+  Relaxer relaxer(twin, solver.rtol, atol, solver.klu_ordering, solver.relaxation_chord_steps);
   settleUnderPreload(relaxer, first.t_start, yq.data(), solver.max_step_s);
   const int Dq = twin.dofs(), Dt = target.dofs();
   for (int p = 0; p < twin.numParticles(); ++p)

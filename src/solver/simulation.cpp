@@ -62,7 +62,7 @@ class Runner {
     R_.integrator = kind == IntegratorKind::Ida ? "idas" : "cvodes";
     // Quasi-static mode: the relaxer settles the preloaded start and (relax_at_events) relaxes breakage events.
     // The inertial mode starts from s.start_state, settled on a quasi-static twin (settle.hpp).
-    if (sys.mode() == SolverMode::QuasiStatic) relaxer_.emplace(sys, s.solver.rtol, atol, s.solver.klu_ordering);
+    if (sys.mode() == SolverMode::QuasiStatic) relaxer_.emplace(sys, s.solver.rtol, atol, s.solver.klu_ordering, s.solver.relaxation_chord_steps);
     relax_at_events_ = relaxer_ && s.solver.relax_at_events;
     R_.bond_break_time.assign(sys.numBonds(), std::numeric_limits<double>::quiet_NaN());
     R_.bond_break_mode.assign(sys.numBonds(), "");
@@ -286,6 +286,7 @@ class Runner {
         if (b < 0) break;
         e = breakBond(t, b, shear, generation, e);
         ++cost.bonds;
+        progressCascade(t, cost);
         relaxed = false;
       }
       if (relaxed) {
@@ -299,6 +300,16 @@ class Runner {
     pending_ = cost;
     pending_h_ = h_before;
     pending_wall0_ = w0;
+  }
+
+  /// Progress inside a long cascade (each generation is a relaxation; large agglomerates spend minutes here).
+  void progressCascade(double t, const EventCost& cost) {
+    if (!s_.progress) return;
+    const double now = wallClock();
+    if (now - last_progress_ < 2.0) return;
+    last_progress_ = now;
+    std::fprintf(stderr, "        cascade at t = %.6g s: %d bonds broken in this event so far, %d relaxation iterations\n",
+                 t, cost.bonds, cost.relax_iterations);
   }
 
   void progress(double t) {
