@@ -89,6 +89,7 @@ std::vector<Field> solverFields(SolverInput& s) {
       boolean("relaxation_chord_steps", s.relaxation_chord_steps),
       choice<std::string>("klu_ordering", {{"amd", "amd"}, {"colamd", "colamd"}, {"natural", "natural"}},
                           s.klu_ordering),
+      choice<std::string>("linear_solver", {{"klu", "klu"}, {"gmres", "gmres"}}, s.linear_solver),
       real("contact_search_gap_ratio", "1", closed(0, 10), s.contact_search_gap_ratio),
       integer("max_steps", closed(1, 1e12), s.max_steps),
   };
@@ -219,6 +220,15 @@ void readProtocol(const Source& src, const toml::array& segments, std::vector<Se
   }
 }
 
+/// solver.linear_solver = "gmres" exists for the IDAS integrator only (ida_integrator.cpp).
+void checkLinearSolver(const Source& src, const toml::table& t, const SolverInput& s) {
+  const bool ida = s.integrator == IntegratorChoice::Ida ||
+                   (s.integrator == IntegratorChoice::Auto && s.mode == SolverMode::QuasiStatic);
+  if (s.linear_solver == "gmres" && !ida)
+    src.fail(lineOf(*t.get("linear_solver")), "solver.linear_solver",
+             "\"gmres\" needs the IDAS integrator", "klu, or gmres with integrator = ida (or auto in the quasi-static mode)");
+}
+
 }  // namespace
 
 Case readCase(const fs::path& file) {
@@ -242,7 +252,11 @@ Case readCase(const fs::path& file) {
                 table("pin", [&](const toml::table& t) { readTable(src, t, "pin.", pinFields(c.pin)); }),
                 table("plate", [&](const toml::table& t) { readTable(src, t, "plate.", plateFields(c.plate)); }),
                 required(tableArray("protocol", [&](const toml::array& a) { readProtocol(src, a, c.protocol); })),
-                table("solver", [&](const toml::table& t) { readTable(src, t, "solver.", solverFields(c.solver)); }),
+                table("solver",
+                      [&](const toml::table& t) {
+                        readTable(src, t, "solver.", solverFields(c.solver));
+                        checkLinearSolver(src, t, c.solver);
+                      }),
                 table("output", [&](const toml::table& t) { readTable(src, t, "output.", outputFields(c.output)); }),
             });
   if (!have_contact) c.contact = resolveModelParams(*findModel("contact", "hertz"), {}, src.file + ": contact");

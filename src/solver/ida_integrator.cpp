@@ -7,7 +7,15 @@
 //   first step         unless given: h0 = min(1e-3 s, max_step, 0.5 / ||y'||) in the WRMS norm of ALL components
 //                      (IDAS' own rule, but without the mask: with the slaved components out of the norm a
 //                      start from rest, y'_controlled = 0, would give 1e-3 s whatever the motion).
+//   linear solver      direct (default): KLU factorises J - c_j I at every IDAS linear setup (c_j changed by
+//                      more than IDAS' threshold, or a Newton failure);
+//                      krylov: GMRES (SPGMR) on the exact Newton operator (IDAS' difference-quotient J v),
+//                      left-preconditioned by P = J(y_f) - c_f I factorised by KLU at an earlier state y_f and
+//                      c_f, kept while 1/kKeepRatio < c_j / c_f < kKeepRatio and Newton has not failed since:
+//                      P^-1 (J - c_j I) has eigenvalues between 1 (stiff modes) and c_j / c_f (slow modes),
+//                      so GMRES converges in a few iterations, each a sparse residual and a KLU solve.
 #include <idas/idas.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include <algorithm>
@@ -17,6 +25,9 @@
 
 namespace ibond {
 namespace {
+
+constexpr double kKeepRatio = 4.0;  ///< krylov: the preconditioner is kept while c_j stays within this factor
+constexpr int kKrylovDim = 20;      ///< krylov: GMRES Krylov subspace dimension
 
 class IdaIntegrator final : public Integrator {
  public:
@@ -55,8 +66,16 @@ class IdaIntegrator final : public Integrator {
     }
     A_ = makeSparseMatrix(pattern_, ctx_.get());
     ls_ = makeTimedSolver(makeKlu(y_.get(), A_.get(), opt_.klu_ordering, ctx_.get()), &timers_, ctx_.get());
-    call(IDASetLinearSolver(mem_, ls_.get(), A_.get()), "IDASetLinearSolver");
-    call(IDASetJacFn(mem_, jacC), "IDASetJacFn");
+    if (opt_.krylov) {
+      call(SUNLinSolInitialize(ls_.get()), "SUNLinSolInitialize (KLU preconditioner)");
+      gmres_.reset(SUNLinSol_SPGMR(y_.get(), SUN_PREC_LEFT, kKrylovDim, ctx_.get()));
+      if (!gmres_) throw SolverError("SUNLinSol_SPGMR failed");
+      call(IDASetLinearSolver(mem_, gmres_.get(), nullptr), "IDASetLinearSolver (SPGMR)");
+      call(IDASetPreconditioner(mem_, psetupC, psolveC), "IDASetPreconditioner");
+    } else {
+      call(IDASetLinearSolver(mem_, ls_.get(), A_.get()), "IDASetLinearSolver");
+      call(IDASetJacFn(mem_, jacC), "IDASetJacFn");
+    }
     call(IDASetInitStep(mem_, firstStep()), "IDASetInitStep");
     if (opt_.max_newton_iterations > 0)
       call(IDASetMaxNonlinIters(mem_, opt_.max_newton_iterations), "IDASetMaxNonlinIters");
@@ -92,8 +111,10 @@ class IdaIntegrator final : public Integrator {
 
   void reinit(double t, const double* y, const double* q, double h0) override {
     finishInterval();
+    preconditioner_factorizations_ = 0;
     setState(t, y);
     call(IDAReInit(mem_, t, y_.get(), yp_.get()), "IDAReInit");
+    have_preconditioner_ = false;  // the topology may have changed: refactor at the first setup
     if (q_) {
       std::copy(q, q + opt_.num_quadratures, N_VGetArrayPointer(q_.get()));
       call(IDAQuadReInit(mem_, q_.get()), "IDAQuadReInit");
@@ -167,6 +188,10 @@ class IdaIntegrator final : public Integrator {
     IDAGetNumNonlinSolvIters(mem_, &s.newton_iters);
     IDAGetNumNonlinSolvConvFails(mem_, &s.newton_conv_fails);
     IDAGetNumErrTestFails(mem_, &s.err_test_fails);
+    if (opt_.krylov) {
+      IDAGetNumLinIters(mem_, &s.linear_iters);
+      s.jac_evals = preconditioner_factorizations_;
+    }
     if (opt_.num_roots > 0) IDAGetNumGEvals(mem_, &nge);
     s.root_evals = nge;
     return s;
@@ -198,6 +223,36 @@ class IdaIntegrator final : public Integrator {
     s->timers_.jacobian += wallClock() - t0;
     return r;
   }
+  /// krylov: refactor the preconditioner only when it is missing, c_j left [c_f / kKeepRatio, c_f kKeepRatio] or
+  /// Newton failed since the last factorisation; otherwise keep it (GMRES absorbs the difference).
+  static int psetupC(double t, N_Vector y, N_Vector, N_Vector, double cj, void* p) {
+    IdaIntegrator* s = self(p);
+    long ncf = 0;
+    IDAGetNumNonlinSolvConvFails(s->mem_, &ncf);
+    const bool keep = s->have_preconditioner_ && cj < kKeepRatio * s->cj_factor_ &&
+                      cj > s->cj_factor_ / kKeepRatio && ncf == s->ncf_at_factor_;
+    if (keep) return 0;
+    const double t0 = wallClock();
+    int r = s->guard([&] {
+      double* v = SUNSparseMatrix_Data(s->A_.get());
+      s->cb_.jacobian(t, N_VGetArrayPointer(y), v);
+      for (Index c = 0; c < s->n_; ++c) v[s->diag_[c]] -= cj;
+    });
+    s->timers_.jacobian += wallClock() - t0;
+    if (r != 0) return r;
+    const int flag = SUNLinSolSetup(s->ls_.get(), s->A_.get());
+    if (flag != 0) return flag < 0 ? -1 : 1;  // recoverable: IDAS retries with a smaller step
+    s->have_preconditioner_ = true;
+    s->cj_factor_ = cj;
+    s->ncf_at_factor_ = ncf;
+    ++s->preconditioner_factorizations_;
+    return 0;
+  }
+  static int psolveC(double, N_Vector, N_Vector, N_Vector, N_Vector rvec, N_Vector z, double, double, void* p) {
+    IdaIntegrator* s = self(p);
+    const int flag = SUNLinSolSolve(s->ls_.get(), s->A_.get(), z, rvec, 0.0);
+    return flag == 0 ? 0 : (flag < 0 ? -1 : 1);
+  }
   static int rootC(double t, N_Vector y, N_Vector, double* g, void* p) {
     IdaIntegrator* s = self(p);
     const double t0 = wallClock();
@@ -217,8 +272,12 @@ class IdaIntegrator final : public Integrator {
   std::vector<double> mask_;   // 1 = in the error test
   VectorPtr y_, yp_, q_, atol_, id_, ele_, ewt_;
   MatrixPtr A_;
-  LinSolPtr ls_;
+  LinSolPtr ls_, gmres_;
   void* mem_ = nullptr;
+  // krylov: the kept preconditioner (KLU factorisation of A_ = J - c_f I)
+  bool have_preconditioner_ = false;
+  double cj_factor_ = 0;
+  long ncf_at_factor_ = 0, preconditioner_factorizations_ = 0;
 };
 
 }  // namespace

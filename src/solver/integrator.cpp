@@ -28,7 +28,7 @@ void Integrator::finishInterval() {
 IntegratorStats Integrator::stats() const {
   IntegratorStats c = current(), s = done_;
   s.steps += c.steps, s.rhs_evals += c.rhs_evals, s.jac_evals += c.jac_evals, s.lin_setups += c.lin_setups;
-  s.newton_iters += c.newton_iters, s.newton_conv_fails += c.newton_conv_fails;
+  s.newton_iters += c.newton_iters, s.newton_conv_fails += c.newton_conv_fails, s.linear_iters += c.linear_iters;
   s.err_test_fails += c.err_test_fails, s.root_evals += c.root_evals;
   return s;
 }

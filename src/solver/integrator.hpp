@@ -23,7 +23,7 @@ namespace ibond {
 
 struct IntegratorStats {
   long steps = 0, rhs_evals = 0, jac_evals = 0, lin_setups = 0, newton_iters = 0, newton_conv_fails = 0,
-       err_test_fails = 0, root_evals = 0, reinits = 0;
+       err_test_fails = 0, root_evals = 0, reinits = 0, linear_iters = 0;
 };
 
 enum class IntegratorKind { Cvode, Ida };
@@ -46,6 +46,9 @@ class Integrator {
     int max_newton_iterations = 0;  ///< per step attempt; 0: the SUNDIALS default (CVODES 3, IDAS 4)
     long max_steps = 100000;   ///< per step() call
     std::string klu_ordering = "amd";
+    /// IDAS only: false = Newton systems solved by KLU at every linear setup; true = GMRES on the exact Newton
+    /// operator, left-preconditioned by a KLU factorisation kept across steps (ida_integrator.cpp).
+    bool krylov = false;
     int num_roots = 0;
     std::vector<int> root_directions;
     int num_quadratures = 0;

@@ -55,6 +55,10 @@ class Runner {
       o.error_controlled = sys.slavedCoordinatesMask();
     }
     o.klu_ordering = s.solver.klu_ordering;
+    o.krylov = s.solver.linear_solver == "gmres";
+    if (o.krylov && kind != IntegratorKind::Ida)
+      throw InputError("solver.linear_solver = \"gmres\" needs the IDAS integrator (solver.integrator = \"ida\", or "
+                       "\"auto\" in the quasi-static mode)");
     o.num_roots = sys.numRoots();
     o.root_directions = sys.rootDirections();
     o.num_quadratures = kNumQuadratures;

@@ -178,7 +178,7 @@ TEST(CaseReader, ErrorsNameFileLineKeyAndRange) {
                                                "atol_angle_rad, atol_velocity_m_per_s, atol_angular_velocity_rad_per_s, "
                                                "max_step_s, relaxation_time_s, max_order, integrator, "
                                                "max_newton_iterations, relax_at_events, relaxation_chord_steps, "
-                                               "klu_ordering, contact_search_gap_ratio, max_steps)");
+                                               "klu_ordering, linear_solver, contact_search_gap_ratio, max_steps)");
   EXPECT_EQ(err("[contact]\nmodel = \"hertz\"\nstiffness = 1\n"),
             f + ":13: contact: unknown key 'stiffness' for model 'hertz' (allowed: damping_ratio)");
   EXPECT_EQ(err("[contact]\nmodel = \"dmt\"\n"), f + ":12: contact.model: unknown contact model 'dmt' (allowed: hertz)");

@@ -11,7 +11,8 @@
 // about t0 / s0). The exact measures of that motion are u_n = v t, u_s = L0 v t / sqrt(L0^2 + v^2 t^2) and
 // u_t = u_b = sin(Omega t); the total deformation is kept at 1e-3 (L0 or rad) over 5 tau, so u is linear to
 // ~5e-7 and the closed forms above apply. The integration runs in the quasi-static mode with rtol 1e-9, by CVODES
-// and (constant rate) by IDAS with the particle coordinates out of the error test, as the quasi-static default.
+// and (constant rate) by IDAS with the particle coordinates out of the error test, as the quasi-static default,
+// with both of its linear solvers (KLU; GMRES preconditioned by a kept KLU factorisation).
 // Tolerances: every sample (200 over 5 tau) within 1e-4 relative of the closed form (the brief), and within
 // 1e-6 relative of the exact convolution f = K (u - w), w = 1/tau int_0^t e^{-(t-s)/tau} u(s) ds, evaluated by
 // composite Simpson quadrature for the exact (slightly nonlinear) u(t).
@@ -89,7 +90,8 @@ struct Trace {
 /// Integrates the system from y0 over [0, t_end] with CVODES or IDAS and samples the spring forces at n equidistant
 /// times (the integrator's interpolant, as runSimulation samples). IDAS runs as in the quasi-static mode: the
 /// particle coordinates out of the local error test, the Maxwell variables in it.
-Trace integrate(System& sys, std::vector<double> y, double t_end, int n, IntegratorKind kind = IntegratorKind::Cvode) {
+Trace integrate(System& sys, std::vector<double> y, double t_end, int n, IntegratorKind kind = IntegratorKind::Cvode,
+                bool krylov = false) {
   SolverInput si;
   si.rtol = 1e-9;
   si.atol_position_m = 1e-21;
@@ -104,6 +106,7 @@ Trace integrate(System& sys, std::vector<double> y, double t_end, int n, Integra
   o.atol = atol;
   o.max_step = t_end / 20;
   if (kind == IntegratorKind::Ida) o.error_controlled = sys.slavedCoordinatesMask();
+  o.krylov = krylov;
   const auto ip = makeIntegrator(kind, sys.pattern(), cb, o, 0.0, y.data());
   Integrator& integ = *ip;
   integ.setStopTime(t_end);
@@ -160,9 +163,11 @@ TEST(MaxwellAnalytic, LawConstantsMatchSection) {
 
 /// Constant stretch rate, one mode at a time: f_k = K r tau (1 - e^{-t/tau}) over 5 tau.
 TEST(MaxwellAnalytic, ConstantRateAllModes) {
-  for (IntegratorKind kind : {IntegratorKind::Cvode, IntegratorKind::Ida})
+  for (int variant = 0; variant < 3; ++variant)  // CVODES, IDAS with KLU, IDAS with KLU-preconditioned GMRES
   for (int k = 0; k < 6; ++k) {
-    const char* iname = kind == IntegratorKind::Ida ? " (IDAS)" : " (CVODES)";
+    const IntegratorKind kind = variant == 0 ? IntegratorKind::Cvode : IntegratorKind::Ida;
+    const bool krylov = variant == 2;
+    const char* iname = variant == 0 ? " (CVODES)" : variant == 1 ? " (IDAS)" : " (IDAS, GMRES)";
     Pair p = makePair("maxwell");
     const double tau = relaxTime(k), K = stiffness(k), t_end = 5 * tau;
     const bool angular = k >= 3;
@@ -172,7 +177,7 @@ TEST(MaxwellAnalytic, ConstantRateAllModes) {
     System sys(p.agg, p.cfg);
     std::vector<double> y0(sys.size());
     sys.initialState(y0.data());
-    const Trace tr = integrate(sys, y0, t_end, 200, kind);
+    const Trace tr = integrate(sys, y0, t_end, 200, kind, krylov);
 
     std::function<double(double)> u;
     if (k == 0) u = [rate](double t) { return rate * t; };

@@ -1,0 +1,63 @@
+// Verification: the two linear solvers of the quasi-static IDAS integrator (solver.linear_solver) give the same
+// run. "klu" factorises the Newton matrix J - c_j I at every linear setup; "gmres" solves the same Newton
+// systems by GMRES on the exact operator, preconditioned by a KLU factorisation kept across steps
+// (ida_integrator.cpp). Both converge Newton to the same tolerance, so their curves may differ only at the level
+// of the integration error (rtol 1e-6 on the Maxwell variables, different step sequences): on
+// tests/input/qs_vs_inertial.toml (load, Maxwell hold, unload) the plate-force curves must agree within 1e-3 of
+// the peak force at every sample, the accuracy asked of the quasi-static formulation itself
+// (test_qs_vs_inertial.cpp; measured here: 7e-5, printed), and the gmres run must factorise less often than
+// there are steps (the point of it; measured 16 factorisations for 103 steps, against 32 for 126 with klu).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <iostream>
+
+#include "io/agglomerate_input.hpp"
+#include "io/case.hpp"
+#include "io/setup.hpp"
+#include "solver/simulation.hpp"
+
+namespace ibond {
+namespace {
+
+RunResult runWith(const std::string& linear_solver) {
+  Case c = readCase(std::filesystem::path(IBOND_SOURCE_DIR) / "tests" / "input" / "qs_vs_inertial.toml");
+  c.solver.linear_solver = linear_solver;
+  const Agglomerate a = loadAgglomerate(c);
+  const ibond::Setup setup = makeSetup(c, a);
+  System sys(a, setup.config);
+  return runSimulation(sys, setup.segments, RunSettings{c.solver, c.output.samples_per_segment, false, {}});
+}
+
+TEST(LinearSolvers, GmresMatchesKlu) {
+  const RunResult k = runWith("klu"), g = runWith("gmres");
+  ASSERT_EQ(k.samples.size(), g.samples.size());
+  double peak = 0, worst = 0;
+  for (const Sample& s : k.samples) peak = std::max(peak, s.m.plate_force_N);
+  ASSERT_GT(peak, 0);
+  for (std::size_t i = 0; i < k.samples.size(); ++i) {
+    ASSERT_NEAR(k.samples[i].t, g.samples[i].t, 1e-12);
+    worst = std::max(worst, std::abs(k.samples[i].m.plate_force_N - g.samples[i].m.plate_force_N));
+  }
+  std::cout << "[linear solvers] worst plate-force difference " << worst / peak << " of the peak; steps " << k.stats.steps
+            << " / " << g.stats.steps << ", KLU factorisations " << k.timers.klu_factorizations << " / "
+            << g.timers.klu_factorizations << ", GMRES iterations " << g.stats.linear_iters << "\n";
+  EXPECT_LT(worst, 1e-3 * peak);
+  EXPECT_GT(g.stats.linear_iters, 0);
+  EXPECT_LT(g.timers.klu_factorizations, g.stats.steps);
+}
+
+TEST(LinearSolvers, GmresNeedsIdas) {
+  Case c = readCase(std::filesystem::path(IBOND_SOURCE_DIR) / "tests" / "input" / "qs_vs_inertial.toml");
+  c.solver.linear_solver = "gmres";
+  c.solver.integrator = IntegratorChoice::Cvode;
+  const Agglomerate a = loadAgglomerate(c);
+  const ibond::Setup setup = makeSetup(c, a);
+  System sys(a, setup.config);
+  EXPECT_THROW(runSimulation(sys, setup.segments, RunSettings{c.solver, 10, false, {}}), InputError);
+}
+
+}  // namespace
+}  // namespace ibond
