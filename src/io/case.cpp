@@ -89,7 +89,7 @@ std::vector<Field> solverFields(SolverInput& s) {
       boolean("relaxation_chord_steps", s.relaxation_chord_steps),
       choice<std::string>("klu_ordering", {{"amd", "amd"}, {"colamd", "colamd"}, {"natural", "natural"}},
                           s.klu_ordering),
-      choice<std::string>("linear_solver", {{"klu", "klu"}, {"gmres", "gmres"}}, s.linear_solver),
+      choice<std::string>("linear_solver", {{"auto", "auto"}, {"klu", "klu"}, {"gmres", "gmres"}}, s.linear_solver),
       real("contact_search_gap_ratio", "1", closed(0, 10), s.contact_search_gap_ratio),
       integer("max_steps", closed(1, 1e12), s.max_steps),
   };
@@ -226,7 +226,7 @@ void checkLinearSolver(const Source& src, const toml::table& t, const SolverInpu
                    (s.integrator == IntegratorChoice::Auto && s.mode == SolverMode::QuasiStatic);
   if (s.linear_solver == "gmres" && !ida)
     src.fail(lineOf(*t.get("linear_solver")), "solver.linear_solver",
-             "\"gmres\" needs the IDAS integrator", "klu, or gmres with integrator = ida (or auto in the quasi-static mode)");
+             "\"gmres\" needs the IDAS integrator", "auto, klu, or gmres with integrator = ida (or auto in the quasi-static mode)");
 }
 
 }  // namespace

@@ -83,7 +83,9 @@ struct SolverInput {
   bool relax_at_events = true;             ///< quasi-static mode: Newton relaxation after breakage
   bool relaxation_chord_steps = true;      ///< the relaxation keeps its factorisation while it converges fast
   std::string klu_ordering = "amd";       ///< amd | colamd | natural
-  std::string linear_solver = "klu";      ///< klu (direct) | gmres (KLU-preconditioned GMRES; IDAS only)
+  /// klu (direct) | gmres (KLU-preconditioned GMRES with the factorisation kept; IDAS only) | auto (gmres from
+  /// kGmresAutoEquations equations on under IDAS, klu otherwise)
+  std::string linear_solver = "auto";
   double contact_search_gap_ratio = 0.0;   ///< sphere–sphere contact candidates besides bonded pairs: gap < ratio (r_i + r_j)
   long max_steps = 2000000;
 };

@@ -1,6 +1,7 @@
 // Pseudo-transient relaxation to equilibrium at a quasi-static event (see relaxation.hpp).
 #include "solver/relaxation.hpp"
 
+#include <sunlinsol/sunlinsol_spgmr.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include <algorithm>
@@ -12,12 +13,18 @@ namespace {
 constexpr double kChordContraction = 0.25;
 /// Smallest fraction of a blown-up SER step tried by backtracking (1/2, 1/4, 1/8).
 constexpr double kMinBacktrack = 0.125;  // (exact in binary)
+/// GMRES of a fresh step: Krylov dimension and relative residual tolerance (2-norm). The tolerance must be tight:
+/// the convergence test looks at the residual velocity only, and with 1e-4 the soft modes were left unrelaxed
+/// (small force, large remaining displacement), so the cascades of the default case broke 5 bonds instead of the
+/// 25 of the direct solves; with 1e-8 they broke 25.
+constexpr int kKrylovDim = 10;
+constexpr double kKrylovTol = 1e-8;
 }  // namespace
 
 Relaxer::Relaxer(System& sys, double rtol, std::vector<double> atol, const std::string& klu_ordering,
-                 bool chord_steps)
+                 bool chord_steps, bool krylov)
     : sys_(sys), rtol_(rtol), atol_(std::move(atol)), ns_(Index(sys.numParticles()) * sys.dofs()),
-      ctx_(makeContext()), chord_steps_(chord_steps) {
+      ctx_(makeContext()), chord_steps_(chord_steps), krylov_(krylov) {
   const Index n = sys.size();
   x_ = makeVector(n, ctx_.get());
   b_ = makeVector(n, ctx_.get());
@@ -28,6 +35,49 @@ Relaxer::Relaxer(System& sys, double rtol, std::vector<double> atol, const std::
   f_.resize(n);
   ytry_.resize(n);
   ftry_.resize(n);
+  if (krylov_) {
+    gx_ = makeVector(n, ctx_.get());
+    gb_ = makeVector(n, ctx_.get());
+    gmres_.reset(SUNLinSol_SPGMR(gx_.get(), SUN_PREC_RIGHT, kKrylovDim, ctx_.get()));
+    if (!gmres_) throw SolverError("SUNLinSol_SPGMR (relaxation) failed");
+    // M v = v - dtau J v on the CSC values of J; P^-1 = the kept KLU factorisation. Pure arithmetic and KLU
+    // flags: nothing here throws into C.
+    auto atimes = [](void* p, N_Vector v, N_Vector z) -> int {
+      Relaxer* r = static_cast<Relaxer*>(p);
+      const auto& cp = r->sys_.pattern().colPtr();
+      const auto& ri = r->sys_.pattern().rowIdx();
+      const double* vv = N_VGetArrayPointer(v);
+      double* zz = N_VGetArrayPointer(z);
+      std::copy(vv, vv + r->sys_.size(), zz);
+      for (Index c = 0; c < r->sys_.size(); ++c)
+        for (Index k = cp[c]; k < cp[c + 1]; ++k) zz[ri[k]] -= r->dtau_krylov_ * r->jac_[k] * vv[c];
+      return 0;
+    };
+    auto psolve = [](void* p, N_Vector rv, N_Vector z, double, int) -> int {
+      Relaxer* r = static_cast<Relaxer*>(p);
+      const int flag = SUNLinSolSolve(r->ls_.get(), r->A_.get(), z, rv, 0.0);
+      return flag == 0 ? 0 : (flag < 0 ? -1 : 1);
+    };
+    check(SUNLinSolSetATimes(gmres_.get(), this, atimes), "SUNLinSolSetATimes (relaxation)");
+    check(SUNLinSolSetPreconditioner(gmres_.get(), this, nullptr, psolve), "SUNLinSolSetPreconditioner (relaxation)");
+    check(SUNLinSolInitialize(gmres_.get()), "SUNLinSolInitialize (relaxation GMRES)");
+  }
+}
+
+bool Relaxer::krylovSolve(double t, const double* y, double dtau, double* x) {
+  const Index n = sys_.size();
+  sys_.jacobian(t, y, jac_.data(), /*freeze_internal=*/true);
+  dtau_krylov_ = dtau;
+  double bnorm = 0;
+  for (Index k = 0; k < n; ++k) bnorm += x[k] * x[k];
+  std::copy(x, x + n, N_VGetArrayPointer(gb_.get()));
+  N_VConst(0.0, gx_.get());
+  check(SUNLinSolSetup(gmres_.get(), nullptr), "SUNLinSolSetup (relaxation GMRES)");
+  const int flag = SUNLinSolSolve(gmres_.get(), nullptr, gx_.get(), gb_.get(), kKrylovTol * std::sqrt(bnorm));
+  if (flag != 0) return false;  // not converged (SUNLS_RES_REDUCED, ...) or failed: refactorise instead
+  const double* r = N_VGetArrayPointer(gx_.get());
+  std::copy(r, r + n, x);
+  return true;
 }
 
 double Relaxer::norm(const double* v, const double* y, double scale) const {
@@ -56,6 +106,7 @@ void Relaxer::factor(double t, const double* y, double dtau) {
     for (Index k = cp[c]; k < cp[c + 1]; ++k) a[k] = -dtau * jac_[k] + (ri[k] == c ? 1.0 : 0.0);
   check(SUNLinSolSetup(ls_.get(), A_.get()), "SUNLinSolSetup (relaxation KLU factorisation)");
   dtau_ = dtau;
+  have_factor_ = true;
 }
 
 void Relaxer::solve(double* x) {
@@ -80,12 +131,19 @@ RelaxationStats Relaxer::relax(double t, double* y, double h_ref, double tol, in
     }
     ++st.iterations;
     const bool fresh = refactor;
-    if (fresh) {
+    bool by_krylov = false;
+    if (fresh && krylov_ && have_factor_) {
+      for (Index k = 0; k < n; ++k) delta[k] = dtau * f_[k];
+      by_krylov = krylovSolve(t, y, dtau, delta.data());  // (I - dtau J(y)) delta = dtau f_s
+    }
+    if (fresh && !by_krylov) {
       factor(t, y, dtau);
       ++st.factorizations;
     }
-    for (Index k = 0; k < n; ++k) delta[k] = dtau_ * f_[k];
-    solve(delta.data());  // (I - dtau_ J) delta = dtau_ f_s
+    if (!by_krylov) {
+      for (Index k = 0; k < n; ++k) delta[k] = dtau_ * f_[k];
+      solve(delta.data());  // (I - dtau_ J) delta = dtau_ f_s
+    }
     const auto trial = [&](double alpha) {  // residual at y + alpha delta (particle rows), into ytry_ / ftry_
       for (Index k = 0; k < n; ++k) ytry_[k] = y[k] + (k < ns_ ? alpha * delta[k] : 0.0);
       particleRhs(t, ytry_.data(), ftry_.data());

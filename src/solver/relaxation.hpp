@@ -2,13 +2,18 @@
 // the new topology is brought to equilibrium at the event time, with the plate and the Maxwell variables frozen.
 //
 // Pseudo-transient continuation (Kelley & Keyes 1998) on the overdamped right-hand side f_s (particle rows):
-//   (I - dtau J_ss) delta = dtau f_s(y),  y <- y + delta,   dtau grows x10 per accepted step (Newton as dtau -> inf),
-// shrinks x10 when the residual grows. It is robust to free fragments (singular stiffness). The factorisation
-// of I - dtau J is kept for chord (modified-Newton) steps while each contracts the residual x4 or better, and
-// renewed at the SER dtau when one does not (that chord step is discarded): measured on the default case, 148
-// instead of 627 factorisations for the same events, 0.22 s instead of ~2 s per breakage event. Converged when
-// || h_ref f_s ||_WRMS < tol, i.e. the residual velocity moves no component by more than tol of its error weight
-// within the first restart step h_ref.
+//   (I - dtau J_ss) delta = dtau f_s(y),  y <- y + delta,   dtau follows the residual ratio (switched evolution
+// relaxation, at most x10 per step; Newton as dtau -> inf). A step that raises the residual more than x10 is
+// backtracked to 1/2, 1/4, 1/8 of itself before dtau is cut x10. It is robust to free fragments (singular
+// stiffness). The factorisation of I - dtau J is kept for chord (modified-Newton) steps while each contracts the
+// residual x4 or better, and renewed at the SER dtau when one does not (that chord step is discarded): measured
+// on the default case, 148 instead of 627 factorisations for the same events, 0.24 s instead of 1.9 s per
+// breakage event (scripts/bench). With krylov (solver.linear_solver = "gmres"), a step that would need a fresh
+// factorisation is first tried by GMRES on the current matrix I - dtau J(y), right-preconditioned by the kept
+// factorisation: in the Newton regime (dtau |lambda| >> 1 for the loaded modes) P^-1 M is close to a multiple of
+// I whatever the two dtau, so GMRES converges in a few iterations; only when it does not is the matrix
+// factorised again. Converged when || h_ref f_s ||_WRMS < tol, i.e. the residual velocity moves no component by
+// more than tol of its error weight within the first restart step h_ref.
 // Slow-manifold start: at equilibrium f_s = 0, but the loaded solution drifts, ydot_s = -J_ss^-1 (df_s/dt + J_sw
 // w'). The state is shifted by J_ss^-1 (ydot_s - f_s) so that f_s(y0) equals that drift: the BDF first predictor is
 // then right and BDF restarts at a large step instead of climbing back from ~t_relax.
@@ -30,8 +35,9 @@ struct RelaxationStats {
 class Relaxer {
  public:
   /// chord_steps: keep the factorisation while it converges fast (false: one factorisation per iteration).
+  /// krylov: fresh steps by preconditioned GMRES before refactorising (see above).
   Relaxer(System& sys, double rtol, std::vector<double> atol, const std::string& klu_ordering,
-          bool chord_steps = true);
+          bool chord_steps = true, bool krylov = false);
   /// Relaxes y in place to equilibrium at time t (plate at its position at t).
   RelaxationStats relax(double t, double* y, double h_ref, double tol = 1e-2, int max_iter = 200);
   /// Shifts the (relaxed) y onto the slow manifold of the running plate (see header comment). Returns false and
@@ -42,6 +48,8 @@ class Relaxer {
   double norm(const double* v, const double* y, double scale) const;  // WRMS over particle components
   void factor(double t, const double* y, double dtau);
   void solve(double* x);  // in place: x <- M^-1 x
+  /// x <- (I - dtau J(t, y))^-1 x by GMRES preconditioned with the kept factorisation; false if not converged.
+  bool krylovSolve(double t, const double* y, double dtau, double* x);
   void particleRhs(double t, const double* y, double* f);  // f_s, w rows zero
 
   System& sys_;
@@ -55,6 +63,11 @@ class Relaxer {
   std::vector<double> jac_, f_, ytry_, ftry_;
   double dtau_ = 0;
   bool chord_steps_ = true;
+  bool krylov_ = false;
+  bool have_factor_ = false;
+  double dtau_krylov_ = 0;  // dtau of the matrix GMRES applies
+  LinSolPtr gmres_;
+  VectorPtr gx_, gb_;
 };
 
 }  // namespace ibond

@@ -19,6 +19,15 @@ IntegratorKind integratorKind(SolverMode mode, IntegratorChoice c) {
   return mode == SolverMode::QuasiStatic ? IntegratorKind::Ida : IntegratorKind::Cvode;
 }
 
+/// solver.linear_solver: "auto" takes KLU-preconditioned GMRES under IDAS from kGmresAutoEquations equations on.
+/// Measured (this machine): 3 456 equations (default case) klu 4.8 s vs gmres 8.5 s; 23 820 equations (N = 1000,
+/// first 0.78 um of the load) klu 60.6 s vs gmres 19.8 s — a KLU factorisation costs 6 ms vs 0.35 s there.
+constexpr long kGmresAutoEquations = 10000;
+bool useKrylov(const std::string& choice, IntegratorKind kind, long equations) {
+  if (choice == "auto") return kind == IntegratorKind::Ida && equations >= kGmresAutoEquations;
+  return choice == "gmres";
+}
+
 /// Everything the loop carries between steps.
 class Runner {
  public:
@@ -55,7 +64,7 @@ class Runner {
       o.error_controlled = sys.slavedCoordinatesMask();
     }
     o.klu_ordering = s.solver.klu_ordering;
-    o.krylov = s.solver.linear_solver == "gmres";
+    o.krylov = useKrylov(s.solver.linear_solver, kind, sys.size());
     if (o.krylov && kind != IntegratorKind::Ida)
       throw InputError("solver.linear_solver = \"gmres\" needs the IDAS integrator (solver.integrator = \"ida\", or "
                        "\"auto\" in the quasi-static mode)");
@@ -66,7 +75,8 @@ class Runner {
     R_.integrator = kind == IntegratorKind::Ida ? "idas" : "cvodes";
     // Quasi-static mode: the relaxer settles the preloaded start and (relax_at_events) relaxes breakage events.
     // The inertial mode starts from s.start_state, settled on a quasi-static twin (settle.hpp).
-    if (sys.mode() == SolverMode::QuasiStatic) relaxer_.emplace(sys, s.solver.rtol, atol, s.solver.klu_ordering, s.solver.relaxation_chord_steps);
+    if (sys.mode() == SolverMode::QuasiStatic)
+      relaxer_.emplace(sys, s.solver.rtol, atol, s.solver.klu_ordering, s.solver.relaxation_chord_steps, o.krylov);
     relax_at_events_ = relaxer_ && s.solver.relax_at_events;
     R_.bond_break_time.assign(sys.numBonds(), std::numeric_limits<double>::quiet_NaN());
     R_.bond_break_mode.assign(sys.numBonds(), "");
