@@ -97,7 +97,8 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
                  {"time_per_breakage_event_s_median", median(walls)},
                  {"time_per_breakage_event_s_mean", mean(walls)},
                  {"relaxation_factorizations", r.relax_factorizations},
-                 {"relaxation_failures", r.relax_failures}};
+                 {"relaxation_failures", r.relax_failures},
+                 {"slow_manifold_starts", r.slow_manifold_starts}};
   {  // which components limited the step size (largest weighted local error per step)
     const StepLimiters& L = r.limiters;
     std::vector<std::pair<long, int>> top;

@@ -305,7 +305,10 @@ class Runner {
       }
       if (relaxed) {
         relaxed = relaxer_->startOnSlowManifold(t, y_.data(), h_before);
-        if (relaxed) event_loss_ += e - storedEnergy(t, y_.data());
+        if (relaxed) {
+          event_loss_ += e - storedEnergy(t, y_.data());
+          ++R_.slow_manifold_starts;
+        }
       }
     }
     sys_.rebase(y_.data());

@@ -98,6 +98,7 @@ struct RunResult {
   double explicit_step_s = 0;
   long relax_factorizations = 0;
   long relax_failures = 0;  ///< event relaxations that did not converge (state kept unrelaxed)
+  long slow_manifold_starts = 0;  ///< breakage events restarted on the slow manifold (relaxation.hpp)
   StepLimiters limiters;
 };
 
