@@ -171,7 +171,8 @@ RelaxationStats Relaxer::relax(double t, double* y, double h_ref, double tol, in
         const double ratio = alpha < 1 ? alpha : res / rtry;
         dtau = std::clamp(dtau * ratio, dtau / 10, std::min(dtau * 10, 1e12 * h_ref));
       }
-      refactor = !chord_steps_ || !(rtry < kChordContraction * res);
+      // Chord steps only on a factorisation of this dtau (after a GMRES step the kept one is of an older dtau).
+      refactor = by_krylov || !chord_steps_ || !(rtry < kChordContraction * res);
       res = rtry;
     } else {
       if (fresh) {
