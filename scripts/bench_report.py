@@ -76,7 +76,8 @@ def main():
     md = [f"# Quasi-static solver benchmark: {case_file}", "",
           "Variants (scripts/bench): cvode = CVODES, all components under the error test; ida-no-chord = IDAS with "
           "the slaved coordinates out of the error test, one factorisation per event-relaxation iteration; "
-          f"ida = the default (chord steps in the event relaxation). Ratios are against `{ref}`.", "",
+          "ida-gmres = IDAS with KLU-preconditioned GMRES (factorisations kept across steps); ida = IDAS with KLU "
+          f"at every linear setup and chord steps in the event relaxation. Ratios are against `{ref}`.", "",
           "| quantity | " + " | ".join(names) + " |", "|---" * (len(names) + 1) + "|"]
     md += [f"| {k} | " + " | ".join(fmt(rows[n][k]) for n in names) + " |" for k in keys]
     md.append("")

@@ -7,8 +7,8 @@
 // backtracked to 1/2, 1/4, 1/8 of itself before dtau is cut x10. It is robust to free fragments (singular
 // stiffness). The factorisation of I - dtau J is kept for chord (modified-Newton) steps while each contracts the
 // residual x4 or better, and renewed at the SER dtau when one does not (that chord step is discarded): measured
-// on the default case, 148 instead of 627 factorisations for the same events, 0.24 s instead of 1.9 s per
-// breakage event (scripts/bench). With krylov (solver.linear_solver = "gmres"), a step that would need a fresh
+// on the default case (scripts/bench), 148 instead of 430 factorisations, 0.25 s instead of 1.38 s per
+// breakage event. With krylov (solver.linear_solver = "gmres"), a step that would need a fresh
 // factorisation is first tried by GMRES on the current matrix I - dtau J(y), right-preconditioned by the kept
 // factorisation: in the Newton regime (dtau |lambda| >> 1 for the loaded modes) P^-1 M is close to a multiple of
 // I whatever the two dtau, so GMRES converges in a few iterations; only when it does not is the matrix
