@@ -4,7 +4,10 @@
 // convention: L0 = centre distance = 2 r, beam length L = n L0 from the clamped centre (particle 0, prescribed
 // at rest: position and rotation fixed) to the loaded tip centre (particle n). Elastic bonds, E = 2e9 Pa,
 // nu = 0.25; A = pi R_b^2, I = pi R_b^4 / 4, J = 2 I, G = E / (2 (1 + nu)). Static equilibrium by
-// Relaxer::relax (quasi-static mode, h_ref = 1e-2 s; converged flag checked). Loads are small (tip deflection 1e-3 L).
+// Relaxer::relax (quasi-static mode, h_ref = 1e-2 s; converged flag checked), in its three variants: plain
+// pseudo-transient continuation (one factorisation per iteration), with chord steps on a kept factorisation (the
+// default), and with preconditioned GMRES for fresh steps (linear_solver = gmres); all three must meet the same
+// tolerances. Loads are small (tip deflection 1e-3 L).
 //   transverse tip force F:  Timoshenko cantilever with shear factor kappa = 1 (a bond's shear spring is
 //       G A / L0, no section correction):  delta = F L^3 / (3 E I) + F L / (G A);   tip rotation F L^2 / (2 E I).
 //       Tolerance 2 % (the brief). The chain itself is solved exactly by the discrete formula
@@ -17,6 +20,8 @@
 #include <cmath>
 #include <iostream>
 #include <numbers>
+#include <string>
+#include <tuple>
 #include <vector>
 
 #include "models/registry.hpp"
@@ -64,7 +69,13 @@ struct Solved {
   int D = 6;
 };
 
-Solved solveStatic(const Chain& c) {
+/// The relaxation variants under test (relaxation.hpp).
+enum class RelaxVariant { Plain, Chord, ChordGmres };
+const char* variantName(RelaxVariant v) {
+  return v == RelaxVariant::Plain ? "plain" : v == RelaxVariant::Chord ? "chord" : "chord+gmres";
+}
+
+Solved solveStatic(const Chain& c, RelaxVariant v) {
   System sys(c.agg, c.cfg);
   Solved s;
   s.D = sys.dofs();
@@ -82,7 +93,7 @@ Solved solveStatic(const Chain& c) {
   si.atol_angle_rad = 1e-14 / kR;
   std::vector<double> atol(sys.size());
   sys.absoluteTolerances(si, atol.data());
-  Relaxer relaxer(sys, si.rtol, atol, "amd");
+  Relaxer relaxer(sys, si.rtol, atol, "amd", v != RelaxVariant::Plain, v == RelaxVariant::ChordGmres);
   s.st = relaxer.relax(0.0, s.y.data(), /*h_ref=*/1e-2, /*tol=*/1e-2, /*max_iter=*/60);
   return s;
 }
@@ -91,23 +102,23 @@ Vec3 pos(const Solved& s, int p) { return Eigen::Map<const Vec3>(s.y.data() + p 
 Vec3 gibbs(const Solved& s, int p) { return Eigen::Map<const Vec3>(s.y.data() + p * s.D + 3); }
 double angle(const Vec3& g) { return 2 * std::atan(g.norm()); }
 
-class BeamChain : public ::testing::TestWithParam<int> {};
+class BeamChain : public ::testing::TestWithParam<std::tuple<int, RelaxVariant>> {};
 
 TEST_P(BeamChain, TransverseTipLoadBendingAndShear) {
-  const int n = GetParam();
+  const auto [n, variant] = GetParam();
   const double L = n * kL0;
   const double F = 3 * kE * kI * 1e-3 / (L * L);  // Euler-Bernoulli tip deflection 1e-3 L
   const Vec3 dir(0, std::cos(0.4), std::sin(0.4));  // any transverse direction (round section)
   Chain c = makeChain(n);
   c.cfg.external_force[n] = F * dir;
-  const Solved s = solveStatic(c);
+  const Solved s = solveStatic(c, variant);
   ASSERT_TRUE(s.st.converged) << "residual " << s.st.residual << " after " << s.st.iterations << " iterations";
   const Vec3 u = pos(s, n) - Vec3(L, 0, 0);
   const double delta = u.dot(dir);
   const double eb = F * L * L * L / (3 * kE * kI), shear = F * L / (kG * kA);
   const double chain = eb - F * L * kL0 * kL0 / (12 * kE * kI) + shear;
   const double rot = angle(gibbs(s, n)), rot_exact = F * L * L / (2 * kE * kI);
-  std::cout << "[beam bending n=" << n << "] delta/(EB+shear) - 1 = " << delta / (eb + shear) - 1
+  std::cout << "[beam bending n=" << n << ", " << variantName(variant) << "] delta/(EB+shear) - 1 = " << delta / (eb + shear) - 1
             << ", delta/delta_chain - 1 = " << delta / chain - 1 << ", shear share " << shear / eb
             << ", rotation/(F L^2/2EI) - 1 = " << rot / rot_exact - 1 << " (" << s.st.iterations << " iterations)\n";
   EXPECT_NEAR(delta, eb + shear, 0.02 * (eb + shear));
@@ -124,34 +135,44 @@ TEST_P(BeamChain, TransverseTipLoadBendingAndShear) {
 }
 
 TEST_P(BeamChain, AxialTipLoad) {
-  const int n = GetParam();
+  const auto [n, variant] = GetParam();
   const double L = n * kL0, F = kE * kA * 1e-3;  // strain 1e-3
   Chain c = makeChain(n);
   c.cfg.external_force[n] = Vec3(F, 0, 0);
-  const Solved s = solveStatic(c);
+  const Solved s = solveStatic(c, variant);
   ASSERT_TRUE(s.st.converged) << "residual " << s.st.residual;
   const double delta = pos(s, n).x() - L, exact = F * L / (kE * kA);
-  std::cout << "[beam axial n=" << n << "] delta/(F L/EA) - 1 = " << delta / exact - 1 << "\n";
+  std::cout << "[beam axial n=" << n << ", " << variantName(variant) << "] delta/(F L/EA) - 1 = " << delta / exact - 1 << "\n";
   EXPECT_NEAR(delta, exact, 1e-6 * exact);
   for (int k = 1; k <= n; ++k) EXPECT_NEAR(pos(s, k).x() - k * kL0, k * exact / n, 1e-6 * exact) << k;
 }
 
 TEST_P(BeamChain, TorsionTipTorque) {
-  const int n = GetParam();
+  const auto [n, variant] = GetParam();
   const double L = n * kL0, T = kG * kJ * 1e-3 / L;  // tip twist 1e-3 rad
   Chain c = makeChain(n);
   c.cfg.external_torque[n] = Vec3(T, 0, 0);
-  const Solved s = solveStatic(c);
+  const Solved s = solveStatic(c, variant);
   ASSERT_TRUE(s.st.converged) << "residual " << s.st.residual;
   const Vec3 g = gibbs(s, n);
   const double phi = angle(g), exact = T * L / (kG * kJ);
-  std::cout << "[beam torsion n=" << n << "] phi/(T L/GJ) - 1 = " << phi / exact - 1 << "\n";
+  std::cout << "[beam torsion n=" << n << ", " << variantName(variant) << "] phi/(T L/GJ) - 1 = " << phi / exact - 1 << "\n";
   EXPECT_NEAR(phi, exact, 1e-5 * exact);
   EXPECT_NEAR(g.normalized().x(), 1.0, 1e-9);
   EXPECT_LT((pos(s, n) - Vec3(L, 0, 0)).norm(), 1e-6 * L * exact);  // pure twist, no displacement
 }
 
-INSTANTIATE_TEST_SUITE_P(Beam, BeamChain, ::testing::Values(10, 20));
+INSTANTIATE_TEST_SUITE_P(Beam, BeamChain,
+                         ::testing::Combine(::testing::Values(10, 20),
+                                            ::testing::Values(RelaxVariant::Plain, RelaxVariant::Chord,
+                                                              RelaxVariant::ChordGmres)),
+                         [](const auto& info) {
+                           const RelaxVariant v = std::get<1>(info.param);
+                           std::string name(1, 'n');  // (operator+ on a literal trips GCC 12 -Wrestrict)
+                           name += std::to_string(std::get<0>(info.param));
+                           name += v == RelaxVariant::Plain ? "_Plain" : v == RelaxVariant::Chord ? "_Chord" : "_ChordGmres";
+                           return name;
+                         });
 
 }  // namespace
 }  // namespace ibond
