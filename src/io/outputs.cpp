@@ -155,6 +155,23 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
                     {"displacement_at_peak_m", peak->displacement},
                     {"bonds_broken", bonds_broken},
                     {"segments", segsj}};
+    // The first breakage and the largest force before it: the deterministic part of the curve (after it, the
+    // cascades depend on the path of the event relaxation; the global peak may come from reloaded fragments).
+    const auto first = std::find_if(r.events.begin(), r.events.end(), [](const EventRecord& ev) {
+      return ev.kind == "bond_tensile" || ev.kind == "bond_shear";
+    });
+    if (first != r.events.end()) {
+      double pre = 0;
+      for (const Sample& s : r.samples)
+        if (s.t < first->t) pre = std::max(pre, s.m.plate_force_N);
+      j["results"]["first_breakage"] = {{"time_s", first->t},
+                                        {"plate_displacement_m", first->displacement},
+                                        {"bond", first->id_a},
+                                        {"mode", first->kind == "bond_shear" ? "shear" : "tensile"},
+                                        {"peak_force_before_N", pre}};
+    } else {
+      j["results"]["first_breakage"] = nullptr;
+    }
   }
   return j;
 }
