@@ -7,13 +7,14 @@
 //   first step         unless given: h0 = min(1e-3 s, max_step, 0.5 / ||y'||) in the WRMS norm of ALL components
 //                      (IDAS' own rule, but without the mask: with the slaved components out of the norm a
 //                      start from rest, y'_controlled = 0, would give 1e-3 s whatever the motion).
-//   linear solver      direct (default): KLU factorises J - c_j I at every IDAS linear setup (c_j changed by
-//                      more than IDAS' threshold, or a Newton failure);
-//                      krylov: GMRES (SPGMR) on the exact Newton operator (IDAS' difference-quotient J v),
+//   linear solver      Options::krylov false (klu): KLU factorises J - c_j I at every IDAS linear setup (c_j
+//                      changed by more than IDAS' threshold, or a Newton failure);
+//                      true (gmres): GMRES (SPGMR) on the exact Newton operator (IDAS' difference-quotient J v),
 //                      left-preconditioned by P = J(y_f) - c_f I factorised by KLU at an earlier state y_f and
 //                      c_f, kept while 1/kKeepRatio < c_j / c_f < kKeepRatio and Newton has not failed since:
 //                      P^-1 (J - c_j I) has eigenvalues between 1 (stiff modes) and c_j / c_f (slow modes),
 //                      so GMRES converges in a few iterations, each a sparse residual and a KLU solve.
+//                      (solver.linear_solver = auto chooses between them by size: simulation.cpp.)
 #include <idas/idas.h>
 #include <sunlinsol/sunlinsol_spgmr.h>
 #include <sunmatrix/sunmatrix_sparse.h>
