@@ -98,7 +98,8 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
                  {"time_per_breakage_event_s_mean", mean(walls)},
                  {"relaxation_factorizations", r.relax_factorizations},
                  {"relaxation_failures", r.relax_failures},
-                 {"slow_manifold_starts", r.slow_manifold_starts}};
+                 {"slow_manifold_starts", r.slow_manifold_starts},
+                 {"integrator_recoveries", r.recoveries}};
   {  // which components limited the step size (largest weighted local error per step)
     const StepLimiters& L = r.limiters;
     std::vector<std::pair<long, int>> top;
@@ -168,6 +169,7 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
                                         {"plate_displacement_m", first->displacement},
                                         {"bond", first->id_a},
                                         {"mode", first->kind == "bond_shear" ? "shear" : "tensile"},
+                                        {"plate_force_N", r.first_break_plate_force},
                                         {"peak_force_before_N", pre}};
     } else {
       j["results"]["first_breakage"] = nullptr;

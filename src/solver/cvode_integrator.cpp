@@ -53,10 +53,11 @@ class CvodeIntegrator final : public Integrator {
   Status step(double& t, double* y) override {
     double tret = 0;
     const int flag = CVode(mem_, t + 1.0, y_.get(), &tret, CV_ONE_STEP);  // tout only gives the direction
-    call(flag, "CVode");
+    if (flag != CV_CONV_FAILURE) call(flag, "CVode");
     t = tret;
     const double* src = N_VGetArrayPointer(y_.get());
     std::copy(src, src + n_, y);
+    if (flag == CV_CONV_FAILURE) return Status::ConvergenceFailure;
     if (flag == CV_ROOT_RETURN) return Status::Root;
     if (flag == CV_TSTOP_RETURN) return Status::StopTime;
     return Status::Step;

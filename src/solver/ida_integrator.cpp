@@ -99,10 +99,11 @@ class IdaIntegrator final : public Integrator {
   Status step(double& t, double* y) override {
     double tret = 0;
     const int flag = IDASolve(mem_, t + 1.0, &tret, y_.get(), yp_.get(), IDA_ONE_STEP);  // tout: direction only
-    call(flag, "IDASolve");
+    if (flag != IDA_CONV_FAIL) call(flag, "IDASolve");
     t = tret;
     const double* src = N_VGetArrayPointer(y_.get());
     std::copy(src, src + n_, y);
+    if (flag == IDA_CONV_FAIL) return Status::ConvergenceFailure;
     if (flag == IDA_ROOT_RETURN) return Status::Root;
     if (flag == IDA_TSTOP_RETURN) return Status::StopTime;
     return Status::Step;

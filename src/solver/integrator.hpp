@@ -55,7 +55,9 @@ class Integrator {
     double quadrature_rtol = 1e-4;   ///< relative tolerance of the quadratures (energies)
     double quadrature_atol = 1e-18;  ///< absolute tolerance of the quadratures [J]
   };
-  enum class Status { Step, Root, StopTime };
+  /// ConvergenceFailure: the Newton iteration failed repeatedly (CV_CONV_FAILURE, IDA_CONV_FAIL); t and y are the
+  /// last successful point and lastFailure() holds the package's message. Other failures throw SolverError.
+  enum class Status { Step, Root, StopTime, ConvergenceFailure };
 
   virtual ~Integrator() = default;
   Integrator(const Integrator&) = delete;
@@ -72,6 +74,8 @@ class Integrator {
   virtual void interpolateQuadratures(double t, double* q) const = 0;
   virtual std::vector<int> rootsFound() const = 0;
   virtual double lastStep() const = 0;
+  /// The message of the last failure the package reported (ConvergenceFailure).
+  const std::string& lastFailure() const { return last_message_; }
   /// Local error estimate of the last step times the error weights, per component (|.| > 1 limits the step;
   /// components outside the error test give 0): which state components set the step size.
   virtual const std::vector<double>& weightedLocalErrors() = 0;

@@ -143,6 +143,10 @@ class Runner {
         record(ts, ys_.data(), qs_.data());
       }
       if (status == Integrator::Status::Root) handleRoots(t);
+      if (status == Integrator::Status::ConvergenceFailure) {
+        recover(t);
+        continue;
+      }
       progress(t);
       if (status == Integrator::Status::StopTime) return;
     }
@@ -153,6 +157,7 @@ class Runner {
     const long nst = st.steps;
     if (nst == last_nst_) return;
     last_nst_ = nst;
+    recoveries_in_a_row_ = 0;
     if (nst > s_.solver.max_steps)
       throw SolverError("more than solver.max_steps = " + std::to_string(s_.solver.max_steps) + " integrator steps");
     const double h = integ_->lastStep();
@@ -205,6 +210,7 @@ class Runner {
   /// Removes bond b at the current state, whose stored energy is e_before; returns the stored energy after.
   double breakBond(double t, int b, bool shear, int generation, double e_before) {
     const auto st = bondStresses(sys_.bondLaw(b), sys_.bondSpringForces(b, y_.data()));
+    if (std::isnan(R_.first_break_plate_force)) R_.first_break_plate_force = sys_.measure(t, y_.data()).plate_force_N;
     // Energy lost with the bond: the stored energy before minus after removal at the same state (includes the
     // Hertz energy of a sphere–sphere contact that takes over if the pair overlaps).
     sys_.breakBond(b);
@@ -273,19 +279,30 @@ class Runner {
       return;
     }
     closePending();
-    const double w0 = wallClock(), h_before = integ_->lastStep();
+    const double h_before = integ_->lastStep();
+    topologyChange(t, broke, relax_at_events_, h_before, h_before, restartStep(h_before));
+  }
+
+  /// Removes the bonds `broke` (located by the integrator at t) and, with `relax`, relaxes the new topology to
+  /// equilibrium at t (reference step h_ref, relaxation.hpp) and resolves the cascade (bonds overloaded in the
+  /// relaxed state break one at a time, most overloaded first); then re-initialises the integrator with first
+  /// step h_relaxed after a converged relaxation, h_unrelaxed otherwise (0: the integrator's estimate). A change
+  /// that broke bonds becomes the pending EventCost (steps until h is back to half of h_ref).
+  void topologyChange(double t, const std::vector<std::pair<int, bool>>& broke, bool relax, double h_ref,
+                      double h_relaxed, double h_unrelaxed) {
+    const double w0 = wallClock();
     EventCost cost;
     cost.t = t;
     double e = storedEnergy(t, y_.data());  // stored energy of the current state, kept up to date below
     for (const auto& [b, shear] : broke) e = breakBond(t, b, shear, 0, e);
     cost.bonds = static_cast<int>(broke.size());
     bool relaxed = false;
-    if (relax_at_events_) {
+    if (relax) {
       std::vector<double> y_before;
       for (int generation = 1;; ++generation) {
         const double e0 = e;
         y_before = y_;
-        const RelaxationStats rs = relaxer_->relax(t, y_.data(), h_before);
+        const RelaxationStats rs = relaxer_->relax(t, y_.data(), h_ref);
         cost.relax_iterations += rs.iterations;
         R_.relax_factorizations += rs.factorizations;
         if (!rs.converged) {  // keep the unrelaxed state: the integrator resolves the transient
@@ -303,8 +320,8 @@ class Runner {
         progressCascade(t, cost);
         relaxed = false;
       }
-      if (relaxed) {
-        relaxed = relaxer_->startOnSlowManifold(t, y_.data(), h_before);
+      if (relaxed && !broke.empty()) {
+        relaxed = relaxer_->startOnSlowManifold(t, y_.data(), h_ref);
         if (relaxed) {
           event_loss_ += e - storedEnergy(t, y_.data());
           ++R_.slow_manifold_starts;
@@ -312,11 +329,30 @@ class Runner {
       }
     }
     sys_.rebase(y_.data());
-    integ_->reinit(t, y_.data(), q_.data(), relaxed ? h_before : restartStep(h_before));
+    integ_->reinit(t, y_.data(), q_.data(), relaxed ? h_relaxed : h_unrelaxed);
     event_wall_ += wallClock() - w0;
+    if (cost.bonds == 0) return;
+    closePending();
     pending_ = cost;
-    pending_h_ = h_before;
+    pending_h_ = h_ref;
     pending_wall0_ = w0;
+  }
+
+  /// The integrator's Newton iteration failed repeatedly at t (typically a fragment freed by a cascade that the
+  /// event relaxation could not bring to rest gliding far within one step): in the quasi-static mode the state is
+  /// relaxed to equilibrium at t as at a breakage event (energy booked as event relaxation loss; bonds it
+  /// overloads break as a cascade), then the integrator restarts from its own first-step estimate (inertial:
+  /// from a tenth of the explicit critical step). Logged as an "integrator_recovery" event; after
+  /// kMaxRecoveriesInARow failures without an accepted step in between, the run stops with the package's message.
+  void recover(double t) {
+    if (++recoveries_in_a_row_ > kMaxRecoveriesInARow)
+      throw SolverError(integ_->lastFailure() + " (" + std::to_string(kMaxRecoveriesInARow) +
+                        " recoveries at this time did not help)");
+    ++R_.recoveries;
+    R_.events.push_back({t, sys_.plate().displacement(t), "integrator_recovery", -1, -1, "", 0, 0, 0});
+    integ_->interpolateQuadratures(t, q_.data());
+    const bool inertial = sys_.mode() == SolverMode::Inertial;
+    topologyChange(t, {}, relaxer_.has_value(), s_.solver.max_step_s, 0.0, inertial ? 0.1 * R_.explicit_step_s : 0.0);
   }
 
   /// Progress inside a long cascade (each generation is a relaxation; large agglomerates spend minutes here).
@@ -351,6 +387,8 @@ class Runner {
   std::unique_ptr<Integrator> integ_;
   std::optional<Relaxer> relaxer_;
   bool relax_at_events_ = false;
+  static constexpr int kMaxRecoveriesInARow = 3;
+  int recoveries_in_a_row_ = 0;
   RunResult R_;
   double event_loss_ = 0, broken_energy_ = 0, event_wall_ = 0, initial_energy_ = 0;
   long last_nst_ = 0;

@@ -21,6 +21,7 @@
 // The KLU symbolic analysis is never redone: broken bonds keep their pattern entries as explicit zeros.
 #pragma once
 #include <functional>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -99,6 +100,8 @@ struct RunResult {
   long relax_factorizations = 0;
   long relax_failures = 0;  ///< event relaxations that did not converge (state kept unrelaxed)
   long slow_manifold_starts = 0;  ///< breakage events restarted on the slow manifold (relaxation.hpp)
+  double first_break_plate_force = std::numeric_limits<double>::quiet_NaN();  ///< at the first breakage [N]
+  long recoveries = 0;  ///< integrator convergence failures recovered by a relaxation (simulation.cpp)
   StepLimiters limiters;
 };
 
