@@ -226,7 +226,8 @@ void checkLinearSolver(const Source& src, const toml::table& t, const SolverInpu
                    (s.integrator == IntegratorChoice::Auto && s.mode == SolverMode::QuasiStatic);
   if (s.linear_solver == "gmres" && !ida)
     src.fail(lineOf(*t.get("linear_solver")), "solver.linear_solver",
-             "\"gmres\" needs the IDAS integrator", "auto, klu, or gmres with integrator = ida (or auto in the quasi-static mode)");
+             "\"gmres\" needs the IDAS integrator",
+             "auto, klu, or gmres with integrator = ida (or auto in the quasi-static mode)");
 }
 
 }  // namespace

@@ -210,7 +210,8 @@ class Runner {
   /// Removes bond b at the current state, whose stored energy is e_before; returns the stored energy after.
   double breakBond(double t, int b, bool shear, int generation, double e_before) {
     const auto st = bondStresses(sys_.bondLaw(b), sys_.bondSpringForces(b, y_.data()));
-    if (std::isnan(R_.first_break_plate_force)) R_.first_break_plate_force = sys_.measure(t, y_.data()).plate_force_N;
+    if (std::isnan(R_.first_break_plate_force))
+      R_.first_break_plate_force = sys_.measure(t, y_.data()).plate_force_N;
     // Energy lost with the bond: the stored energy before minus after removal at the same state (includes the
     // Hertz energy of a sphere–sphere contact that takes over if the pair overlaps).
     sys_.breakBond(b);
@@ -278,7 +279,6 @@ class Runner {
       }
       return;
     }
-    closePending();
     const double h_before = integ_->lastStep();
     topologyChange(t, broke, relax_at_events_, h_before, h_before, restartStep(h_before));
   }
@@ -352,7 +352,8 @@ class Runner {
     R_.events.push_back({t, sys_.plate().displacement(t), "integrator_recovery", -1, -1, "", 0, 0, 0});
     integ_->interpolateQuadratures(t, q_.data());
     const bool inertial = sys_.mode() == SolverMode::Inertial;
-    topologyChange(t, {}, relaxer_.has_value(), s_.solver.max_step_s, 0.0, inertial ? 0.1 * R_.explicit_step_s : 0.0);
+    topologyChange(t, {}, relaxer_.has_value(), s_.solver.max_step_s, 0.0,
+                   inertial ? 0.1 * R_.explicit_step_s : 0.0);
   }
 
   /// Progress inside a long cascade (each generation is a relaxation; large agglomerates spend minutes here).
@@ -361,8 +362,8 @@ class Runner {
     const double now = wallClock();
     if (now - last_progress_ < 2.0) return;
     last_progress_ = now;
-    std::fprintf(stderr, "        cascade at t = %.6g s: %d bonds broken in this event so far, %d relaxation iterations\n",
-                 t, cost.bonds, cost.relax_iterations);
+    std::fprintf(stderr, "        cascade at t = %.6g s: %d bonds broken in this event so far, %d relaxation "
+                 "iterations\n", t, cost.bonds, cost.relax_iterations);
   }
 
   void progress(double t) {

@@ -170,7 +170,9 @@ INSTANTIATE_TEST_SUITE_P(Beam, BeamChain,
                            const RelaxVariant v = std::get<1>(info.param);
                            std::string name(1, 'n');  // (operator+ on a literal trips GCC 12 -Wrestrict)
                            name += std::to_string(std::get<0>(info.param));
-                           name += v == RelaxVariant::Plain ? "_Plain" : v == RelaxVariant::Chord ? "_Chord" : "_ChordGmres";
+                           name += v == RelaxVariant::Plain   ? "_Plain"
+                                   : v == RelaxVariant::Chord ? "_Chord"
+                                                              : "_ChordGmres";
                            return name;
                          });
 

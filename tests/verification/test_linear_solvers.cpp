@@ -41,7 +41,8 @@ TEST(LinearSolvers, GmresMatchesKlu) {
     ASSERT_NEAR(k.samples[i].t, g.samples[i].t, 1e-12);
     worst = std::max(worst, std::abs(k.samples[i].m.plate_force_N - g.samples[i].m.plate_force_N));
   }
-  std::cout << "[linear solvers] worst plate-force difference " << worst / peak << " of the peak; steps " << k.stats.steps
+  std::cout << "[linear solvers] worst plate-force difference " << worst / peak << " of the peak; steps "
+            << k.stats.steps
             << " / " << g.stats.steps << ", KLU factorisations " << k.timers.klu_factorizations << " / "
             << g.timers.klu_factorizations << ", GMRES iterations " << g.stats.linear_iters << "\n";
   EXPECT_LT(worst, 1e-3 * peak);

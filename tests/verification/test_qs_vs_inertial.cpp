@@ -18,10 +18,11 @@
 // Breakage: with strengths of 2 MPa the first bond breaks during the load (t_b ~ 1.9e-3 s). Both modes must break
 // the same bond first, in the same mode, at the same time within 1e-3 relative: during the load the force grows
 // ~ linearly with t, so the force tolerance above is this time tolerance. The overdamped path lags the plate by
-// the drag relaxation time of the loaded modes (>= t_relax = 1e-7 s); measured: 1.1e-7 s = 6e-5 of t_b. What follows differs by design and is not compared: the quasi-static
-// cascade breaks the other base bonds in its relaxation, while in the inertial run the released energy rings
-// through the pyramid and its dynamic overload also breaks apex bonds (measured: QS bonds {3, 1, 4, 2}, inertial
-// {3, 1, 4, 6, 7}); see README, "Two formulations".
+// the drag relaxation time of the loaded modes (>= t_relax = 1e-7 s); measured: 1.1e-7 s = 6e-5 of t_b. What
+// follows differs by design and is not compared: the quasi-static cascade breaks the other base bonds in its
+// relaxation, while in the inertial run the released energy rings through the pyramid and its dynamic overload
+// also breaks apex bonds (measured: QS bonds {3, 1, 4, 2}, inertial {3, 1, 4, 6, 7}); see README, "Two
+// formulations".
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -124,7 +125,8 @@ TEST(QuasiStaticVsInertial, FirstBreakageAgrees) {
   ASSERT_FALSE(in.breaks.empty());
   const EventRecord &a = q.breaks.front(), &b = in.breaks.front();
   std::cout << "[qs vs inertial] first breakage: bond " << a.id_a << " " << a.kind << " at " << a.t << " s vs bond "
-            << b.id_a << " " << b.kind << " at " << b.t << " s (rel. " << std::abs(a.t - b.t) / a.t << "); bonds broken "
+            << b.id_a << " " << b.kind << " at " << b.t << " s (rel. " << std::abs(a.t - b.t) / a.t
+            << "); bonds broken "
             << q.breaks.size() << " vs " << in.breaks.size() << "\n";
   EXPECT_EQ(a.id_a, b.id_a);
   EXPECT_EQ(a.kind, b.kind);
