@@ -61,7 +61,7 @@ int runCase(const std::string& case_file, const std::string& out_dir, bool plot,
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"ibond: implicit solver for bonded-particle agglomerates (CVODE BDF + KLU). SI units throughout."};
+  CLI::App app{"ibond: implicit solver for bonded-particle agglomerates (SUNDIALS IDAS/CVODES BDF + KLU). SI units throughout."};
   app.require_subcommand(1);
   std::string case_file, out_dir;
   bool no_plot = false, quiet = false;
