@@ -26,6 +26,15 @@ inline double effectiveModulus(double E1, double nu1, double E2, double nu2) {
   return 1.0 / ((1 - nu1 * nu1) / E1 + (1 - nu2 * nu2) / E2);
 }
 
+/// Damping coefficient c(delta) = 2 zeta sqrt(m* k(delta)) [N s/m] of F_d = c rate, delta floored at 1e-9 R*.
+template <class S>
+S hertzDampingCoefficient(const HertzLaw& law, const S& delta) {
+  using std::sqrt;
+  const S dfl = val(delta) > 1e-9 * law.Rstar ? delta : S(1e-9 * law.Rstar);
+  const S k = 2 * law.Estar * std::sqrt(law.Rstar) * sqrt(dfl);
+  return 2 * law.zeta * sqrt(law.mstar * k);
+}
+
 /// Normal force F(delta, rate) [N] for delta > 0 (zero otherwise), any scalar type.
 template <class S>
 S hertzNormalForce(const HertzLaw& law, const S& delta, const S& rate) {
@@ -33,11 +42,7 @@ S hertzNormalForce(const HertzLaw& law, const S& delta, const S& rate) {
   using std::sqrt;
   const S sq = sqrt(delta);
   S F = (4.0 / 3.0) * law.Estar * std::sqrt(law.Rstar) * delta * sq;
-  if (law.zeta > 0) {
-    const S dfl = val(delta) > 1e-9 * law.Rstar ? delta : S(1e-9 * law.Rstar);
-    const S k = 2 * law.Estar * std::sqrt(law.Rstar) * sqrt(dfl);
-    F += 2 * law.zeta * sqrt(law.mstar * k) * rate;
-  }
+  if (law.zeta > 0) F += hertzDampingCoefficient(law, delta) * rate;
   return F;
 }
 
@@ -49,8 +54,7 @@ inline double hertzEnergy(const HertzLaw& law, double delta) {
 /// Dissipated power of the damping part [W].
 inline double hertzDampingPower(const HertzLaw& law, double delta, double rate) {
   if (delta <= 0 || law.zeta <= 0) return 0;
-  const double k = 2 * law.Estar * std::sqrt(law.Rstar * std::max(delta, 1e-9 * law.Rstar));
-  return 2 * law.zeta * std::sqrt(law.mstar * k) * rate * rate;
+  return hertzDampingCoefficient(law, delta) * rate * rate;
 }
 
 /// Contact of a sphere with a body: outward normal (from the body to the sphere centre) and overlap [m].

@@ -35,7 +35,7 @@ int runCase(const std::string& case_file, const std::string& out_dir, bool plot,
                  c.solver.mode == SolverMode::QuasiStatic ? "quasi-static" : "inertial");
   RunSettings rs{c.solver, c.output.samples_per_segment, !quiet, {}};
   if (setup.config.mode == SolverMode::Inertial && setup.segments.front().d_start > 0)
-    rs.start_state = settledInertialStart(a, setup.config, c.solver, setup.segments.front());
+    rs.start_state = settledInertialStart(a, setup.config, sys, c.solver, setup.segments.front());
   const RunResult r = runSimulation(sys, setup.segments, rs);
   writeOutputs(out_dir, c, a, sys, setup.segments, r);
   const auto summary = runSummary(c, sys, setup.segments, r);

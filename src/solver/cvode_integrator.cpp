@@ -77,18 +77,11 @@ class CvodeIntegrator final : public Integrator {
   }
 
   void interpolate(double t, double* y) const override {
-    N_Vector v = N_VMake_Serial(n_, y, ctx_.get());
-    const int flag = CVodeGetDky(mem_, t, 0, v);
-    N_VDestroy(v);
-    call(flag, "CVodeGetDky");
+    interpolateWith(CVodeGetDky, "CVodeGetDky", mem_, t, y, n_);
   }
 
   void interpolateQuadratures(double t, double* q) const override {
-    if (!q_) return;
-    N_Vector v = N_VMake_Serial(opt_.num_quadratures, q, ctx_.get());
-    const int flag = CVodeGetQuadDky(mem_, t, 0, v);
-    N_VDestroy(v);
-    call(flag, "CVodeGetQuadDky");
+    if (q_) interpolateWith(CVodeGetQuadDky, "CVodeGetQuadDky", mem_, t, q, opt_.num_quadratures);
   }
 
   std::vector<int> rootsFound() const override {
@@ -104,12 +97,7 @@ class CvodeIntegrator final : public Integrator {
   }
 
   const std::vector<double>& weightedLocalErrors() override {
-    if (!ele_) ele_ = makeVector(n_, ctx_.get()), ewt_ = makeVector(n_, ctx_.get()), weighted_.resize(n_);
-    call(CVodeGetEstLocalErrors(mem_, ele_.get()), "CVodeGetEstLocalErrors");
-    call(CVodeGetErrWeights(mem_, ewt_.get()), "CVodeGetErrWeights");
-    const double *e = N_VGetArrayPointer(ele_.get()), *w = N_VGetArrayPointer(ewt_.get());
-    for (long k = 0; k < n_; ++k) weighted_[k] = e[k] * w[k];
-    return weighted_;
+    return weightedErrorsWith(CVodeGetEstLocalErrors, CVodeGetErrWeights, mem_, {});
   }
 
  private:
@@ -161,7 +149,7 @@ class CvodeIntegrator final : public Integrator {
     if (code < 0) self(p)->last_message_ = std::string(module) + "::" + fn + ": " + msg;
   }
 
-  VectorPtr y_, q_, atol_, ele_, ewt_;
+  VectorPtr y_, q_, atol_;
   MatrixPtr A_;
   LinSolPtr ls_;
   void* mem_ = nullptr;

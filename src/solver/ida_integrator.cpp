@@ -125,18 +125,11 @@ class IdaIntegrator final : public Integrator {
   }
 
   void interpolate(double t, double* y) const override {
-    N_Vector v = N_VMake_Serial(n_, y, ctx_.get());
-    const int flag = IDAGetDky(mem_, t, 0, v);
-    N_VDestroy(v);
-    call(flag, "IDAGetDky");
+    interpolateWith(IDAGetDky, "IDAGetDky", mem_, t, y, n_);
   }
 
   void interpolateQuadratures(double t, double* q) const override {
-    if (!q_) return;
-    N_Vector v = N_VMake_Serial(opt_.num_quadratures, q, ctx_.get());
-    const int flag = IDAGetQuadDky(mem_, t, 0, v);
-    N_VDestroy(v);
-    call(flag, "IDAGetQuadDky");
+    if (q_) interpolateWith(IDAGetQuadDky, "IDAGetQuadDky", mem_, t, q, opt_.num_quadratures);
   }
 
   std::vector<int> rootsFound() const override {
@@ -152,12 +145,7 @@ class IdaIntegrator final : public Integrator {
   }
 
   const std::vector<double>& weightedLocalErrors() override {
-    if (!ele_) ele_ = makeVector(n_, ctx_.get()), ewt_ = makeVector(n_, ctx_.get()), weighted_.resize(n_);
-    call(IDAGetEstLocalErrors(mem_, ele_.get()), "IDAGetEstLocalErrors");
-    call(IDAGetErrWeights(mem_, ewt_.get()), "IDAGetErrWeights");
-    const double *e = N_VGetArrayPointer(ele_.get()), *w = N_VGetArrayPointer(ewt_.get());
-    for (long k = 0; k < n_; ++k) weighted_[k] = e[k] * w[k] * mask_[k];
-    return weighted_;
+    return weightedErrorsWith(IDAGetEstLocalErrors, IDAGetErrWeights, mem_, mask_);
   }
 
  private:
@@ -215,14 +203,17 @@ class IdaIntegrator final : public Integrator {
   static int jacC(double t, double cj, N_Vector y, N_Vector, N_Vector, SUNMatrix J, void* p, N_Vector, N_Vector,
                   N_Vector) {
     IdaIntegrator* s = self(p);
+    copyPattern(s->pattern_, J);  // SUNMatZero cleared the index arrays
+    return s->newtonMatrix(t, y, cj, SUNSparseMatrix_Data(J));
+  }
+  /// CSC values of the iteration matrix J - c_j I at (t, y) into v (timed; 0 or the guard's -1).
+  int newtonMatrix(double t, N_Vector y, double cj, double* v) {
     const double t0 = wallClock();
-    const int r = s->guard([&] {
-      copyPattern(s->pattern_, J);  // SUNMatZero cleared the index arrays
-      double* v = SUNSparseMatrix_Data(J);
-      s->cb_.jacobian(t, N_VGetArrayPointer(y), v);
-      for (Index c = 0; c < s->n_; ++c) v[s->diag_[c]] -= cj;
+    const int r = guard([&] {
+      cb_.jacobian(t, N_VGetArrayPointer(y), v);
+      for (Index c = 0; c < n_; ++c) v[diag_[c]] -= cj;
     });
-    s->timers_.jacobian += wallClock() - t0;
+    timers_.jacobian += wallClock() - t0;
     return r;
   }
   /// krylov: refactor the preconditioner only when it is missing, c_j left [c_f / kKeepRatio, c_f kKeepRatio] or
@@ -234,14 +225,7 @@ class IdaIntegrator final : public Integrator {
     const bool keep = s->have_preconditioner_ && cj < kKeepRatio * s->cj_factor_ &&
                       cj > s->cj_factor_ / kKeepRatio && ncf == s->ncf_at_factor_;
     if (keep) return 0;
-    const double t0 = wallClock();
-    int r = s->guard([&] {
-      double* v = SUNSparseMatrix_Data(s->A_.get());
-      s->cb_.jacobian(t, N_VGetArrayPointer(y), v);
-      for (Index c = 0; c < s->n_; ++c) v[s->diag_[c]] -= cj;
-    });
-    s->timers_.jacobian += wallClock() - t0;
-    if (r != 0) return r;
+    if (const int r = s->newtonMatrix(t, y, cj, SUNSparseMatrix_Data(s->A_.get())); r != 0) return r;
     const int flag = SUNLinSolSetup(s->ls_.get(), s->A_.get());
     if (flag != 0) return flag < 0 ? -1 : 1;  // recoverable: IDAS retries with a smaller step
     s->have_preconditioner_ = true;
@@ -272,7 +256,7 @@ class IdaIntegrator final : public Integrator {
 
   std::vector<Index> diag_;    // CSC position of the diagonal entry of each column
   std::vector<double> mask_;   // 1 = in the error test
-  VectorPtr y_, yp_, q_, atol_, id_, ele_, ewt_;
+  VectorPtr y_, yp_, q_, atol_, id_;
   MatrixPtr A_;
   LinSolPtr ls_, gmres_;
   void* mem_ = nullptr;

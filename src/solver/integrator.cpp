@@ -25,6 +25,23 @@ void Integrator::finishInterval() {
   ++done_.reinits;
 }
 
+void Integrator::interpolateWith(DkyFn fn, const char* what, void* mem, double t, double* out, long n) const {
+  N_Vector v = N_VMake_Serial(n, out, ctx_.get());
+  const int flag = fn(mem, t, 0, v);
+  N_VDestroy(v);
+  call(flag, what);
+}
+
+const std::vector<double>& Integrator::weightedErrorsWith(VectorGetFn errors, VectorGetFn weights, void* mem,
+                                                          const std::vector<double>& mask) {
+  if (!ele_) ele_ = makeVector(n_, ctx_.get()), ewt_ = makeVector(n_, ctx_.get()), weighted_.resize(n_);
+  call(errors(mem, ele_.get()), "GetEstLocalErrors");
+  call(weights(mem, ewt_.get()), "GetErrWeights");
+  const double *e = N_VGetArrayPointer(ele_.get()), *w = N_VGetArrayPointer(ewt_.get());
+  for (long k = 0; k < n_; ++k) weighted_[k] = e[k] * w[k] * (mask.empty() ? 1.0 : mask[k]);
+  return weighted_;
+}
+
 IntegratorStats Integrator::stats() const {
   IntegratorStats c = current(), s = done_;
   s.steps += c.steps, s.rhs_evals += c.rhs_evals, s.jac_evals += c.jac_evals, s.lin_setups += c.lin_setups;

@@ -101,6 +101,15 @@ class Integrator {
   /// Checks a SUNDIALS flag: re-throws a pending callback exception, or throws SolverError with the message.
   void call(int flag, const char* what) const;
   void finishInterval();  ///< before a re-initialisation: books the counters of the interval
+  /// The packages' getters share their signatures: CVodeGetDky / IDAGetDky (and the Quad variants), and
+  /// CVodeGetEstLocalErrors / IDAGetEstLocalErrors, CVodeGetErrWeights / IDAGetErrWeights.
+  using DkyFn = int (*)(void*, double, int, N_Vector);
+  using VectorGetFn = int (*)(void*, N_Vector);
+  /// The interpolant at t (derivative order 0) into out[0..n), checked.
+  void interpolateWith(DkyFn fn, const char* what, void* mem, double t, double* out, long n) const;
+  /// weighted_ = local error estimate x error weight (x mask, if not empty), per component.
+  const std::vector<double>& weightedErrorsWith(VectorGetFn errors, VectorGetFn weights, void* mem,
+                                                const std::vector<double>& mask);
 
   const SparsePattern& pattern_;
   Callbacks cb_;
@@ -111,6 +120,7 @@ class Integrator {
   std::string last_message_;
   FlagNameFn flag_name_ = nullptr;
   std::vector<double> weighted_;
+  VectorPtr ele_, ewt_;  // local error estimates and error weights (weightedErrorsWith)
 
  private:
   IntegratorStats done_;  // counters of finished re-initialisation intervals

@@ -97,8 +97,8 @@ void Relaxer::particleRhs(double t, const double* y, double* f) {
     if (sys_.isPrescribed(p)) std::fill(f + Index(p) * D, f + Index(p + 1) * D, 0.0);
 }
 
-void Relaxer::factor(double t, const double* y, double dtau) {
-  sys_.jacobian(t, y, jac_.data(), /*freeze_internal=*/true);
+void Relaxer::factor(double t, const double* y, double dtau, bool jacobian_current) {
+  if (!jacobian_current) sys_.jacobian(t, y, jac_.data(), /*freeze_internal=*/true);
   const auto& cp = sys_.pattern().colPtr();
   const auto& ri = sys_.pattern().rowIdx();
   double* a = SUNSparseMatrix_Data(A_.get());
@@ -131,13 +131,14 @@ RelaxationStats Relaxer::relax(double t, double* y, double h_ref, double tol, in
     }
     ++st.iterations;
     const bool fresh = refactor;
+    const bool tried_krylov = fresh && krylov_ && have_factor_;
     bool by_krylov = false;
-    if (fresh && krylov_ && have_factor_) {
+    if (tried_krylov) {
       for (Index k = 0; k < n; ++k) delta[k] = dtau * f_[k];
       by_krylov = krylovSolve(t, y, dtau, delta.data());  // (I - dtau J(y)) delta = dtau f_s
     }
     if (fresh && !by_krylov) {
-      factor(t, y, dtau);
+      factor(t, y, dtau, /*jacobian_current=*/tried_krylov);
       ++st.factorizations;
     }
     if (!by_krylov) {

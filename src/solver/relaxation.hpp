@@ -46,7 +46,8 @@ class Relaxer {
 
  private:
   double norm(const double* v, const double* y, double scale) const;  // WRMS over particle components
-  void factor(double t, const double* y, double dtau);
+  /// Factorises I - dtau J(t, y); jacobian_current: jac_ already holds J(t, y) (krylovSolve assembled it).
+  void factor(double t, const double* y, double dtau, bool jacobian_current = false);
   void solve(double* x);  // in place: x <- M^-1 x
   /// x <- (I - dtau J(t, y))^-1 x by GMRES preconditioned with the kept factorisation; false if not converged.
   bool krylovSolve(double t, const double* y, double dtau, double* x);

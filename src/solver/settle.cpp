@@ -17,11 +17,10 @@ long settleUnderPreload(Relaxer& relaxer, double t, double* y, double h_ref) {
 }
 
 std::vector<double> settledInertialStart(const Agglomerate& agglomerate, const SystemConfig& inertial_config,
-                                         const SolverInput& solver, const Segment& first) {
+                                         const System& target, const SolverInput& solver, const Segment& first) {
   SystemConfig qc = inertial_config;
   qc.mode = SolverMode::QuasiStatic;
   System twin(agglomerate, qc);
-  System target(agglomerate, inertial_config);
   twin.plate() = {first.t_start, first.d_start, first.v};
   std::vector<double> yq(twin.size()), atol(twin.size()), y(target.size());
   twin.initialState(yq.data());

@@ -25,9 +25,10 @@ class Relaxer;
 /// KLU factorisations used. Throws SolverError when the relaxation does not converge.
 long settleUnderPreload(Relaxer& relaxer, double t, double* y, double h_ref);
 
-/// State vector in the layout of `inertial_config` (mode inertial) at first.t_start, settled under the plate
-/// position of the first segment. Throws SolverError when the relaxation does not converge.
+/// State vector in the layout of `target` (the inertial system built from agglomerate and inertial_config) at
+/// first.t_start, settled under the plate position of the first segment. Throws SolverError when the relaxation
+/// does not converge.
 std::vector<double> settledInertialStart(const Agglomerate& agglomerate, const SystemConfig& inertial_config,
-                                         const SolverInput& solver, const Segment& first);
+                                         const System& target, const SolverInput& solver, const Segment& first);
 
 }  // namespace ibond

@@ -216,9 +216,7 @@ void System::jacobian(double t, const double* y, double* vals, bool freeze_inter
       for (int r = 0; r < 3; ++r) vals[d[cc] + rowOff + r] += sc * dF(r, cc);
     if (inertial && law.zeta > 0) {
       const Vec3 n(c.normal[0].value(), c.normal[1].value(), c.normal[2].value());
-      const double delta = std::max(c.delta.value(), 1e-9 * law.Rstar);
-      const double cd = 2 * law.zeta * std::sqrt(law.mstar * 2 * law.Estar * std::sqrt(law.Rstar * delta));
-      const Mat3 dFv = -cd * n * n.transpose();
+      const Mat3 dFv = -hertzDampingCoefficient(law, c.delta.value()) * n * n.transpose();
       for (int cc = 0; cc < 3; ++cc)
         for (int r = 0; r < 3; ++r) vals[d[6 + cc] + rowOff + r] += sc * dFv(r, cc);
     }
@@ -252,8 +250,7 @@ void System::jacobian(double t, const double* y, double* vals, bool freeze_inter
     const HertzLaw& law = pair_law_[k];
     if (inertial && law.zeta > 0) {
       const Vec3 nv(n[0].value(), n[1].value(), n[2].value());
-      const double dl = std::max(delta.value(), 1e-9 * law.Rstar);
-      dFv = -2 * law.zeta * std::sqrt(law.mstar * 2 * law.Estar * std::sqrt(law.Rstar * dl)) * nv * nv.transpose();
+      dFv = -hertzDampingCoefficient(law, delta.value()) * nv * nv.transpose();
     }
     const Index* s = &slots_[(bi_.size() + k) * kSlotStride];
     for (int a = 0; a < 2; ++a) {

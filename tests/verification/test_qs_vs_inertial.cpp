@@ -54,7 +54,7 @@ ModeRun runIn(Case c, SolverMode mode) {
   System sys(a, setup.config);
   RunSettings rs{c.solver, c.output.samples_per_segment, false, {}};
   if (mode == SolverMode::Inertial)
-    rs.start_state = settledInertialStart(a, setup.config, c.solver, setup.segments.front());
+    rs.start_state = settledInertialStart(a, setup.config, sys, c.solver, setup.segments.front());
   ModeRun m{runSimulation(sys, setup.segments, rs), {}};
   for (const EventRecord& e : m.r.events)
     if (e.kind == "bond_tensile" || e.kind == "bond_shear") m.breaks.push_back(e);
