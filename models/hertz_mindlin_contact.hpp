@@ -13,16 +13,26 @@
 // (x, theta) for a wall), theta a virtual world-frame rotation:
 //   pair: B = [-tb^T, alpha (t_i x d)^T, tb^T, beta (t_j x d)^T] (row 1; row 2 with s),   wall: B = [t_w^T, r (t_p x n_w)^T]
 // Elastic part (Mindlin 1949; Johnson, Contact Mechanics, eq. 7.32, no-slip stiffness), e = u - w:
-//   k_t(delta) = 8 G* sqrt(R*) delta / sqrt(delta + delta_0) ~ 8 G* sqrt(R* delta)   (delta_0 = 1e-8 R* keeps
-//   dk_t/ddelta finite at the onset),  G* = 1 / ((2 - nu_1)/G_1 + (2 - nu_2)/G_2)
+//   k_t(delta) = 8 G* sqrt(R*) delta^(5/4) / (delta + delta_0)^(3/4) ~ 8 G* sqrt(R* delta) (1 - 3 delta_0 / (4 delta))
+//   (delta_0 = 1e-8 R*),  G* = 1 / ((2 - nu_1)/G_1 + (2 - nu_2)/G_2).
+//   The regularisation makes the contact onset continuous: k_t' -> 0 at delta = 0 (k_t' ~ delta^(1/4)), so the
+//   normal push 1/2 k_t' |e|^2 of the tangential energy vanishes there, while the cone radius mu F_el / k_t ~
+//   delta^(1/4) still -> 0, so the slip rate is continuous with the out-of-contact one (w follows u). With the
+//   earlier delta / sqrt(delta + delta_0) (k_t'(0+) = 8 G* sqrt(R* / delta_0)) the push jumped by ~1e-8 N at the
+//   onset, and a pair resting at delta = 0 chattered on/off at steps of 1e-14 s (measured on the 5 % variant of
+//   the default case).
 //   stored energy U_t = 1/2 psi k_t |e|^2 with a weight psi (1; on the rim of the pin psi = n_z^2, so that the
 //   friction of the pin's face fades continuously to zero on its side); loads Q = -dU_t/dq:
 //   Q = -(psi k_t B^T e + 1/2 |e|^2 (psi k_t' ddelta/dq + k_t dpsi/dq))     (exactly conservative while sticking)
 // Slip part (Coulomb limit psi k_t |e| <= mu F_n; regularised rate-independent slip). F_n is the normal force the
 // contact exerts without its dashpot: the elastic Hertz force plus the normal part of Q, 1/2 psi k_t' |e|^2 (so
 // that a sliding contact carries exactly mu F_n; with the Hertz force alone it carried ~2 % less, measured):
-//   excess x = |e| - mu F_n / (psi k_t) [m],   dw/dt = max(0, x) e / (|e| tau_s)
-// stick for x <= 0 (dw/dt = 0, exact), slip otherwise.
+//   excess x = |e| - mu F_n / (psi k_t) [m],   dw/dt = s(x) e / (|e| tau_s)
+// stick for x <= 0 (dw/dt = 0, exact), slip otherwise. s is a C^1 ramp: s = x^2 / (2a) for 0 < x < a, x - a/2
+// above, a = 0.01 c (c = mu F_el / (psi k_t), the cone radius). A slowly sliding contact sits at the kink of the
+// plain max(0, x) law (x = tau_s |dw/dt| ~ 0), where Newton iterates that cross x = 0 see the Jacobian jump
+// between stick and slip; with the ramp it is continuous. The price: a contact sliding at rate v carries the
+// excess x = sqrt(2 a tau_s v) (instead of tau_s v) while tau_s v < a/2, i.e. sqrt(0.02 tau_s v / c) of mu F_n.
 // with the slip time tau_s: the overstress of a sliding contact is psi k_t tau_s |du/dt|. Out of contact (and while a
 // bonded pair's bond holds) c = 0: w follows u, so a contact always starts with e ~ tau_s du/dt ~ 0.
 // Slip power (dissipated): psi k_t e . dw/dt >= 0.
@@ -59,17 +69,20 @@ inline double mindlinDelta0(const MindlinLaw& law) { return 1e-8 * law.Rstar; }
 template <class S>
 S mindlinStiffness(const MindlinLaw& law, const S& delta) {
   using std::sqrt;
+  using std::pow;
   if (val(delta) <= 0) return S(0.0);
-  return 8 * law.Gstar * std::sqrt(law.Rstar) * delta / sqrt(delta + mindlinDelta0(law));
+  return 8 * law.Gstar * std::sqrt(law.Rstar) * pow(delta, 1.25) / pow(delta + mindlinDelta0(law), 0.75);
 }
 
 /// dk_t/ddelta [N/m^2].
 template <class S>
 S mindlinStiffnessSlope(const MindlinLaw& law, const S& delta) {
   using std::sqrt;
+  using std::pow;
   if (val(delta) <= 0) return S(0.0);
   const S q = delta + mindlinDelta0(law);
-  return 8 * law.Gstar * std::sqrt(law.Rstar) * (delta + 2 * mindlinDelta0(law)) / (2 * q * sqrt(q));
+  return 8 * law.Gstar * std::sqrt(law.Rstar) * pow(delta, 0.25) * (0.5 * delta + 1.25 * mindlinDelta0(law)) /
+         pow(q, 1.75);
 }
 
 /// Slip criterion in displacement units: x = (psi k_t |e| - mu F_n) / (psi k_t), with the normal force
@@ -88,12 +101,18 @@ std::pair<S, S> mindlinSlipExcess(const MindlinLaw& law, const S& delta, const S
   return {en - law.mu * Fn / k, law.mu * Fel / k};
 }
 
-/// Slip part: dw/dt = max(0, x) e / (|e| tau_s) with the excess x of mindlinSlipExcess.
+/// Smoothing width of the slip law's onset [m]: a = kSlipOnsetWidth c (c the cone radius).
+inline constexpr double kSlipOnsetWidth = 1e-2;
+
+/// Slip part: dw/dt = s(x) e / (|e| tau_s), with the excess x and cone radius c of mindlinSlipExcess and the C^1
+/// ramp s(x) = 0 (x <= 0), x^2 / (2a) (0 < x < a), x - a/2 (x >= a), a = kSlipOnsetWidth c.
 template <class S>
-V2<S> mindlinSlipRate(const MindlinLaw& law, const V2<S>& e, const S& excess) {
+V2<S> mindlinSlipRate(const MindlinLaw& law, const V2<S>& e, const S& excess, const S& cone) {
   using std::sqrt;
   if (!(val(excess) > 0)) return V2<S>(S(0.0), S(0.0));
-  return e * (excess / sqrt(e.squaredNorm() + 1e-300) * law.inv_tau_slip);  // out of contact: e / tau_s
+  const S a = kSlipOnsetWidth * cone;
+  const S s = val(excess) < val(a) ? S(excess * excess / (2 * a)) : S(excess - 0.5 * a);
+  return e * (s / sqrt(e.squaredNorm() + 1e-300) * law.inv_tau_slip);  // out of contact (c = 0): e / tau_s
 }
 
 /// Tangential kinematics of one contact: the measures u (offsets subtracted) and B = du/dq.

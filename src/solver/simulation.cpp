@@ -46,6 +46,7 @@ class Runner {
     }
     sys.absoluteTolerances(s.solver, atol.data());
     setSegment(0);
+    sys.syncContacts(segs[0].t_start, y_.data());  // touching flags of the start state (not events)
     Integrator::Callbacks cb;
     cb.rhs = [&sys](double t, const double* y, double* f) { sys.rhs(t, y, f); };
     cb.jacobian = [&sys](double t, const double* y, double* v) { sys.jacobian(t, y, v); };
@@ -247,7 +248,6 @@ class Runner {
     integ_->interpolateQuadratures(t, q_.data());
     std::vector<std::pair<int, int>> broke;
     bool rebase = false;
-    const auto& ids = sys_.particleIds();
     for (int k = 0; k < static_cast<int>(found.size()); ++k) {
       if (!found[k]) continue;
       const RootId& r = sys_.rootId(k);
@@ -265,15 +265,9 @@ class Runner {
           break;
         case RootKind::PinContact:
         case RootKind::PlateContact:
-          R_.events.push_back({t, sys_.plate().displacement(t), found[k] < 0 ? "contact_on" : "contact_off",
-                               ids[r.index], -1, r.kind == RootKind::PinContact ? "pin" : "plate", 0, 0, 0});
+        case RootKind::PairContact:
+          logContact(t, r, sys_.toggleContact(r));
           break;
-        case RootKind::PairContact: {
-          const auto [i, j] = sys_.pairEnds(r.index);
-          R_.events.push_back({t, sys_.plate().displacement(t), found[k] < 0 ? "contact_on" : "contact_off", ids[i],
-                               ids[j], "particle", 0, 0, 0});
-          break;
-        }
         case RootKind::Rebase:
           rebase = true;
           break;
@@ -371,8 +365,21 @@ class Runner {
   /// flags in line with the (possibly relaxed) state, logging each change as an event, restart the integrator.
   void reinit(double t, double h0) {
     sys_.rebase(y_.data());
+    for (const auto& [r, touching] : sys_.syncContacts(t, y_.data())) logContact(t, r, touching);
     for (const auto& [r, stick] : sys_.syncFrictionModes(t, y_.data())) logFriction(t, r, stick);
     integ_->reinit(t, y_.data(), q_.data(), h0);
+  }
+
+  void logContact(double t, const RootId& r, bool touching) {
+    const auto& ids = sys_.particleIds();
+    const char* kind = touching ? "contact_on" : "contact_off";
+    if (r.kind == RootKind::PairContact) {
+      const auto [i, j] = sys_.pairEnds(r.index);
+      R_.events.push_back({t, sys_.plate().displacement(t), kind, ids[i], ids[j], "particle", 0, 0, 0});
+    } else {
+      R_.events.push_back({t, sys_.plate().displacement(t), kind, ids[r.index], -1,
+                           r.kind == RootKind::PinContact ? "pin" : "plate", 0, 0, 0});
+    }
   }
 
   void logFriction(double t, const RootId& r, bool stick) {
@@ -408,9 +415,11 @@ class Runner {
     const double t0 = segs_.front().t_start, t1 = segs_.back().t_end;
     long broken = 0;
     for (double bt : R_.bond_break_time) broken += !std::isnan(bt);
-    std::fprintf(stderr, "[%5.1f%%] t = %.4g s, d = %.4g m, bonds broken %ld, steps %zu, elapsed %.1f s\n",
-                 100 * (t - t0) / (t1 - t0), t, sys_.plate().displacement(t), broken, R_.step_log.size(),
-                 now - start_wall_);
+    const IntegratorStats st = integ_->stats();
+    std::fprintf(stderr, "[%5.1f%%] t = %.4g s, d = %.4g m, bonds broken %ld, steps %zu (h = %.2g s, Newton "
+                 "failures %ld), events %zu, elapsed %.1f s\n", 100 * (t - t0) / (t1 - t0), t,
+                 sys_.plate().displacement(t), broken, R_.step_log.size(), integ_->lastStep(), st.newton_conv_fails,
+                 R_.events.size(), now - start_wall_);
   }
 
   System& sys_;

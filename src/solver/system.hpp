@@ -145,6 +145,11 @@ class System {
   std::vector<std::pair<RootId, bool>> syncFrictionModes(double t, const double* y);
   /// Toggles the stick/slip flag of a friction root that fired; returns the new flag (true = stick).
   bool toggleFriction(const RootId& r);
+  /// Toggles the touching flag of a contact root that fired (see roots()); returns the new flag (true = touching).
+  bool toggleContact(const RootId& r);
+  /// Contacts whose touching flag the state y has left (root function negative, e.g. after an event relaxation or a
+  /// broken bond whose pair overlaps) are switched; returns their root ids with the new flag.
+  std::vector<std::pair<RootId, bool>> syncContacts(double t, const double* y);
   /// Conventional explicit critical step sqrt(m_min / K_max) [s].
   double explicitCriticalStep() const;
   const std::vector<long>& particleIds() const { return ids_; }
@@ -204,6 +209,9 @@ class System {
   std::vector<MindlinLaw> pair_mindlin_, pin_mindlin_, plate_mindlin_;
   std::vector<TangentialReference> pair_tref_, pin_tref_, plate_tref_;
   std::vector<char> pair_stick_, pin_stick_, plate_stick_;
+  std::vector<char> touching_;  // per contact root (pin, plate per particle; pair candidates): flag of roots()
+  double contactRoot(int slot, double delta_over_L) const;
+  int contactSlot(const RootId& r) const;
   std::vector<Index> fslots_;            // friction slots (system_friction.cpp)
   double rebase_g2_ = 1.0;               // rebase when |g|^2 reaches this
   // Jacobian

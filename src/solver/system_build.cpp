@@ -110,6 +110,7 @@ System::System(const Agglomerate& a, const SystemConfig& cfg)
     for (int p = 0; p < np; ++p) roots_.push_back({RootKind::PlateContact, p});
   }
   for (int k = 0; k < static_cast<int>(ci_.size()); ++k) roots_.push_back({RootKind::PairContact, k});
+  touching_.assign((cfg.walls ? 2 * Index(np) : 0) + Index(ci_.size()), 0);  // set from the state by syncContacts
   for (int p = 0; p < np; ++p) roots_.push_back({RootKind::Rebase, p});
   for (int b : plastic_) {
     for (int g = 0; g < 4; ++g) roots_.push_back({RootKind::BondYield, 4 * b + g});

@@ -304,10 +304,22 @@ void System::jacobian(double t, const double* y, double* vals, bool freeze_inter
   }
 }
 
-// Contact roots are g = 1e-9 - delta / R: a contact is reported "on" once its overlap exceeds 1e-9 of the radius
-// (sum). The force itself is continuous and does not depend on this flag; the offset keeps g away from an
-// identically zero value for bodies that touch exactly and stay so (CVODE rejects such roots).
+// Contact roots, with a flag per contact (touching or not) and a band against chattering (delta the overlap, L the
+// radius or the sum of the radii):
+//   apart:     g = kContactRootOffset - delta / L   fires once delta > 1e-9 L             (contact_on)
+//   touching:  g = kContactReleaseBand + delta / L  fires once delta < -kContactReleaseBand L (contact_off)
+// The force is continuous at delta = 0 and does not depend on the flag; the flag only makes one event per
+// transition. Without it a contact grazing at delta ~ 0 (a fragment sliding along a neighbour under no normal
+// load) crossed zero back and forth at every step, each crossing a root stop: measured on the 5 % variant of the
+// default case with friction, 600 on/off events of one pair in 1e-11 s of simulated time at steps of 1e-13 s. The
+// offset also keeps g away from an identically zero value for bodies that touch exactly and stay so (CVODE
+// rejects such roots).
 constexpr double kContactRootOffset = 1e-9;
+constexpr double kContactReleaseBand = 1e-7;
+
+double System::contactRoot(int slot, double delta_over_L) const {
+  return touching_[slot] ? kContactReleaseBand + delta_over_L : kContactRootOffset - delta_over_L;
+}
 
 void System::roots(double t, const double* y, double* g) const {
   const int nb = numBonds(), np = numParticles();
@@ -325,13 +337,14 @@ void System::roots(double t, const double* y, double* g) const {
     const double zp = plateZ(t);
     for (int p = 0; p < np; ++p) {
       const Map3 x(y + Index(p) * D_);
-      g[k + p] = kContactRootOffset -
-                 pinContact<double>(x, r_[p], pin_.center_x_m, pin_.center_y_m, pin_.radius_m, *pin_.top_z_m).delta /
-                     r_[p];
-      g[k + np + p] = kContactRootOffset - plateContact<double>(x, r_[p], zp).delta / r_[p];
+      g[k + p] = contactRoot(
+          p, pinContact<double>(x, r_[p], pin_.center_x_m, pin_.center_y_m, pin_.radius_m, *pin_.top_z_m).delta /
+                 r_[p]);
+      g[k + np + p] = contactRoot(np + p, plateContact<double>(x, r_[p], zp).delta / r_[p]);
     }
     k += 2 * np;
   }
+  const int pair0 = pin_law_.empty() ? 0 : 2 * np;  // flag slot of pair candidate 0
   for (std::size_t c = 0; c < ci_.size(); ++c, ++k) {
     if (cbond_[c] >= 0 && alive_[cbond_[c]]) {
       g[k] = 1.0;
@@ -339,7 +352,7 @@ void System::roots(double t, const double* y, double* g) const {
     }
     const int i = ci_[c], j = cj_[c];
     const double L = (Map3(y + Index(j) * D_) - Map3(y + Index(i) * D_)).norm();
-    g[k] = kContactRootOffset + (L - r_[i] - r_[j]) / (r_[i] + r_[j]);
+    g[k] = contactRoot(pair0 + int(c), (r_[i] + r_[j] - L) / (r_[i] + r_[j]));
   }
   for (int p = 0; p < np; ++p, ++k) g[k] = 1.0 - Map3(y + Index(p) * D_ + 3).squaredNorm() / rebase_g2_;
   // elastic_plastic bonds: yield onset / end per mode group (kinks of the rhs) and the plastic failure strain.
@@ -392,6 +405,35 @@ Measures System::measure(double t, const double* y) {
       m.kinetic_energy_J += 0.5 * m_[p] * Map3(y + Index(p) * D_ + 6).squaredNorm() +
                             0.5 * inertia_[p] * Map3(y + Index(p) * D_ + 9).squaredNorm();
   return m;
+}
+
+}  // namespace ibond
+
+namespace ibond {
+
+int System::contactSlot(const RootId& r) const {
+  const int np = numParticles();
+  if (r.kind == RootKind::PinContact) return r.index;
+  if (r.kind == RootKind::PlateContact) return np + r.index;
+  return (pin_law_.empty() ? 0 : 2 * np) + r.index;
+}
+
+bool System::toggleContact(const RootId& r) {
+  char& f = touching_[contactSlot(r)];
+  f = !f;
+  return f;
+}
+
+std::vector<std::pair<RootId, bool>> System::syncContacts(double t, const double* y) {
+  std::vector<std::pair<RootId, bool>> changed;
+  std::vector<double> g(numRoots());
+  roots(t, y, g.data());
+  for (std::size_t q = 0; q < roots_.size(); ++q) {
+    const RootKind k = roots_[q].kind;
+    if (k != RootKind::PinContact && k != RootKind::PlateContact && k != RootKind::PairContact) continue;
+    if (g[q] < 0) changed.emplace_back(roots_[q], toggleContact(roots_[q]));
+  }
+  return changed;
 }
 
 }  // namespace ibond

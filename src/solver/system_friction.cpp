@@ -11,7 +11,7 @@
 //   g = (x + h c) / L + eps  (fires when it falls h c = 0.05 c inside the cone: slip -> stick),
 // L = r_i + r_j (pair) or r (wall), eps = 1e-12. After a toggle the new function starts at h c / L > 0, so one
 // transition fires one event; crossing back needs the band h c to be traversed. The force law does not depend on
-// the flag (it is continuous: dw/dt = max(0, x) ...), so an event needs no re-initialisation.
+// the flag (it is C^1 in x: dw/dt = s(x) ..., see mindlinSlipRate), so an event needs no re-initialisation.
 #include <cmath>
 #include <numbers>
 #include <tuple>
@@ -118,7 +118,7 @@ void finishFriction(FrictionEval<S, Q>& r, const MindlinLaw& law, const V2<S>& w
   r.e = r.kin.u - w;
   r.ct = S(0.0);
   std::tie(r.x, r.c) = mindlinSlipExcess(law, r.active ? r.delta : S(0.0), r.psi, r.e);
-  r.wdot = mindlinSlipRate(law, r.e, r.x);
+  r.wdot = mindlinSlipRate(law, r.e, r.x, r.c);
   if (!r.active) {  // out of contact: x = |e|, w follows u
     r.f = V2<S>(S(0.0), S(0.0));
     r.Q_.setZero();
