@@ -76,7 +76,7 @@ inline double yieldRoot(const BondLaw& law, const Vec6& e, int g) {
 }
 
 /// Breakage part (plastic): max(eps_p, gamma_p), see the header.
-inline double plasticStrain(const BondLaw& law, const Vec6& w) {
+inline double plasticStrain(const BondLaw& law, const VecW& w) {
   const double eps = (std::abs(w[0]) + law.Rb * std::hypot(w[4], w[5])) / law.L0;
   const double gam = (std::hypot(w[1], w[2]) + law.Rb * std::abs(w[3])) / law.L0;
   return std::max(eps, gam);

@@ -1,5 +1,5 @@
 // Construction of the bond law constants: Maxwell / elastic (equations in maxwell_bond.hpp), Zener (zener_bond.hpp),
-// elastic–perfectly-plastic (elastic_plastic_bond.hpp).
+// elastic–perfectly-plastic (elastic_plastic_bond.hpp), Kelvin–Voigt (kelvin_voigt_bond.hpp), Burgers (burgers_bond.hpp).
 #include "models/maxwell_bond.hpp"
 
 #include <numbers>
@@ -20,7 +20,8 @@ BondLaw makeBondLaw(const ModelParams& p, double Rb, double L0, double m_eff, do
   for (int k = 0; k < 6; ++k) law.C[k] = 2 * zeta * std::sqrt((k < 3 ? m_eff : I_eff) * law.K[k]);
   law.sigma_max = p["tensile_strength_Pa"];
   law.tau_max = p["shear_strength_Pa"];
-  if (p.model == "maxwell" || p.model == "zener") {
+  law.nw = p.model == "elastic" ? 0 : p.model == "burgers" ? 12 : 6;
+  if (p.model == "maxwell" || p.model == "zener" || p.model == "kelvin_voigt" || p.model == "burgers") {
     const double eta = p["viscosity_Pa_s"];
     auto rate = [&](const char* key, double modulus) {
       const double tau = p[key];
@@ -34,6 +35,18 @@ BondLaw makeBondLaw(const ModelParams& p, double Rb, double L0, double m_eff, do
   if (p.model == "zener") {
     law.model = BondModel::Zener;
     law.Kinf = p["relaxed_modulus_ratio"] * law.K;
+  } else if (p.model == "kelvin_voigt") {
+    law.model = BondModel::KelvinVoigt;
+    law.K2 = p["instantaneous_stiffness_ratio"] * law.K;
+    // the parallel dashpot damps the ringing of the spring the particles see, the instantaneous one
+    for (int k = 0; k < 6; ++k) law.C[k] = 2 * zeta * std::sqrt((k < 3 ? m_eff : I_eff) * law.K2[k]);
+  } else if (p.model == "burgers") {
+    law.model = BondModel::Burgers;
+    const double r = p["kelvin_modulus_ratio"], eta2 = p["kelvin_viscosity_Pa_s"];
+    law.K2 = r * law.K;
+    // tau2 = eta2 / (r E) (normal, bending), eta2 / (r G) (shear, twist); eta2 = inf: the element never moves
+    const double rn = std::isinf(eta2) ? 0.0 : r * E / eta2, rs = std::isinf(eta2) ? 0.0 : r * G / eta2;
+    law.invTau2 << rn, rs, rs, rs, rn, rn;
   } else if (p.model == "elastic_plastic") {
     law.model = BondModel::ElasticPlastic;
     const double sy = p["yield_stress_Pa"], ty = p["shear_yield_stress_Pa"];

@@ -22,16 +22,22 @@ namespace ibond {
 
 using Vec6 = Eigen::Matrix<double, 6, 1>;
 using Vec12 = Eigen::Matrix<double, 12, 1>;
+/// Most internal variables of one bond (burgers: two per mode); a bond's w are the first BondLaw::nw entries of a VecW.
+constexpr int kMaxInternal = 12;
+using VecW = Eigen::Matrix<double, kMaxInternal, 1>;
 
 /// Which force law a bond follows (dispatched per bond in the hot loops, no virtual calls; see bond_law.hpp).
-/// Maxwell covers the elastic bond (invTau = 0).
-enum class BondModel : unsigned char { Maxwell, Zener, ElasticPlastic };
+/// Maxwell covers the elastic bond (invTau = 0, no internal variables).
+enum class BondModel : unsigned char { Maxwell, Zener, ElasticPlastic, KelvinVoigt, Burgers };
 
 /// Per-bond constants of the law.
 struct BondLaw {
   BondModel model = BondModel::Maxwell;
+  int nw = 6;                  ///< number of internal variables (integrator states): 0 elastic, 12 burgers, else 6
   Vec6 K = Vec6::Zero();       ///< stiffness per mode [N/m (n, s), N m/rad (t, b)]
   Vec6 Kinf = Vec6::Zero();    ///< zener: relaxed (parallel) spring per mode; 0 otherwise (zener_bond.hpp)
+  Vec6 K2 = Vec6::Zero();      ///< kelvin_voigt: instantaneous series spring r_g K; burgers: Kelvin–Voigt spring r K
+  Vec6 invTau2 = Vec6::Zero(); ///< burgers: 1 / tau2 of the Kelvin–Voigt element [1/s] (burgers_bond.hpp)
   Vec6 ey = Vec6::Zero();      ///< elastic_plastic: yield displacement f_y / K per mode (elastic_plastic_bond.hpp)
   double invTauP = 0;          ///< elastic_plastic: 1 / tau_p [1/s] (Perzyna regularisation)
   double eps_fail = 0;         ///< elastic_plastic: failure plastic strain (inf = off)
@@ -49,7 +55,7 @@ BondLaw makeBondLaw(const ModelParams& p, double Rb, double L0, double m_eff, do
 
 /// Elastic part: spring forces f^el = K (u - w).
 template <class S>
-Eigen::Matrix<S, 6, 1> springForces(const BondLaw& law, const Eigen::Matrix<S, 6, 1>& u, const Vec6& w) {
+Eigen::Matrix<S, 6, 1> springForces(const BondLaw& law, const Eigen::Matrix<S, 6, 1>& u, const VecW& w) {
   Eigen::Matrix<S, 6, 1> f;
   for (int k = 0; k < 6; ++k) f[k] = law.K[k] * (u[k] - w[k]);
   return f;
@@ -67,12 +73,9 @@ Eigen::Matrix<S, 12, 1> bondLoads(const BondLaw& law, const BondKinematics<S>& k
   return -(kin.B.transpose() * f);
 }
 
-/// Viscous part: Maxwell rates dw/dt = (u - w) / tau.
-template <class S>
-Eigen::Matrix<S, 6, 1> maxwellRates(const BondLaw& law, const Eigen::Matrix<S, 6, 1>& u, const Vec6& w) {
-  Eigen::Matrix<S, 6, 1> r;
+/// Viscous part: Maxwell rates dw/dt = (u - w) / tau into r[0..6).
+inline void maxwellRates(const BondLaw& law, const Vec6& u, const VecW& w, VecW& r) {
   for (int k = 0; k < 6; ++k) r[k] = law.invTau[k] * (u[k] - w[k]);
-  return r;
 }
 
 /// Breakage part: (tensile stress sigma, shear stress tau) [Pa] from the spring forces.
@@ -83,8 +86,8 @@ inline std::array<double, 2> bondStresses(const BondLaw& law, const Vec6& fel) {
 }
 
 /// Stored elastic energy 1/2 sum K (u - w)^2 [J].
-inline double bondEnergy(const BondLaw& law, const Vec6& u, const Vec6& w) {
-  return 0.5 * (law.K.array() * (u - w).array().square()).sum();
+inline double bondEnergy(const BondLaw& law, const Vec6& u, const VecW& w) {
+  return 0.5 * (law.K.array() * (u - w.head<6>()).array().square()).sum();
 }
 
 }  // namespace ibond

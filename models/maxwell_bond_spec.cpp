@@ -13,7 +13,8 @@ std::vector<ParamSpec> commonBondParams() {
        "sigma_max: breaks when f_n/A + |M_b| R_b / I >= sigma_max (f_n > 0 in tension)"},
       {"shear_strength_Pa", "Pa", 5e7, 0, kInf, true, "tau_max: breaks when |F_s|/A + |M_t| R_b / J >= tau_max"},
       {"damping_ratio", "1", 0.5, 0, 100, false,
-       "parallel dashpot per mode, c_k = 2 zeta sqrt(m_eff K_k) (inertial mode only; quasi-static mode damps by drag)"},
+       "parallel dashpot per mode, c_k = 2 zeta sqrt(m_eff K_k) (kelvin_voigt: r_g K_k, its instantaneous spring; "
+       "inertial mode only; quasi-static mode damps by drag)"},
       {"strength_weibull_modulus", "1", 0, 0, 1000, false,
        "m of a Weibull scatter of sigma_max and tau_max per bond (median = the given strength); 0 = off "
        "(strength_scatter.hpp)"},

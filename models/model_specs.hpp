@@ -9,6 +9,8 @@ ModelSpec maxwellBondSpec();
 ModelSpec elasticBondSpec();
 ModelSpec zenerBondSpec();
 ModelSpec elasticPlasticBondSpec();
+ModelSpec kelvinVoigtBondSpec();
+ModelSpec burgersBondSpec();
 ModelSpec hertzContactSpec();
 ModelSpec hertzMindlinContactSpec();
 
@@ -23,6 +25,6 @@ std::vector<ModelSpec> pendingContactSpecs();
 
 /// Parameters shared by every bond model (stiffness, strengths, dashpot, strength scatter): maxwell_bond_spec.cpp.
 std::vector<ParamSpec> commonBondParams();
-/// eta and the per-mode relaxation-time overrides (maxwell and zener): maxwell_bond_spec.cpp.
+/// eta and the per-mode relaxation-time overrides (maxwell, zener, kelvin_voigt, burgers): maxwell_bond_spec.cpp.
 std::vector<ParamSpec> maxwellTimeParams();
 }  // namespace ibond

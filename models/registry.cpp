@@ -23,9 +23,9 @@ double ModelParams::operator[](const std::string& key) const {
 }
 
 const std::vector<ModelSpec>& modelRegistry() {
-  static const std::vector<ModelSpec> table{maxwellBondSpec(),         elasticBondSpec(), zenerBondSpec(),
-                                             elasticPlasticBondSpec(),  hertzContactSpec(),
-                                             hertzMindlinContactSpec()};
+  static const std::vector<ModelSpec> table{maxwellBondSpec(),     elasticBondSpec(),    zenerBondSpec(),
+                                             elasticPlasticBondSpec(), kelvinVoigtBondSpec(), burgersBondSpec(),
+                                             hertzContactSpec(),    hertzMindlinContactSpec()};
   return table;
 }
 

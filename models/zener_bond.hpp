@@ -19,15 +19,15 @@ namespace ibond {
 
 /// Elastic part: total spring forces f = K_inf u + K (u - w).
 template <class S>
-Eigen::Matrix<S, 6, 1> zenerSpringForces(const BondLaw& law, const Eigen::Matrix<S, 6, 1>& u, const Vec6& w) {
+Eigen::Matrix<S, 6, 1> zenerSpringForces(const BondLaw& law, const Eigen::Matrix<S, 6, 1>& u, const VecW& w) {
   Eigen::Matrix<S, 6, 1> f;
   for (int k = 0; k < 6; ++k) f[k] = law.Kinf[k] * u[k] + law.K[k] * (u[k] - w[k]);
   return f;
 }
 
 /// Stored elastic energy 1/2 sum K_inf u^2 + 1/2 sum K (u - w)^2 [J].
-inline double zenerEnergy(const BondLaw& law, const Vec6& u, const Vec6& w) {
-  return 0.5 * (law.Kinf.array() * u.array().square()).sum() + 0.5 * (law.K.array() * (u - w).array().square()).sum();
+inline double zenerEnergy(const BondLaw& law, const Vec6& u, const VecW& w) {
+  return 0.5 * (law.Kinf.array() * u.array().square()).sum() + bondEnergy(law, u, w);
 }
 
 }  // namespace ibond

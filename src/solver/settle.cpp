@@ -37,8 +37,7 @@ std::vector<double> settledInertialStart(const Agglomerate& agglomerate, const S
   const Index qs0 = Index(twin.numParticles()) * Dq, in0 = Index(target.numParticles()) * Dt;
   for (Index k = 0; k < twin.fastComponents() - qs0; ++k) y[in0 + k] = yq[qs0 + k];  // contact slip states
   for (int b = 0; b < twin.numBonds(); ++b)
-    if (twin.internalOffset(b) >= 0)
-      for (int k = 0; k < 6; ++k) y[target.internalOffset(b) + k] = yq[twin.internalOffset(b) + k];
+    for (int k = 0; k < twin.internalCount(b); ++k) y[target.internalOffset(b) + k] = yq[twin.internalOffset(b) + k];
   return y;
 }
 

@@ -8,8 +8,10 @@
 //        dx/dt = v,  dg/dt = 1/2 W(g) omega,  dv/dt = F / m,  domega/dt = T / I  (spheres: I = 2/5 m r^2)
 //   with the hertz_mindlin contact model, the tangential slip displacements (2 per contact: m) follow the particles:
 //        every sphere–sphere candidate k, then per particle its pin and plate contact   (hertz_mindlin_contact.hpp)
-//   bonds: w_b (6: m, m, m, rad, rad, rad), dw/dt = (u - w) / tau (maxwell, zener) or the plastic flow
-//          (elastic_plastic); no w for the elastic bond  (models/bond_law.hpp)
+//   bonds: w_b, law.nw per bond (offsets computed at construction): 6 (m, m, m, rad, rad, rad) for maxwell, zener
+//          (dw/dt = (u - w) / tau), elastic_plastic (the plastic flow) and kelvin_voigt (the Kelvin–Voigt
+//          displacement); 12 for burgers (w1 Maxwell dashpot, then w2 Kelvin–Voigt, each 6 as above); none for the
+//          elastic bond  (models/bond_law.hpp)
 // g is the Gibbs vector of rotation.hpp; F, T are the sums of bond loads (maxwell_bond.hpp) and contact forces
 // (hertz_contact.hpp, sphere–pin, sphere–plate and sphere–sphere after breakage). No gravity (weight ~1e-12 N).
 // The plate face is at z_p(t) = z_p0 - d(t), d(t) piecewise linear (PlateMotion), d > 0 compresses.
@@ -37,7 +39,7 @@ struct SystemConfig {
   SolverMode mode = SolverMode::QuasiStatic;
   double relaxation_time_s = 1e-7;  ///< quasi-static: relaxation time of the stiffest mode [s]
   MaterialInput material;
-  ModelParams bond;     ///< "maxwell" or "elastic"
+  ModelParams bond;     ///< a bond model of the registry (maxwell, elastic, zener, elastic_plastic, kelvin_voigt, burgers)
   ModelParams contact;  ///< "hertz"
   PinInput pin;         ///< top_z_m resolved (set)
   PlateInput plate;
@@ -92,7 +94,8 @@ class System {
   Index size() const { return n_; }
   int numParticles() const { return static_cast<int>(r_.size()); }
   int numBonds() const { return static_cast<int>(bi_.size()); }
-  Index internalOffset(int b) const { return woff_[b]; }
+  Index internalOffset(int b) const { return woff_[b]; }  ///< first internal variable of bond b; -1 if none
+  int internalCount(int b) const { return law_[b].nw; }  ///< its number of internal variables (0, 6 or 12)
   const SparsePattern& pattern() const { return pattern_; }
   void initialState(double* y) const;
   /// Number of leading "fast" components: the particle coordinates and the contact slip states. They are slaved
@@ -134,6 +137,8 @@ class System {
   std::pair<int, int> bondEnds(int b) const { return {bi_[b], bj_[b]}; }
   /// Spring forces f^el of bond b (6) at state y.
   Vec6 bondSpringForces(int b, const double* y) const;
+  /// Internal variables of bond b at state y (the first internalCount(b) entries; zero beyond).
+  VecW internalState(int b, const double* y) const;
   /// Removes bond b from the force balance (its pattern entries stay as explicit zeros).
   void breakBond(int b);
   /// Rebase every orientation: R_ref <- R(g) R_ref, g <- 0 (state and bond references updated); the tangential

@@ -47,7 +47,6 @@ System::System(const Agglomerate& a, const SystemConfig& cfg)
   // Bonds: reference vectors at creation (t0 is any normal of the bond axis), law constants, w offsets.
   ModelParams bondParams = cfg.bond;
   if (!inertial) bondParams.values["damping_ratio"] = 0.0;  // quasi-static: the drag dissipates
-  const bool internal = cfg.bond.model != "elastic";  // maxwell, zener, elastic_plastic: 6 w per bond
   for (const BondSpec& b : a.bonds) {
     const Vec3 d = a.particles[b.j].x - a.particles[b.i].x;
     BondReference ref;
@@ -84,7 +83,8 @@ System::System(const Agglomerate& a, const SystemConfig& cfg)
     pair_law_.push_back({Estar_pp, ri * rj / (ri + rj), mi * mj / (mi + mj), zeta_c});
   }
 
-  // State layout: particles, contact slip states (friction), bond internal variables (maxwell, zener, plastic).
+  // State layout: particles, contact slip states (friction), bond internal variables (law.nw per bond: 0 elastic,
+  // 12 burgers, 6 the other models), offsets computed here once.
   Index next = static_cast<Index>(np) * D_;
   friction_ = cfg.contact.model == "hertz_mindlin";
   if (friction_) {
@@ -96,8 +96,9 @@ System::System(const Agglomerate& a, const SystemConfig& cfg)
   }
   fast_ = next;
   for (int b = 0; b < numBonds(); ++b) {
-    woff_.push_back(internal ? next : -1);
-    if (internal) next += 6;
+    const int nw = law_[b].nw;
+    woff_.push_back(nw > 0 ? next : -1);
+    next += nw;
   }
   n_ = next;
 
@@ -130,20 +131,23 @@ void System::buildPattern() {
   pattern_ = SparsePattern(n_);
   const int np = numParticles();
   for (int p = 0; p < np; ++p) pattern_.addBlock(Index(p) * D_, D_, Index(p) * D_, D_);
-  auto addPair = [&](int i, int j, Index woff) {
+  auto addPair = [&](int i, int j, Index woff, int nw) {
     for (int a : {i, j}) {
       for (int b : {i, j}) pattern_.addBlock(Index(a) * D_, D_, Index(b) * D_, D_);
       if (woff >= 0) {
-        pattern_.addBlock(Index(a) * D_, D_, woff, 6);
-        pattern_.addBlock(woff, 6, Index(a) * D_, D_);
+        pattern_.addBlock(Index(a) * D_, D_, woff, nw);
+        pattern_.addBlock(woff, nw, Index(a) * D_, D_);
       }
     }
   };
-  for (int b = 0; b < numBonds(); ++b) addPair(bi_[b], bj_[b], woff_[b]);
-  for (int b : plastic_)
-    for (int q = 0; q < 4; ++q) pattern_.addBlock(woff_[b] + kWOffRow[q], 1, woff_[b] + kWOffCol[q], 1);
+  for (int b = 0; b < numBonds(); ++b) {
+    addPair(bi_[b], bj_[b], woff_[b], law_[b].nw);
+    if (woff_[b] < 0) continue;  // the (w_k, w_k) diagonal is always in the pattern
+    for (const InternalEntry& e : internalCouplings(law_[b].model))
+      pattern_.addBlock(woff_[b] + e.row, 1, woff_[b] + e.col, 1);
+  }
   for (std::size_t k = 0; k < ci_.size(); ++k)
-    if (cbond_[k] < 0) addPair(ci_[k], cj_[k], -1);
+    if (cbond_[k] < 0) addPair(ci_[k], cj_[k], -1, 0);
   if (friction_) {  // slip states s (2): rows of the particles x columns of s, and rows of s x (particles, s)
     auto addSlip = [&](Index s, int p) {
       pattern_.addBlock(Index(p) * D_, D_, s, 2);
@@ -159,7 +163,7 @@ void System::buildPattern() {
   // Slots: bonds first, then pair candidates (a bonded candidate reuses its bond's particle blocks).
   const std::size_t ninter = bi_.size() + ci_.size();
   slots_.assign(ninter * kSlotStride, -1);
-  auto fill = [&](Index* s, int i, int j, Index woff) {
+  auto fill = [&](Index* s, int i, int j, Index woff, int nw) {
     const int ends[2] = {i, j};
     for (int a = 0; a < 2; ++a)
       for (int b = 0; b < 2; ++b)
@@ -167,17 +171,21 @@ void System::buildPattern() {
           s[slotPair(a, b, c)] = pattern_.slot(Index(ends[a]) * D_, Index(ends[b]) * D_ + c);
     if (woff < 0) return;
     for (int a = 0; a < 2; ++a) {
-      for (int k = 0; k < 6; ++k) s[slotWCol(a, k)] = pattern_.slot(Index(ends[a]) * D_, woff + k);
+      for (int k = 0; k < nw; ++k) s[slotWCol(a, k)] = pattern_.slot(Index(ends[a]) * D_, woff + k);
       for (int c = 0; c < D_; ++c) s[slotWRow(a, c)] = pattern_.slot(woff, Index(ends[a]) * D_ + c);
     }
-    for (int k = 0; k < 6; ++k) s[slotWDiag(k)] = pattern_.slot(woff + k, woff + k);
+    for (int k = 0; k < nw; ++k) s[slotWDiag(k)] = pattern_.slot(woff + k, woff + k);
   };
-  for (int b = 0; b < numBonds(); ++b) fill(&slots_[b * kSlotStride], bi_[b], bj_[b], woff_[b]);
-  for (int b : plastic_)
-    for (int q = 0; q < 4; ++q)
-      slots_[b * kSlotStride + slotWOff(q)] = pattern_.slot(woff_[b] + kWOffRow[q], woff_[b] + kWOffCol[q]);
+  for (int b = 0; b < numBonds(); ++b) {
+    Index* s = &slots_[b * kSlotStride];
+    fill(s, bi_[b], bj_[b], woff_[b], law_[b].nw);
+    if (woff_[b] < 0) continue;
+    int q = 0;
+    for (const InternalEntry& e : internalCouplings(law_[b].model))
+      s[slotWOff(q++)] = pattern_.slot(woff_[b] + e.row, woff_[b] + e.col);
+  }
   for (std::size_t k = 0; k < ci_.size(); ++k)
-    fill(&slots_[(bi_.size() + k) * kSlotStride], ci_[k], cj_[k], -1);
+    fill(&slots_[(bi_.size() + k) * kSlotStride], ci_[k], cj_[k], -1, 0);
   diag_slots_.resize(Index(np) * D_);
   for (int p = 0; p < np; ++p)
     for (int c = 0; c < D_; ++c) diag_slots_[Index(p) * D_ + c] = pattern_.slot(Index(p) * D_, Index(p) * D_ + c);
@@ -199,9 +207,8 @@ void System::absoluteTolerances(const SolverInput& s, double* atol) const {
       if (D_ == 12) a[6 + k] = s.atol_velocity_m_per_s, a[9 + k] = s.atol_angular_velocity_rad_per_s;
     }
   }
-  for (int b = 0; b < numBonds(); ++b)
-    if (woff_[b] >= 0)
-      for (int k = 0; k < 6; ++k) atol[woff_[b] + k] = k < 3 ? s.atol_position_m : s.atol_angle_rad;
+  for (int b = 0; b < numBonds(); ++b)  // w_k of mode k % 6: m (n, s), rad (t, b)
+    for (int k = 0; k < law_[b].nw; ++k) atol[woff_[b] + k] = k % 6 < 3 ? s.atol_position_m : s.atol_angle_rad;
   for (Index k = Index(numParticles()) * D_; k < fast_; ++k) atol[k] = s.atol_position_m;  // slip states [m]
 }
 
@@ -225,7 +232,10 @@ void System::rebase(double* y) {
 double System::explicitCriticalStep() const {
   double mmin = HUGE_VAL, kmax = 0;
   for (double m : m_) mmin = std::min(mmin, m);
-  for (const BondLaw& l : law_) kmax = std::max({kmax, l.K[0] + l.Kinf[0], l.K[1] + l.Kinf[1]});
+  for (const BondLaw& l : law_) {
+    const Vec6 k = instantaneousStiffness(l);
+    kmax = std::max({kmax, k[0], k[1]});
+  }
   if (kmax == 0)  // no bonds: the Hertz stiffness of a wall contact at 1 % overlap of the smallest particle
     for (std::size_t p = 0; p < r_.size(); ++p)
       kmax = std::max(kmax, 2 * plate_law_.at(p).Estar * std::sqrt(r_[p] * 0.01 * r_[p]));

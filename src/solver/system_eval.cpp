@@ -44,17 +44,20 @@ void System::accumulateLoads(double t, const double* y, double* ydot, Tl& tally)
     const int i = bi_[b], j = bj_[b];
     const double *yi = y + Index(i) * D_, *yj = y + Index(j) * D_;
     const auto kin = bondKinematics<double>(ref_[b], Map3(yi), Map3(yi + 3), Map3(yj), Map3(yj + 3));
-    const Vec6 w = woff_[b] >= 0 ? Vec6(Eigen::Map<const Vec6>(y + woff_[b])) : Vec6::Zero();
+    const VecW w = internalState(b, y);
     const Vec6 fel = elasticForces<double>(law_[b], kin.u, w);
     Vec12 V;
     if (inertial) V << vel(i), omg(i), vel(j), omg(j);
     const Vec12 Q = bondLoads<double>(law_[b], kin, fel, inertial ? &V : nullptr);
     F_[i] += Q.segment<3>(0), T_[i] += Q.segment<3>(3), F_[j] += Q.segment<3>(6), T_[j] += Q.segment<3>(9);
-    if (ydot && woff_[b] >= 0) Eigen::Map<Vec6>(ydot + woff_[b]) = internalRates<double>(law_[b], kin.u, w);
+    const int nw = law_[b].nw;
+    if (ydot && nw > 0) {
+      const VecW r = internalRates(law_[b], kin.u, w);
+      std::copy(r.data(), r.data() + nw, ydot + woff_[b]);
+    }
     if constexpr (kTally) {
       tally.bond_energy += bondStoredEnergy(law_[b], kin.u, w);
-      if (woff_[b] >= 0)
-        tally.maxwell_power += internalDissipation(law_[b], kin.u, w, internalRates<double>(law_[b], kin.u, w));
+      if (nw > 0) tally.maxwell_power += internalDissipation(law_[b], kin.u, w, internalRates(law_[b], kin.u, w));
       if (inertial) tally.damping_power += (law_[b].C.array() * (kin.B * V).array().square()).sum();
     }
   }
@@ -113,7 +116,7 @@ void System::accumulateLoads(double t, const double* y, double* ydot, Tl& tally)
 
 void System::rhs(double t, const double* y, double* ydot) {
   for (int b = 0; b < numBonds(); ++b)
-    if (woff_[b] >= 0 && !alive_[b]) std::fill(ydot + woff_[b], ydot + woff_[b] + 6, 0.0);
+    if (woff_[b] >= 0 && !alive_[b]) std::fill(ydot + woff_[b], ydot + woff_[b] + law_[b].nw, 0.0);
   std::nullptr_t none;
   accumulateLoads(t, y, ydot, none);
   for (int p = 0; p < numParticles(); ++p) {
@@ -157,7 +160,8 @@ void System::jacobian(double t, const double* y, double* vals, bool freeze_inter
     const auto kin = bondKinematics<AD12>(ref_[b], seed<12>(Map3(yi), 0), seed<12>(Map3(yi + 3), 3),
                                           seed<12>(Map3(yj), 6), seed<12>(Map3(yj + 3), 9));
     const BondLaw& law = law_[b];
-    const Vec6 w = woff_[b] >= 0 ? Vec6(Eigen::Map<const Vec6>(y + woff_[b])) : Vec6::Zero();
+    const int nw = law.nw;
+    const VecW w = internalState(b, y);
     const auto fel = elasticForces<AD12>(law, kin.u, w);
     Vec12 V;
     if (inertial) V << vel(ends[0]), omg(ends[0]), vel(ends[1]), omg(ends[1]);
@@ -170,7 +174,8 @@ void System::jacobian(double t, const double* y, double* vals, bool freeze_inter
     for (int a = 0; a < 2; ++a) {
       for (int k = 0; k < 3; ++k) F_[ends[a]][k] += Q[6 * a + k].value(), T_[ends[a]][k] += Q[6 * a + 3 + k].value();
     }
-    const Eigen::Matrix<double, 12, 6> dQdw = Bv.transpose() * law.K.asDiagonal();
+    // dQ/dw_k = -B^T df/dw_k = B^T a_m e_m for mode m = k % 6 (springForceWeights)
+    const Eigen::Matrix<double, 12, 6> dQdw = Bv.transpose() * springForceWeights(law).asDiagonal();
     Eigen::Matrix<double, 12, 12> dQdV;
     if (inertial) dQdV = -(Bv.transpose() * law.C.asDiagonal() * Bv);
     const Index* s = &slots_[Index(b) * kSlotStride];
@@ -186,27 +191,27 @@ void System::jacobian(double t, const double* y, double* vals, bool freeze_inter
           for (int c = 0; c < 6; ++c)
             for (int r = 0; r < 6; ++r) vals[s[slotPair(a, bb, 6 + c)] + rowOff + r] += Sv(r, 6 * bb + c);
       }
-      if (woff_[b] >= 0) {
+      if (nw > 0) {
         const Mat6 Sw = S * dQdw.middleRows<6>(6 * a);
-        for (int k = 0; k < 6; ++k)
-          for (int r = 0; r < 6; ++r) vals[s[slotWCol(a, k)] + rowOff + r] += Sw(r, k);
+        for (int k = 0; k < nw; ++k)
+          for (int r = 0; r < 6; ++r) vals[s[slotWCol(a, k)] + rowOff + r] += Sw(r, k % 6);
       }
     }
-    if (woff_[b] >= 0 && !freeze_internal) {
-      // dw/dt = phi(u - w): rows phi'(e) du/dq, diagonal (and the plastic 2x2 blocks) -phi'(e).
-      Vec6 e;
-      for (int k = 0; k < 6; ++k) e[k] = kin.u[k].value() - w[k];
-      const Mat6 P = internalRateJacobian(law, e);
+    if (nw > 0 && !freeze_internal) {
+      // dw/dt = phi(u, w): rows d(phi)/du du/dq; the internal block d(phi)/dw on its diagonal and couplings.
+      Vec6 u;
       Mat6x12 du;
-      for (int k = 0; k < 6; ++k) du.row(k) = kin.u[k].derivatives().transpose();
-      const Mat6x12 Pdu = P * du;
-      for (int k = 0; k < 6; ++k) {
+      for (int k = 0; k < 6; ++k) u[k] = kin.u[k].value(), du.row(k) = kin.u[k].derivatives().transpose();
+      InternalRateJacobian P;
+      internalRateJacobian(law, u, w, P);
+      const Eigen::Matrix<double, kMaxInternal, 12> Pdu = P.du * du;
+      for (int k = 0; k < nw; ++k) {
         for (int bb = 0; bb < 2; ++bb)
           for (int c = 0; c < 6; ++c) vals[s[slotWRow(bb, c)] + k] += Pdu(k, 6 * bb + c);
-        vals[s[slotWDiag(k)]] -= P(k, k);
+        vals[s[slotWDiag(k)]] += P.dw(k, k);
       }
-      if (law.model == BondModel::ElasticPlastic)
-        for (int q = 0; q < 4; ++q) vals[s[slotWOff(q)]] -= P(kWOffRow[q], kWOffCol[q]);
+      int q = 0;
+      for (const InternalEntry& e : internalCouplings(law.model)) vals[s[slotWOff(q++)]] += P.dw(e.row, e.col);
     }
   }
 
@@ -348,7 +353,7 @@ void System::roots(double t, const double* y, double* g) const {
       for (int q = 0; q < 5; ++q) g[k++] = 1.0;
       continue;
     }
-    const Vec6 w = Eigen::Map<const Vec6>(y + woff_[b]);
+    const VecW w = internalState(b, y);
     const Vec6 e = bondSpringForces(b, y).cwiseQuotient(law_[b].K);  // f = K (u - w)
     for (int q = 0; q < 4; ++q) g[k++] = yieldRoot(law_[b], e, q);
     g[k++] = 1.0 - plasticStrain(law_[b], w) / law_[b].eps_fail;
@@ -359,8 +364,13 @@ void System::roots(double t, const double* y, double* g) const {
 Vec6 System::bondSpringForces(int b, const double* y) const {
   const double *yi = y + Index(bi_[b]) * D_, *yj = y + Index(bj_[b]) * D_;
   const auto kin = bondKinematics<double>(ref_[b], Map3(yi), Map3(yi + 3), Map3(yj), Map3(yj + 3));
-  const Vec6 w = woff_[b] >= 0 ? Vec6(Eigen::Map<const Vec6>(y + woff_[b])) : Vec6::Zero();
-  return elasticForces<double>(law_[b], kin.u, w);
+  return elasticForces<double>(law_[b], kin.u, internalState(b, y));
+}
+
+VecW System::internalState(int b, const double* y) const {
+  VecW w = VecW::Zero();
+  if (woff_[b] >= 0) std::copy(y + woff_[b], y + woff_[b] + law_[b].nw, w.data());
+  return w;
 }
 
 void System::quadratureRates(double t, const double* y, double* q) {

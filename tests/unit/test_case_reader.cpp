@@ -159,6 +159,35 @@ hold_s = 1
   EXPECT_DOUBLE_EQ(*c.protocol[0].hold_s, 1.0);
 }
 
+TEST(CaseReader, KelvinVoigtAndBurgersBondSections) {
+  TempDir dir;
+  auto read = [&](const std::string& bond) {
+    return readCase(dir.write("c.toml", "[agglomerate]\nparticles_csv = \"p.csv\"\n\n[bond]\n" + bond +
+                                            "\n[[protocol]]\nhold_s = 1\n"));
+  };
+  const Case kv = read("model = \"kelvin_voigt\"\nviscosity_Pa_s = 2e8\ninstantaneous_stiffness_ratio = 50\n");
+  EXPECT_EQ(kv.bond.model, "kelvin_voigt");
+  EXPECT_DOUBLE_EQ(kv.bond["instantaneous_stiffness_ratio"], 50);
+  EXPECT_DOUBLE_EQ(kv.bond["viscosity_Pa_s"], 2e8);
+  EXPECT_DOUBLE_EQ(read("model = \"kelvin_voigt\"\n").bond["instantaneous_stiffness_ratio"], 100);  // default
+  const Case bu = read("model = \"burgers\"\nkelvin_modulus_ratio = 0.5\nkelvin_viscosity_Pa_s = 3e7\ntau_shear_s = 2\n");
+  EXPECT_EQ(bu.bond.model, "burgers");
+  EXPECT_DOUBLE_EQ(bu.bond["kelvin_modulus_ratio"], 0.5);
+  EXPECT_DOUBLE_EQ(bu.bond["kelvin_viscosity_Pa_s"], 3e7);
+  EXPECT_DOUBLE_EQ(bu.bond["tau_shear_s"], 2);
+  EXPECT_TRUE(std::isinf(read("model = \"burgers\"\nkelvin_viscosity_Pa_s = inf\n").bond["kelvin_viscosity_Pa_s"]));
+  const std::string f = (dir.path() / "c.toml").string();
+  EXPECT_EQ(inputError([&] { read("model = \"kelvin_voigt\"\ninstantaneous_stiffness_ratio = 0\n"); }),
+            f + ":6: bond: instantaneous_stiffness_ratio: 0 is out of range for model 'kelvin_voigt' (allowed: (0, inf))");
+  EXPECT_EQ(inputError([&] { read("model = \"burgers\"\nkelvin_modulus_ratio = inf\n"); }),
+            f + ":6: bond: kelvin_modulus_ratio: inf is out of range for model 'burgers' (allowed: (0, inf))");
+  EXPECT_EQ(inputError([&] { read("model = \"burgers\"\nkelvin_viscosity_Pa_s = 0\n"); }),
+            f + ":6: bond: kelvin_viscosity_Pa_s: 0 is out of range for model 'burgers' (allowed: (0, inf] Pa s)");
+  EXPECT_EQ(inputError([&] { read("model = \"kelvin_voigt\"\nkelvin_modulus_ratio = 1\n"); }).find(
+                f + ":6: bond: unknown key 'kelvin_modulus_ratio' for model 'kelvin_voigt'"),
+            0u);
+}
+
 TEST(CaseReader, ErrorsNameFileLineKeyAndRange) {
   TempDir dir;
   auto err = [&](const std::string& extra) {
@@ -205,7 +234,7 @@ TEST(ModelRegistry, ResolveFillsDefaultsAndChecks) {
   const ModelSpec* maxwell = findModel("bond", "maxwell");
   ASSERT_NE(maxwell, nullptr);
   EXPECT_EQ(findModel("contact", "maxwell"), nullptr);
-  EXPECT_EQ(modelNames("bond"), "maxwell, elastic, zener, elastic_plastic");
+  EXPECT_EQ(modelNames("bond"), "maxwell, elastic, zener, elastic_plastic, kelvin_voigt, burgers");
   EXPECT_EQ(modelNames("contact"), "hertz, hertz_mindlin");
 
   const ModelParams p = resolveModelParams(*maxwell, {{"viscosity_Pa_s", 2e8}}, "here");
@@ -234,7 +263,9 @@ TEST(ModelRegistry, ResolveFillsDefaultsAndChecks) {
   for (const char* s : {"bond model \"maxwell\"", "bond model \"elastic\"", "contact model \"hertz\"", "tau_twist_s",
                         "(0, inf]", "bond model \"zener\"", "bond model \"elastic_plastic\"", "relaxed_modulus_ratio",
                         "yield_stress_Pa", "shear_yield_stress_Pa", "plastic_regularisation_time_s",
-                        "failure_plastic_strain", "strength_weibull_modulus", "strength_seed"})
+                        "failure_plastic_strain", "strength_weibull_modulus", "strength_seed",
+                        "bond model \"kelvin_voigt\"", "instantaneous_stiffness_ratio", "bond model \"burgers\"",
+                        "kelvin_modulus_ratio", "kelvin_viscosity_Pa_s"})
     EXPECT_NE(table.find(s), std::string::npos) << s;
   // (0, inf): an open upper end rejects inf
   const ModelSpec* zener = findModel("bond", "zener");

@@ -11,7 +11,7 @@
 //     geometry and wall-force derivatives vs FD.
 //   * assembled System: CSC values of jacobian() vs FD of rhs() for every column, on random small lattice agglomerates
 //     with active pin (face + rim), plate and sphere–sphere (broken bond) contacts; both modes, every bond model
-//     (maxwell, elastic, zener, elastic_plastic), freeze_internal, prescribed particles, external loads. FD entries
+//     (maxwell, elastic, zener, elastic_plastic, kelvin_voigt, burgers), freeze_internal, prescribed particles, external loads. FD entries
 //     outside the pattern must be below the floor. elastic_plastic: the rhs has kinks at |e_g| = e_y,g (yield), so
 //     the random state places every mode group's |e_g| either in [0.3, 0.8] e_y (elastic) or in [1.2, 2.5] e_y
 //     (flowing), at least 0.2 e_y from its kink; the FD steps move e by <= 1e-3 r (positions), ~1e-3 rad (Gibbs) and
@@ -219,7 +219,7 @@ struct BondCase {
   BondReference ref;
   BondLaw law;
   Vec3 xi, gi, xj, gj;
-  Vec6 w;
+  VecW w;  // the first law.nw entries; zero beyond
   Vec12 V;
 };
 
@@ -244,7 +244,8 @@ BondCase randomBond(std::mt19937_64& rng, double gmax, bool large, bool rebased,
   const double m = 3000 * 4.0 / 3.0 * std::numbers::pi * r * r * r, I = 0.4 * m * r * r;
   c.law = makeBondLaw(p, 0.5 * r, L0, m / 2, I / 2);
   const double tc = std::sqrt(m / c.law.K[0]);
-  for (int k = 0; k < 6; ++k) c.w[k] = 1e-3 * uni(rng, -1, 1) * (k < 3 ? L0 : 1.0);
+  c.w.setZero();
+  for (int k = 0; k < c.law.nw; ++k) c.w[k] = 1e-3 * uni(rng, -1, 1) * (k % 6 < 3 ? L0 : 1.0);
   c.V << uni3(rng, 1e-3 * L0 / tc), uni3(rng, 1e-3 / tc), uni3(rng, 1e-3 * L0 / tc), uni3(rng, 1e-3 / tc);
   return c;
 }
@@ -395,6 +396,128 @@ TEST(JacobianBondLaw, ZenerLawLoadsAndEnergy) {
     checkBondCase(c, "zener bond trial " + std::to_string(trial), mx);
   }
   std::cout << "[ jacobian ] zener bond law max error measures: dQ " << mx.loads << ", -dE/dq " << mx.energy << "\n";
+}
+
+TEST(JacobianBondLaw, KelvinVoigtAndBurgersLoadsAndEnergy) {
+  // f = r_g K (u - w) (kelvin_voigt), f = K (u - w1 - w2) (burgers): the loads must stay -dE/dq with the stored
+  // energies of their headers.
+  const ModelParams pk = bondParams("kelvin_voigt", {{"youngs_modulus_Pa", 2e9}, {"poisson_ratio", 0.3},
+                                                     {"viscosity_Pa_s", 1e3}, {"damping_ratio", 0.7},
+                                                     {"instantaneous_stiffness_ratio", 30}});
+  const ModelParams pb = bondParams("burgers", {{"youngs_modulus_Pa", 2e9}, {"poisson_ratio", 0.3}, {"viscosity_Pa_s", 1e3},
+                                                {"damping_ratio", 0.7}, {"kelvin_modulus_ratio", 0.6},
+                                                {"kelvin_viscosity_Pa_s", 2e2}});
+  std::mt19937_64 rng(31);
+  for (const ModelParams* p : {&pk, &pb}) {
+    BondLevelMax mx;
+    for (int trial = 0; trial < 8; ++trial) {
+      const BondCase c = randomBond(rng, 0.3, false, trial % 2 == 1, *p);
+      ASSERT_EQ(c.law.nw, p == &pb ? 12 : 6);
+      ASSERT_GT(c.law.K2.minCoeff(), 0.0);
+      // the inertial dashpot: c_k = 2 zeta sqrt(m_eff K_inst) with K_inst = r_g K (kelvin_voigt), K1 (burgers)
+      const double r = 2.5e-6, m = 3000 * 4.0 / 3.0 * std::numbers::pi * r * r * r, I = 0.4 * m * r * r;
+      for (int k = 0; k < 6; ++k) {
+        const double Kinst = p == &pk ? 30 * c.law.K[k] : c.law.K[k];
+        EXPECT_NEAR(c.law.C[k], 2 * 0.7 * std::sqrt((k < 3 ? m / 2 : I / 2) * Kinst), 1e-12 * c.law.C[k]) << k;
+      }
+      checkBondCase(c, p->model + " bond trial " + std::to_string(trial), mx);
+    }
+    std::cout << "[ jacobian ] " << p->model << " bond law max error measures: dQ " << mx.loads << ", -dE/dq "
+              << mx.energy << "\n";
+  }
+}
+
+/// Internal rates of every bond model with internal variables: d(dw/dt)/du and d(dw/dt)/dw (internalRateJacobian)
+/// vs FD of internalRates, FD entries of d(dw/dt)/dw off its diagonal and internalCouplings must vanish (the System's
+/// pattern), and the dissipation is the energy the rates take out of the springs: internalDissipation =
+/// -dE/dw . dw/dt (dE/dw by FD), since dE/dt = f du/dt + dE/dw dw/dt. Rates are scaled by 1/tau_n, u and w by their
+/// mode scale (L0, 1 rad); same 1e-6 measure and floor as above. elastic_plastic: every group's |e| is 0.5 or 1.8 e_y
+/// (away from the kink; the normal group always flows, so that the dissipation is positive).
+TEST(JacobianBondLaw, InternalRatesAndDissipationOfEveryModel) {
+  const std::map<std::string, double> common{{"youngs_modulus_Pa", 2e9}, {"poisson_ratio", 0.3}, {"viscosity_Pa_s", 1e3},
+                                             {"tau_twist_s", 3e-7}};
+  std::vector<ModelParams> models;
+  for (const std::string m : {"maxwell", "zener", "kelvin_voigt", "burgers"}) {
+    auto v = common;
+    if (m == "zener") v["relaxed_modulus_ratio"] = 0.4;
+    if (m == "kelvin_voigt") v["instantaneous_stiffness_ratio"] = 30;
+    if (m == "burgers") v["kelvin_modulus_ratio"] = 0.6, v["kelvin_viscosity_Pa_s"] = 2e2;
+    models.push_back(bondParams(m, v));
+  }
+  models.push_back(bondParams("elastic_plastic", {{"youngs_modulus_Pa", 2e9}, {"poisson_ratio", 0.3},
+                                                  {"yield_stress_Pa", 1e8}, {"shear_yield_stress_Pa", 5e7},
+                                                  {"plastic_regularisation_time_s", 1e-6}}));
+  std::mt19937_64 rng(5);
+  for (const ModelParams& p : models) {
+    const double r = 2.5e-6, L0 = 5e-6, m = 3000 * 4.0 / 3.0 * std::numbers::pi * r * r * r;
+    const BondLaw law = makeBondLaw(p, 0.5 * r, L0, m / 2, 0.4 * m * r * r / 2);
+    const int nw = law.nw;
+    VectorXd su(6), sw(nw);
+    for (int k = 0; k < 6; ++k) su[k] = k < 3 ? L0 : 1.0;
+    for (int k = 0; k < nw; ++k) sw[k] = su[k % 6];
+    double worst = 0, worst_diss = 0;
+    for (int trial = 0; trial < 6; ++trial) {
+      Vec6 u;
+      VecW w = VecW::Zero();
+      for (int k = 0; k < 6; ++k) u[k] = 1e-3 * uni(rng, -1, 1) * su[k];
+      for (int k = 0; k < nw; ++k) w[k] = 1e-3 * uni(rng, -1, 1) * sw[k];
+      if (law.model == BondModel::ElasticPlastic)
+        for (int g = 0; g < 4; ++g) {
+          const int k0 = kGroupStart[g];
+          const double a = law.ey[k0] * (g == 0 || uni(rng, 0, 1) < 0.5 ? 1.8 : 0.5), phi = uni(rng, 0, 2 * std::numbers::pi);
+          if (kGroupSize[g] == 1) w[k0] = u[k0] - a * (phi < std::numbers::pi ? 1 : -1);
+          else w[k0] = u[k0] - a * std::cos(phi), w[k0 + 1] = u[k0 + 1] - a * std::sin(phi);
+        }
+      InternalRateJacobian J;
+      internalRateJacobian(law, u, w, J);
+      MatrixXd Ja(nw, 6 + nw), Jn(nw, 6 + nw);
+      Ja << J.du.topRows(nw), J.dw.topLeftCorner(nw, nw);
+      VectorXd scale(6 + nw);
+      scale << su, sw;
+      const double h = law.model == BondModel::ElasticPlastic ? 1e-4 : 1e-2;
+      for (int c = 0; c < 6 + nw; ++c)
+        Jn.col(c) = richardson(
+            [&](double d) -> VectorXd {
+              Vec6 uu = u;
+              VecW ww = w;
+              (c < 6 ? uu[c] : ww[c - 6]) += d;
+              return internalRates(law, uu, ww).head(nw);
+            },
+            h * 1e-3 * scale[c]);
+      std::vector<std::vector<char>> in(nw, std::vector<char>(6 + nw, 0));
+      for (int k = 0; k < nw; ++k) {
+        for (int c = 0; c < 6; ++c) in[k][c] = 1;
+        in[k][6 + k] = 1;
+      }
+      for (const InternalEntry& e : internalCouplings(law.model)) in[e.row][6 + e.col] = 1;
+      std::vector<int> blocks(nw);
+      for (int k = 0; k < nw; ++k) blocks[k] = k / 3;
+      const Comparison cmp = compareScaled(Ja, Jn, scale, blocks, kFloor, &in);
+      double dummy = 0;
+      expectPass(cmp, p.model + " internal rate Jacobian", dummy, false);
+      worst = std::max(worst, cmp.worst);
+      // dissipation = -dE/dw . dw/dt >= 0
+      const VecW rate = internalRates(law, u, w);
+      double dEw = 0;
+      for (int k = 0; k < nw; ++k)
+        dEw += rate[k] * richardson(
+                             [&](double d) -> VectorXd {
+                               VecW ww = w;
+                               ww[k] += d;
+                               VectorXd e(1);
+                               e[0] = bondStoredEnergy(law, u, ww);
+                               return e;
+                             },
+                             1e-3 * 1e-3 * sw[k])[0];
+      const double D = internalDissipation(law, u, w, rate);
+      EXPECT_GT(D, 0.0) << p.model;
+      const double rel = std::abs(D + dEw) / std::abs(D);
+      EXPECT_LT(rel, 1e-6) << p.model << ": dissipation " << D << " vs -dE/dw.dw/dt " << -dEw;
+      worst_diss = std::max(worst_diss, rel);
+    }
+    std::cout << "[ jacobian ] " << p.model << " internal rates: max error measure " << worst
+              << ", dissipation vs -dE/dw.dw/dt max rel. error " << worst_diss << "\n";
+  }
 }
 
 // ------------------------------------------------------------------------------------------------ Hertz law
@@ -589,6 +712,13 @@ Rig makeRig(std::mt19937_64& rng, const RigOptions& o) {
   else if (o.bond == "zener")
     c.bond = bondParams("zener", {{"youngs_modulus_Pa", 2e9}, {"poisson_ratio", 0.3}, {"viscosity_Pa_s", 1e2},
                                   {"tau_twist_s", 3e-8}, {"damping_ratio", 0.6}, {"relaxed_modulus_ratio", 0.7}});
+  else if (o.bond == "kelvin_voigt")
+    c.bond = bondParams("kelvin_voigt", {{"youngs_modulus_Pa", 2e9}, {"poisson_ratio", 0.3}, {"viscosity_Pa_s", 1e2},
+                                         {"tau_twist_s", 3e-8}, {"damping_ratio", 0.6}});  // r_g: the default 100
+  else if (o.bond == "burgers")
+    c.bond = bondParams("burgers", {{"youngs_modulus_Pa", 2e9}, {"poisson_ratio", 0.3}, {"viscosity_Pa_s", 1e2},
+                                    {"tau_twist_s", 3e-8}, {"damping_ratio", 0.6}, {"kelvin_modulus_ratio", 0.6},
+                                    {"kelvin_viscosity_Pa_s", 50}});
   else if (o.bond == "elastic_plastic")  // e_y = 0.1 r (normal, shear), 0.2 rad (twist, bending) at L0 = 2 r
     c.bond = bondParams("elastic_plastic", {{"youngs_modulus_Pa", 3e9}, {"poisson_ratio", 0.3},
                                             {"yield_stress_Pa", 0.05 * 3e9}, {"shear_yield_stress_Pa", 0.05 * 3e9 / 2.6},
@@ -687,8 +817,7 @@ std::vector<double> stateScales(const System& sys) {
       if (D == 12) s[p * D + 6 + k] = kR / tc, s[p * D + 9 + k] = 1.0 / tc;
     }
   for (int b = 0; b < sys.numBonds(); ++b)
-    if (sys.internalOffset(b) >= 0)
-      for (int k = 0; k < 6; ++k) s[sys.internalOffset(b) + k] = k < 3 ? kR : 1.0;
+    for (int k = 0; k < sys.internalCount(b); ++k) s[sys.internalOffset(b) + k] = k % 6 < 3 ? kR : 1.0;
   for (Index k = Index(sys.numParticles()) * D; k < sys.fastComponents(); ++k) s[k] = kR;  // slip states [m]
   return s;
 }
@@ -707,8 +836,8 @@ std::vector<double> randomState(std::mt19937_64& rng, System& sys) {
       if (D == 12) y[p * D + 6 + k] = uni(rng, -1e-3, 1e-3) * kR / tc, y[p * D + 9 + k] = uni(rng, -1e-3, 1e-3) / tc;
     }
   for (int b = 0; b < sys.numBonds(); ++b)
-    if (sys.internalOffset(b) >= 0)
-      for (int k = 0; k < 6; ++k) y[sys.internalOffset(b) + k] = uni(rng, -1e-3, 1e-3) * (k < 3 ? kR : 0.1);
+    for (int k = 0; k < sys.internalCount(b); ++k)
+      y[sys.internalOffset(b) + k] = uni(rng, -1e-3, 1e-3) * (k % 6 < 3 ? kR : 0.1);
   // Slip states: with w = 0 the slip rate is max(0, |u| - c) u / (|u| tau_s); w = lambda tau_s wdot then leaves
   // |e| = |u| - lambda (|u| - c): lambda = 0.4 slips, 1.6 sticks (random per contact), so both branches are tested.
   const Index n0 = Index(sys.numParticles()) * D;
@@ -841,8 +970,8 @@ void checkAssembled(std::uint64_t seed, const RigOptions& o, bool freeze, const 
     for (int p = 0; p < sys.numParticles(); ++p)
       for (int q = 0; q < D; ++q) names[p * D + q] = "p" + std::to_string(p) + "." + std::to_string(q);
     for (int b = 0; b < sys.numBonds(); ++b)
-      if (sys.internalOffset(b) >= 0)
-        for (int q = 0; q < 6; ++q) names[sys.internalOffset(b) + q] = "w" + std::to_string(b) + "." + std::to_string(q);
+      for (int q = 0; q < sys.internalCount(b); ++q)
+        names[sys.internalOffset(b) + q] = "w" + std::to_string(b) + "." + std::to_string(q);
     for (Index q = Index(sys.numParticles()) * D; q < sys.fastComponents(); ++q) {
       names[q] = "slip" + std::to_string(q);
       blocks[q] = static_cast<int>(n + q / 2);  // one block per contact (its two slip rows)
@@ -932,6 +1061,11 @@ TEST(JacobianAssembled, InertialExternalLoads) { runAssembled({"inertial externa
 TEST(JacobianAssembled, QuasiStaticZener) { runAssembled({"QS zener", SolverMode::QuasiStatic, "zener", false, false, false, false}); }
 TEST(JacobianAssembled, InertialZenerDamped) { runAssembled({"inertial zener", SolverMode::Inertial, "zener", false, false, false, false}); }
 TEST(JacobianAssembled, QuasiStaticZenerFrozenInternal) { runAssembled({"QS zener frozen", SolverMode::QuasiStatic, "zener", true, false, false, false}); }
+TEST(JacobianAssembled, QuasiStaticKelvinVoigt) { runAssembled({"QS kelvin_voigt", SolverMode::QuasiStatic, "kelvin_voigt", false, false, false, false}); }
+TEST(JacobianAssembled, InertialKelvinVoigtDamped) { runAssembled({"inertial kelvin_voigt", SolverMode::Inertial, "kelvin_voigt", false, false, false, false}); }
+TEST(JacobianAssembled, QuasiStaticBurgers) { runAssembled({"QS burgers", SolverMode::QuasiStatic, "burgers", false, false, false, false}); }
+TEST(JacobianAssembled, InertialBurgersDamped) { runAssembled({"inertial burgers", SolverMode::Inertial, "burgers", false, false, false, false}); }
+TEST(JacobianAssembled, QuasiStaticBurgersFrozenInternal) { runAssembled({"QS burgers frozen", SolverMode::QuasiStatic, "burgers", true, false, false, false}); }
 TEST(JacobianAssembled, QuasiStaticElasticPlastic) { runAssembled({"QS elastic_plastic", SolverMode::QuasiStatic, "elastic_plastic", false, false, false, false}); }
 TEST(JacobianAssembled, InertialElasticPlasticDamped) { runAssembled({"inertial elastic_plastic", SolverMode::Inertial, "elastic_plastic", false, false, false, false}); }
 TEST(JacobianAssembled, QuasiStaticElasticPlasticPrescribed) { runAssembled({"QS elastic_plastic prescribed", SolverMode::QuasiStatic, "elastic_plastic", false, true, false, false}); }

@@ -153,7 +153,7 @@ TEST(StrengthScatter, KsStatisticOfKnownSamples) {
 TEST(StrengthScatter, SameSeedSameStrengthsForEveryBondModel) {
   const Agglomerate a = chain(200);
   const auto ref = strengths(System(a, config("maxwell", kModulus, 7)));
-  for (const char* model : {"maxwell", "elastic", "zener", "elastic_plastic"}) {
+  for (const char* model : {"maxwell", "elastic", "zener", "elastic_plastic", "kelvin_voigt", "burgers"}) {
     const auto s1 = strengths(System(a, config(model, kModulus, 7)));
     const auto s2 = strengths(System(a, config(model, kModulus, 7)));
     const auto s3 = strengths(System(a, config(model, kModulus, 8)));

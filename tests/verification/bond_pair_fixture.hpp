@@ -69,4 +69,32 @@ inline Vec3 modeDirection(const Pair& p, int k) {
   return (k == 0 || k == 3) ? p.n0 : ((k == 1 || k == 4) ? p.t0 : p.s0);
 }
 
+/// The bond's reference as System builds it (axis n0, body normal t0, L0) — for measures computed by the test.
+inline BondReference reference(const Pair& p) {
+  BondReference r;
+  r.L0 = kL0;
+  r.cn_i = r.cn_j = p.n0;
+  r.ct_i = r.ct_j = p.t0;
+  return r;
+}
+
+/// The six bond measures u at state y (D state components per particle), from the positions and Gibbs vectors alone.
+inline Vec6 measures(const Pair& p, const double* y, int D) {
+  using M3 = Eigen::Map<const Vec3>;
+  return bondKinematics<double>(reference(p), M3(y), M3(y + 3), M3(y + D), M3(y + D + 3)).u;
+}
+
+/// Constant-load driver: particle 0 clamped, particle 1 free under the dead load (force, torque) = F b_k, b_k the
+/// particle-1 part of row k of B = du/dq at the reference configuration. At the reference the bond equilibrium
+/// B_1^T f = F b_k then has the single solution f = F e_k (a pure generalised force F in mode k); as the pair
+/// deforms by u, the other modes and the mode force change by O(u^2) relative (normal: exactly f_n = F; twist and
+/// bending: f = F / cos(theta); shear: f_s = F L / L0, plus a normal force F u_s / L0; see test_creep_analytic.cpp).
+inline void applyModeLoad(Pair& p, int k, double F) {
+  const Vec3 x0 = p.agg.particles[0].x, x1 = p.agg.particles[1].x;
+  const auto kin = bondKinematics<double>(reference(p), x0, Vec3::Zero(), x1, Vec3::Zero());
+  p.cfg.prescribed = {1, 0};
+  p.cfg.external_force = {Vec3::Zero(), F * kin.B.block<1, 3>(k, 6).transpose()};
+  p.cfg.external_torque = {Vec3::Zero(), F * kin.B.block<1, 3>(k, 9).transpose()};
+}
+
 }  // namespace ibond::bond_pair
