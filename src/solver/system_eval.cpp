@@ -204,10 +204,10 @@ void System::jacobian(double t, const double* y, double* vals, bool freeze_inter
       for (int k = 0; k < 6; ++k) u[k] = kin.u[k].value(), du.row(k) = kin.u[k].derivatives().transpose();
       InternalRateJacobian P;
       internalRateJacobian(law, u, w, P);
-      const Eigen::Matrix<double, kMaxInternal, 12> Pdu = P.du * du;
       for (int k = 0; k < nw; ++k) {
+        const Eigen::Matrix<double, 1, 12> Pdu = P.du.row(k) * du;
         for (int bb = 0; bb < 2; ++bb)
-          for (int c = 0; c < 6; ++c) vals[s[slotWRow(bb, c)] + k] += Pdu(k, 6 * bb + c);
+          for (int c = 0; c < 6; ++c) vals[s[slotWRow(bb, c)] + k] += Pdu(6 * bb + c);
         vals[s[slotWDiag(k)]] += P.dw(k, k);
       }
       int q = 0;
