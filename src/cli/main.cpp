@@ -1,6 +1,8 @@
 // ibond command line:
 //   ibond run CASE.toml --out DIR     run a compression case, write results (see src/io/outputs.hpp) and a plot
+//   ibond run CASE.toml --out DIR --effect name=s   ... with effects applied (src/effects/effects.hpp; repeatable)
 //   ibond models                      list every model and its parameters (name, unit, default, range)
+//   ibond effects                     list every registered effect and its map s -> case keys
 // Exit status: 0 success, 2 bad input (message names file, line, key), 3 solver failure, 1 anything else.
 // Bad input is detected before anything is written; outputs are written only after a successful run.
 #include <CLI/CLI.hpp>
@@ -12,6 +14,7 @@
 #include <iostream>
 
 #include "core/errors.hpp"
+#include "effects/effects.hpp"
 #include "io/agglomerate_input.hpp"
 #include "io/case.hpp"
 #include "io/outputs.hpp"
@@ -22,9 +25,17 @@
 
 namespace {
 
-int runCase(const std::string& case_file, const std::string& out_dir, bool plot, bool quiet) {
+int runCase(const std::string& case_file, const std::string& out_dir, bool plot, bool quiet,
+            const std::vector<std::string>& effect_args) {
   using namespace ibond;
-  const Case c = readCase(case_file);
+  std::vector<EffectRequest> effects;
+  for (const std::string& e : effect_args) effects.push_back(parseEffectRequest(e));
+  const Case c = readCaseWithEffects(case_file, effects);
+  if (!quiet)
+    for (const CaseOverride& o : c.overrides)
+      std::fprintf(stderr, "ibond: %s: %s = %s\n", o.origin.c_str(), o.key.c_str(),
+                   std::holds_alternative<double>(o.value) ? fmt::format("{}", std::get<double>(o.value)).c_str()
+                                                           : std::get<std::string>(o.value).c_str());
   AgglomerateReport rep;
   const Agglomerate a = loadAgglomerate(c, &rep);
   const Setup setup = makeSetup(c, a);
@@ -65,11 +76,16 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::string case_file, out_dir;
   bool no_plot = false, quiet = false;
+  std::vector<std::string> effect_args;
   auto* run = app.add_subcommand("run", "run a compression case");
   run->add_option("case", case_file, "case file (TOML)")->required();
   run->add_option("--out", out_dir, "output directory (created; files written atomically)")->required();
   run->add_flag("--no-plot", no_plot, "do not call scripts/plot_force_displacement.py");
   run->add_flag("--quiet", quiet, "no progress on stderr");
+  run->add_option("--effect", effect_args, "apply an effect of strength s in [0, 1]: name=s (see `ibond effects`)")
+      ->expected(1)
+      ->take_all();
+  auto* effects = app.add_subcommand("effects", "list every registered effect and how s maps to case keys");
   auto* models = app.add_subcommand("models", "list every model and its parameters");
   try {
     app.parse(argc, argv);
@@ -82,7 +98,11 @@ int main(int argc, char** argv) {
       std::cout << ibond::formatModelTable();
       return 0;
     }
-    return runCase(case_file, out_dir, !no_plot, quiet);
+    if (*effects) {
+      std::cout << ibond::formatEffectTable();
+      return 0;
+    }
+    return runCase(case_file, out_dir, !no_plot, quiet, effect_args);
   } catch (const ibond::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

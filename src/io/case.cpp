@@ -68,6 +68,30 @@ std::vector<Field> plateFields(PlateInput& p) {
   };
 }
 
+std::vector<Field> rigFields(RigInput& r) {
+  return {
+      real("compliance_m_per_N", "m/N", kNonNegative, r.compliance_m_per_N),
+      real("force_offset_N", "N", kFinite, r.force_offset_N),
+      real("force_drift_N_per_s", "N/s", kFinite, r.force_drift_N_per_s),
+  };
+}
+
+/// rig.compliance_m_per_N > 0 needs the quasi-static mode and the frictionless hertz contacts (system.hpp).
+void checkRig(const Source& src, const toml::table& root, const Case& c) {
+  if (c.rig.compliance_m_per_N <= 0) return;
+  const toml::node* n = root.at_path("rig.compliance_m_per_N").node();
+  const int line = n ? lineOf(*n) : 1;
+  const char* allowed = "0 (rigid), or > 0 with solver.mode = \"quasi-static\" and contact.model = \"hertz\"";
+  if (c.solver.mode == SolverMode::Inertial)
+    src.fail(line, "rig.compliance_m_per_N",
+             "the inertial mode keeps the rig rigid (a compliant rig there needs the rig's mass, which the case does "
+             "not give)",
+             allowed);
+  if (c.contact.model != "hertz")
+    src.fail(line, "rig.compliance_m_per_N",
+             fmt::format("not available with contact.model = \"{}\" yet", c.contact.model), allowed);
+}
+
 std::vector<Field> solverFields(SolverInput& s) {
   return {
       choice<SolverMode>("mode", {{"quasi-static", SolverMode::QuasiStatic}, {"inertial", SolverMode::Inertial}},
@@ -230,13 +254,73 @@ void checkLinearSolver(const Source& src, const toml::table& t, const SolverInpu
              "auto, klu, or gmres with integrator = ida (or auto in the quasi-static mode)");
 }
 
+Case readCaseTable(Case c, const toml::table& root, const Source& src);
+
+/// Applies the overrides to the parsed file (see CaseOverride). A model switch drops the keys of the section that
+/// the new model does not know, so that the remaining ones (elastic constants, strengths) carry over.
+void applyOverrides(const Source& src, toml::table& root, const std::vector<CaseOverride>& overrides) {
+  for (const CaseOverride& o : overrides) {
+    const auto dot = o.key.find('.');
+    if (dot == std::string::npos || dot == 0 || dot + 1 == o.key.size())
+      throw InputError(fmt::format("{}: {}: override key '{}' is not of the form section.key", src.file, o.origin,
+                                   o.key));
+    const std::string section = o.key.substr(0, dot), key = o.key.substr(dot + 1);
+    toml::table* t = root[section].as_table();
+    if (!t) {
+      if (root.contains(section))
+        throw InputError(fmt::format("{}: {}: [{}] is not a table", src.file, o.origin, section));
+      t = root.insert_or_assign(section, toml::table{}).first->second.as_table();
+    }
+    if (const auto* str = std::get_if<std::string>(&o.value)) {
+      if (key == "model" && (section == "bond" || section == "contact")) {
+        const ModelSpec* spec = findModel(section, *str);
+        if (!spec)
+          throw InputError(fmt::format("{}: {}: unknown {} model '{}' (allowed: {})", src.file, o.origin, section, *str,
+                                       modelNames(section)));
+        std::vector<std::string> drop;
+        for (auto&& [k, v] : *t)
+          if (k.str() != "model" && std::none_of(spec->params.begin(), spec->params.end(),
+                                                 [&](const ParamSpec& p) { return p.name == k.str(); }))
+            drop.emplace_back(k.str());
+        for (const std::string& k : drop) t->erase(k);
+      }
+      t->insert_or_assign(key, *str);
+    } else {
+      t->insert_or_assign(key, std::get<double>(o.value));
+    }
+  }
+}
+
 }  // namespace
 
-Case readCase(const fs::path& file) {
+Case readCase(const fs::path& file, const std::vector<CaseOverride>& overrides) {
+  if (!overrides.empty()) readCase(file);  // the file itself first: its own errors with its own message
   Case c;
   c.file = file;
-  const toml::table root = parseToml(file);
+  c.overrides = overrides;
+  toml::table root = parseToml(file);
   const Source src{file.string()};
+  applyOverrides(src, root, overrides);
+  if (!overrides.empty()) {
+    try {
+      return readCaseTable(c, root, src);
+    } catch (const InputError& e) {
+      std::string list;
+      for (const CaseOverride& o : overrides) {
+        const std::string v = std::holds_alternative<double>(o.value) ? fmt::format("{}", std::get<double>(o.value))
+                                                                       : "\"" + std::get<std::string>(o.value) + "\"";
+        list += fmt::format("{}{} = {} ({})", list.empty() ? "" : ", ", o.key, v, o.origin);
+      }
+      throw InputError(fmt::format("{} [with the overrides {}]", e.what(), list));
+    }
+  }
+  return readCaseTable(c, root, src);
+}
+
+namespace {
+
+Case readCaseTable(Case c, const toml::table& root, const Source& src) {
+  const fs::path& file = c.file;
   const fs::path base = fs::absolute(file).parent_path();
   bool have_contact = false;
   readTable(src, root, "",
@@ -252,6 +336,7 @@ Case readCase(const fs::path& file) {
                       }),
                 table("pin", [&](const toml::table& t) { readTable(src, t, "pin.", pinFields(c.pin)); }),
                 table("plate", [&](const toml::table& t) { readTable(src, t, "plate.", plateFields(c.plate)); }),
+                table("rig", [&](const toml::table& t) { readTable(src, t, "rig.", rigFields(c.rig)); }),
                 required(tableArray("protocol", [&](const toml::array& a) { readProtocol(src, a, c.protocol); })),
                 table("solver",
                       [&](const toml::table& t) {
@@ -261,7 +346,10 @@ Case readCase(const fs::path& file) {
                 table("output", [&](const toml::table& t) { readTable(src, t, "output.", outputFields(c.output)); }),
             });
   if (!have_contact) c.contact = resolveModelParams(*findModel("contact", "hertz"), {}, src.file + ": contact");
+  checkRig(src, root, c);
   return c;
 }
+
+}  // namespace
 
 }  // namespace ibond

@@ -6,6 +6,7 @@
 //   [bond]         model = "<name>" + that model's parameters (see `ibond models`)
 //   [contact]      model = "<name>" + parameters, for sphere–pin, sphere–plate and sphere–sphere contacts
 //   [pin] [plate]  geometry and elastic constants of the rig
+//   [rig]          machine compliance and load-cell offset / drift
 //   [[protocol]]   plate displacement segments (load / hold / unload)
 //   [solver]       mode, tolerances, step limits, linear solver
 //   [output]       sampling of the force–displacement curve
@@ -13,6 +14,7 @@
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "core/packing.hpp"
@@ -50,6 +52,17 @@ struct PlateInput {
   double preload_displacement_m = 0;
   double youngs_modulus_Pa = 200e9;
   double poisson_ratio = 0.3;
+};
+
+/// [rig]: the test machine beyond its geometry (README "Test machine").
+///   compliance_m_per_N  C_m of the pin / load-cell stack in series with the specimen (0 = rigid; quasi-static
+///                       mode with hertz contacts only): the pin face yields by C_m F (models/machine_compliance.hpp)
+///   force_offset_N, force_drift_N_per_s  the load cell: the recorded ("measured") force columns are the true
+///                       force + offset + drift t; the true force has its own columns (io/outputs.hpp)
+struct RigInput {
+  double compliance_m_per_N = 0;
+  double force_offset_N = 0;
+  double force_drift_N_per_s = 0;
 };
 
 /// One protocol segment. Plate displacement d (positive downwards, i.e. compression) moves at
@@ -94,6 +107,15 @@ struct OutputInput {
   int samples_per_segment = 200;
 };
 
+/// One value that replaces (or adds) a key of the case file before it is checked: `key` is "section.key"
+/// ("rig.compliance_m_per_N", "bond.viscosity_Pa_s"). "bond.model" / "contact.model" switch the model; the keys of
+/// that section that the new model does not have are then dropped (the others keep their values).
+struct CaseOverride {
+  std::string key;
+  std::variant<double, std::string> value;
+  std::string origin;  ///< who asked for it, for messages (e.g. "--effect viscosity=0.5")
+};
+
 struct Case {
   std::filesystem::path file;
   std::string title;
@@ -103,13 +125,17 @@ struct Case {
   ModelParams contact;  ///< resolved against the registry (kind "contact")
   PinInput pin;
   PlateInput plate;
+  RigInput rig;
   std::vector<SegmentInput> protocol;
   SolverInput solver;
   OutputInput output;
+  std::vector<CaseOverride> overrides;  ///< applied before the checks (readCase), e.g. by --effect
 };
 
 /// Reads and validates a case file. Throws InputError("<file>:<line>: <key>: <problem> (allowed ...)")
 /// for a missing file, TOML syntax error, unknown key, missing required key, wrong type or a value out of range.
-Case readCase(const std::filesystem::path& file);
+/// The overrides are applied to the file's TOML first and are checked like the file's own keys; a message about
+/// an overridden key names the override's origin.
+Case readCase(const std::filesystem::path& file, const std::vector<CaseOverride>& overrides = {});
 
 }  // namespace ibond

@@ -8,6 +8,7 @@
 
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
+#include "io/load_cell.hpp"
 
 namespace ibond {
 namespace {
@@ -25,17 +26,21 @@ double mean(const std::vector<double>& v) {
 }
 
 
-std::string forceDisplacementCsv(const RunResult& r) {
+std::string forceDisplacementCsv(const RunResult& r, const RigInput& rig) {
   std::string out =
-      "time_s,plate_displacement_m,plate_force_N,pin_force_N,intact_bonds,contacts,bond_energy_J,contact_energy_J,"
+      "time_s,plate_displacement_m,plate_force_N,pin_force_N,plate_force_true_N,pin_force_true_N,"
+      "specimen_displacement_m,rig_deflection_m,intact_bonds,contacts,bond_energy_J,contact_energy_J,rig_energy_J,"
       "kinetic_energy_J,plate_work_J,drag_loss_J,maxwell_loss_J,damping_loss_J,friction_loss_J,event_relaxation_loss_J,"
       "broken_bond_energy_J,energy_balance_error_J\n";
   for (const Sample& s : r.samples)
-    out += fmt::format("{:.12g},{:.12g},{:.12g},{:.12g},{},{},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},"
-                       "{:.12g},{:.12g},{:.12g},{:.6g}\n",
-                       s.t, s.displacement, s.m.plate_force_N, s.m.pin_force_N, s.m.intact_bonds, s.m.contacts,
-                       s.m.bond_energy_J, s.m.contact_energy_J, s.m.kinetic_energy_J, s.plate_work, s.drag_loss,
-                       s.maxwell_loss, s.damping_loss, s.friction_loss, s.event_loss, s.broken_energy, energyBalance(s).error);
+    out += fmt::format("{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{},{},{:.12g},{:.12g},"
+                       "{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.6g}\n",
+                       s.t, s.displacement, loadCellReading(rig, s.m.plate_force_N, s.t),
+                       loadCellReading(rig, s.m.pin_force_N, s.t), s.m.plate_force_N, s.m.pin_force_N,
+                       s.displacement - s.m.rig_deflection_m, s.m.rig_deflection_m, s.m.intact_bonds, s.m.contacts,
+                       s.m.bond_energy_J, s.m.contact_energy_J, s.m.rig_energy_J, s.m.kinetic_energy_J, s.plate_work,
+                       s.drag_loss, s.maxwell_loss, s.damping_loss, s.friction_loss, s.event_loss, s.broken_energy,
+                       energyBalance(s).error);
   return out;
 }
 
@@ -114,6 +119,17 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
                                      {"velocity", L.velocity},           {"angular_velocity", L.angular_velocity}, {"contact_slip", L.slip},
                                      {"maxwell_internal", L.maxwell},    {"top_particles", tj}};
   }
+  json effects = json::array();
+  for (const CaseOverride& o : c.overrides) {
+    json v;
+    if (const double* x = std::get_if<double>(&o.value)) v = *x; else v = std::get<std::string>(o.value);
+    effects.push_back({{"origin", o.origin}, {"key", o.key}, {"value", v}});
+  }
+  j["case_overrides"] = effects;
+  j["rig"] = {{"compliance_m_per_N", c.rig.compliance_m_per_N},
+              {"force_offset_N", c.rig.force_offset_N},
+              {"force_drift_N_per_s", c.rig.force_drift_N_per_s},
+              {"final_deflection_m", r.samples.empty() ? 0.0 : r.samples.back().m.rig_deflection_m}};
   const Timers& t = r.timers;
   j["time_s"] = {{"wall", r.wall_s},
                  {"rhs", t.rhs},
@@ -132,6 +148,7 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
     j["energy_J"] = {{"plate_work", e.plate_work},
                      {"bond_elastic", e.m.bond_energy_J},
                      {"contact_elastic", e.m.contact_energy_J},
+                     {"rig_spring", e.m.rig_energy_J},
                      {"kinetic", e.m.kinetic_energy_J},
                      {"drag_loss", e.drag_loss},
                      {"maxwell_loss", e.maxwell_loss},
@@ -183,7 +200,7 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
 void writeOutputs(const std::filesystem::path& dir, const Case& c, const Agglomerate& a, const System& sys,
                   const std::vector<Segment>& segs, const RunResult& r) {
   std::filesystem::create_directories(dir);
-  writeFileAtomic(dir / "force_displacement.csv", forceDisplacementCsv(r));
+  writeFileAtomic(dir / "force_displacement.csv", forceDisplacementCsv(r, c.rig));
   writeFileAtomic(dir / "events.csv", eventsCsv(r));
   writeFileAtomic(dir / "steps.csv", stepsCsv(r));
   writeFileAtomic(dir / "solver_stats.json", runSummary(c, sys, segs, r).dump(2) + "\n");

@@ -1,6 +1,11 @@
 // Output files of `ibond run --out DIR` (CSV with SI units in every column name, written atomically):
-//   force_displacement.csv  time_s, plate_displacement_m, plate_force_N, pin_force_N, intact_bonds, contacts,
-//                           energy columns [J] (stored, dissipated, plate work, balance error)
+//   force_displacement.csv  time_s, plate_displacement_m (the commanded crosshead displacement, which is also what
+//                           the machine's displacement transducer records), plate_force_N and pin_force_N (the
+//                           load-cell reading, "measured": true + [rig] offset + drift t, io/load_cell.hpp),
+//                           plate_force_true_N, pin_force_true_N (the contact forces), specimen_displacement_m
+//                           (crosshead minus rig deflection: the true compression between pin face and plate),
+//                           rig_deflection_m (C_m F, 0 for a rigid rig), intact_bonds, contacts,
+//                           energy columns [J] (stored incl. rig_energy_J, dissipated, plate work, balance error)
 //   events.csv              every root event: time_s, plate_displacement_m, kind, id_a, id_b, target,
 //                           tensile_stress_Pa, shear_stress_Pa, cascade_generation
 //   solver_stats.json       CVODE counters (summed over re-initialisations), step sizes vs the explicit critical

@@ -23,6 +23,7 @@ Setup makeSetup(const Case& c, const Agglomerate& a) {
   cfg.plate = c.plate;
   cfg.plate_z0_m = z.top + c.plate.initial_gap_m;
   cfg.contact_search_gap_ratio = c.solver.contact_search_gap_ratio;
+  cfg.rig_compliance_m_per_N = c.rig.compliance_m_per_N;
 
   double t = 0, d = c.plate.preload_displacement_m;
   for (const SegmentInput& in : c.protocol) {

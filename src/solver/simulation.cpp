@@ -204,7 +204,7 @@ class Runner {
 
   double storedEnergy(double t, const double* y) {
     const Measures m = sys_.measure(t, y);
-    return m.bond_energy_J + m.contact_energy_J + m.kinetic_energy_J;
+    return m.bond_energy_J + m.contact_energy_J + m.kinetic_energy_J + m.rig_energy_J;
   }
 
   /// Removes bond b at the current state, whose stored energy is e_before; returns the stored energy after.

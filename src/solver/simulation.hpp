@@ -50,7 +50,7 @@ struct EnergyBalance {
   double stored, dissipated, error;
 };
 inline EnergyBalance energyBalance(const Sample& s) {
-  const double stored = s.m.bond_energy_J + s.m.contact_energy_J + s.m.kinetic_energy_J;
+  const double stored = s.m.bond_energy_J + s.m.contact_energy_J + s.m.kinetic_energy_J + s.m.rig_energy_J;
   const double diss = s.drag_loss + s.maxwell_loss + s.damping_loss + s.friction_loss + s.event_loss;
   return {stored, diss, s.plate_work + s.initial_energy - stored - diss - s.broken_energy};
 }

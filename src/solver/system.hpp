@@ -8,6 +8,9 @@
 //        dx/dt = v,  dg/dt = 1/2 W(g) omega,  dv/dt = F / m,  domega/dt = T / I  (spheres: I = 2/5 m r^2)
 //   with the hertz_mindlin contact model, the tangential slip displacements (2 per contact: m) follow the particles:
 //        every sphere–sphere candidate k, then per particle its pin and plate contact   (hertz_mindlin_contact.hpp)
+//   machine compliance (rig_compliance_m_per_N > 0, quasi-static mode only): one state z_r (m), the axial
+//        displacement of the pin face, dz_r/dt = -(z_r + C_m F_pin) / t_relax  (models/machine_compliance.hpp);
+//        it is a fast component (slaved, relaxed at events) after the slip states; the pin face is at top_z + z_r
 //   bonds: w_b (6: m, m, m, rad, rad, rad), dw/dt = (u - w) / tau (maxwell, zener) or the plastic flow
 //          (elastic_plastic); no w for the elastic bond  (models/bond_law.hpp)
 // g is the Gibbs vector of rotation.hpp; F, T are the sums of bond loads (maxwell_bond.hpp) and contact forces
@@ -28,6 +31,7 @@
 #include "models/hertz_contact.hpp"
 #include "models/bond_law.hpp"
 #include "models/hertz_mindlin_contact.hpp"
+#include "models/machine_compliance.hpp"
 #include "solver/sparse_pattern.hpp"
 
 namespace ibond {
@@ -44,6 +48,9 @@ struct SystemConfig {
   double plate_z0_m = 0;               ///< plate face at t = 0
   double contact_search_gap_ratio = 0.0;
   bool walls = true;                   ///< pin and plate present
+  /// Machine compliance C_m [m/N] of the pin / load-cell stack ([rig] compliance_m_per_N); 0: rigid (no rig state).
+  /// Quasi-static mode, hertz contacts only (the constructor throws std::invalid_argument otherwise).
+  double rig_compliance_m_per_N = 0;
   /// Optional per-particle prescribed motion (verification tests, clamped ends): such a particle moves with
   /// constant velocity [m/s] and angular velocity [rad/s] and its state rows are not integrated from forces.
   std::vector<char> prescribed;
@@ -75,10 +82,12 @@ struct RootId {
 struct Measures {
   double plate_force_N = 0, pin_force_N = 0;
   double bond_energy_J = 0, contact_energy_J = 0, kinetic_energy_J = 0;
+  double rig_energy_J = 0;      ///< spring energy of the machine compliance
+  double rig_deflection_m = 0;  ///< -z_r: how far the pin face has yielded downwards (0 for a rigid rig)
   int intact_bonds = 0, contacts = 0;
 };
 
-/// Rates of the energy quadratures [W]: plate power, drag, Maxwell dashpots, parallel dashpots (bonds, contacts).
+/// Rates of the energy quadratures [W]: plate power, drag (particles and rig), Maxwell dashpots, parallel dashpots.
 /// kFrictionLoss: slip power of the Hertz–Mindlin contacts.
 enum Quadrature { kPlateWork = 0, kDragLoss, kMaxwellLoss, kDampingLoss, kFrictionLoss, kNumQuadratures };
 
@@ -95,7 +104,8 @@ class System {
   Index internalOffset(int b) const { return woff_[b]; }
   const SparsePattern& pattern() const { return pattern_; }
   void initialState(double* y) const;
-  /// Number of leading "fast" components: the particle coordinates and the contact slip states. They are slaved
+  /// Number of leading "fast" components: the particle coordinates, the contact slip states and the rig state
+  /// (machine compliance). They are slaved
   /// to the slow Maxwell variables and the plate in the quasi-static mode and relaxed at events (relaxation.hpp).
   Index fastComponents() const { return fast_; }
   /// Per component: 0 for the fast components, 1 for the Maxwell variables — the local error test of the
@@ -106,6 +116,10 @@ class System {
     return m;
   }
   bool friction() const { return friction_; }
+  /// The machine-compliance state z_r (system.hpp header), or -1 for a rigid rig.
+  Index rigOffset() const { return rig_; }
+  /// Pin face height at state y: top_z_m + z_r.
+  double pinTopZ(const double* y) const { return *pin_.top_z_m + (rig_ >= 0 ? y[rig_] : 0.0); }
   /// Per fast component, the time within which its rate can act: +inf for particle coordinates, the slip time
   /// tau_s for a slip state (which relaxes to its cone within tau_s).
   std::vector<double> fastTimeScales() const;
@@ -205,6 +219,13 @@ class System {
   std::vector<TangentialReference> pair_tref_, pin_tref_, plate_tref_;
   std::vector<char> pair_stick_, pin_stick_, plate_stick_;
   std::vector<Index> fslots_;            // friction slots (system_friction.cpp)
+  // machine compliance (rig_ < 0: rigid)
+  Index rig_ = -1;
+  RigLaw rig_law_;
+  std::vector<Index> rig_col_slots_;     // per particle: (first row of p, column z_r)
+  std::vector<Index> rig_row_slots_;     // per particle, 3: (row z_r, column x_p + k)
+  Index rig_diag_slot_ = -1;
+  double pin_fz_ = 0;                    // sum of the pin contact z forces of the last load pass [N]
   double rebase_g2_ = 1.0;               // rebase when |g|^2 reaches this
   // Jacobian
   SparsePattern pattern_;

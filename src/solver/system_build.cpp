@@ -94,6 +94,17 @@ System::System(const Agglomerate& a, const SystemConfig& cfg)
     if (cfg.walls) next += 4 * Index(np);
     buildFriction(cfg);
   }
+  if (cfg.rig_compliance_m_per_N > 0) {  // machine compliance: the pin face displacement z_r (fast, slaved)
+    if (inertial)
+      throw std::invalid_argument("SystemConfig::rig_compliance_m_per_N: the inertial mode keeps the rig rigid");
+    if (friction_)
+      throw std::invalid_argument("SystemConfig::rig_compliance_m_per_N: not available with hertz_mindlin contacts");
+    if (!cfg.walls) throw std::invalid_argument("SystemConfig::rig_compliance_m_per_N: needs the pin (walls)");
+    if (!std::isfinite(cfg.rig_compliance_m_per_N))
+      throw std::invalid_argument("SystemConfig::rig_compliance_m_per_N: must be finite");
+    rig_ = next++;
+    rig_law_ = {cfg.rig_compliance_m_per_N, cfg.relaxation_time_s};
+  }
   fast_ = next;
   for (int b = 0; b < numBonds(); ++b) {
     woff_.push_back(internal ? next : -1);
@@ -154,6 +165,8 @@ void System::buildPattern() {
     if (!pin_law_.empty())
       for (int p = 0; p < np; ++p) addSlip(wall_soff_ + 4 * Index(p), p), addSlip(wall_soff_ + 4 * Index(p) + 2, p);
   }
+  if (rig_ >= 0)  // the pin force on every particle depends on z_r, and dz_r/dt on every particle position
+    for (int p = 0; p < np; ++p) pattern_.addBlock(Index(p) * D_, D_, rig_, 1), pattern_.addBlock(rig_, 1, Index(p) * D_, D_);
   pattern_.finalize();
 
   // Slots: bonds first, then pair candidates (a bonded candidate reuses its bond's particle blocks).
@@ -182,6 +195,15 @@ void System::buildPattern() {
   for (int p = 0; p < np; ++p)
     for (int c = 0; c < D_; ++c) diag_slots_[Index(p) * D_ + c] = pattern_.slot(Index(p) * D_, Index(p) * D_ + c);
   if (friction_) buildFrictionSlots();
+  if (rig_ >= 0) {
+    rig_col_slots_.resize(np);
+    rig_row_slots_.resize(3 * Index(np));
+    for (int p = 0; p < np; ++p) {
+      rig_col_slots_[p] = pattern_.slot(Index(p) * D_, rig_);
+      for (int k = 0; k < 3; ++k) rig_row_slots_[3 * Index(p) + k] = pattern_.slot(rig_, Index(p) * D_ + k);
+    }
+    rig_diag_slot_ = pattern_.slot(rig_, rig_);
+  }
 }
 
 void System::initialState(double* y) const {
@@ -202,7 +224,7 @@ void System::absoluteTolerances(const SolverInput& s, double* atol) const {
   for (int b = 0; b < numBonds(); ++b)
     if (woff_[b] >= 0)
       for (int k = 0; k < 6; ++k) atol[woff_[b] + k] = k < 3 ? s.atol_position_m : s.atol_angle_rad;
-  for (Index k = Index(numParticles()) * D_; k < fast_; ++k) atol[k] = s.atol_position_m;  // slip states [m]
+  for (Index k = Index(numParticles()) * D_; k < fast_; ++k) atol[k] = s.atol_position_m;  // slip states, rig [m]
 }
 
 void System::breakBond(int b) { alive_[b] = 0; }

@@ -59,11 +59,13 @@ void System::accumulateLoads(double t, const double* y, double* ydot, Tl& tally)
     }
   }
 
+  pin_fz_ = 0;
   auto wallLoad = [&](int p, const HertzLaw& law, const ContactGeometry<double>& c, double wall_vz, bool is_pin) {
     if (c.delta <= 0) return;
     const double rate = inertial ? -c.normal.dot(vel(p) - Vec3(0, 0, wall_vz)) : 0.0;
     const double F = hertzNormalForce<double>(law, c.delta, rate);
     F_[p] += F * c.normal;
+    if (is_pin) pin_fz_ += F * c.normal.z();
     if constexpr (kTally) {
       (is_pin ? tally.pin_force : tally.plate_force) += is_pin ? F * c.normal.z() : F;
       tally.contact_energy += hertzEnergy(law, c.delta);
@@ -72,11 +74,11 @@ void System::accumulateLoads(double t, const double* y, double* ydot, Tl& tally)
     }
   };
   if (!pin_law_.empty()) {
-    const double zp = plateZ(t);
+    const double zp = plateZ(t), zt = pinTopZ(y);
     for (int p = 0; p < np; ++p) {
       const Map3 x(y + Index(p) * D_);
-      wallLoad(p, pin_law_[p],
-               pinContact<double>(x, r_[p], pin_.center_x_m, pin_.center_y_m, pin_.radius_m, *pin_.top_z_m), 0.0, true);
+      wallLoad(p, pin_law_[p], pinContact<double>(x, r_[p], pin_.center_x_m, pin_.center_y_m, pin_.radius_m, zt), 0.0,
+               true);
       wallLoad(p, plate_law_[p], plateContact<double>(x, r_[p], zp), -plate_.v, false);
     }
   }
@@ -135,6 +137,7 @@ void System::rhs(double t, const double* y, double* ydot) {
       out(9) = T_[p] / inertia_[p];
     }
   }
+  if (rig_ >= 0) ydot[rig_] = rigRate(rig_law_, y[rig_], pin_fz_);
 }
 
 void System::jacobian(double t, const double* y, double* vals, bool freeze_internal) {
@@ -211,7 +214,9 @@ void System::jacobian(double t, const double* y, double* vals, bool freeze_inter
   }
 
   // Wall contacts: 3x3 blocks on the particle's own rows.
-  auto wallBlock = [&](int p, const HertzLaw& law, const ContactGeometry<AD3>& c, double wall_vz) {
+  // With a compliant rig the pin contact depends on z_r through z - (top_z + z_r) only: d/dz_r = -d/dz.
+  double dFpin_dz = 0;  // d F_pin / d z_r
+  auto wallBlock = [&](int p, const HertzLaw& law, const ContactGeometry<AD3>& c, double wall_vz, bool is_pin) {
     if (c.delta.value() <= 0) return;
     const AD3 rate = inertial ? AD3(-c.normal.dot((vel(p) - Vec3(0, 0, wall_vz)).cast<AD3>())) : AD3(0.0);
     const AD3 F = hertzNormalForce<AD3>(law, c.delta, rate);
@@ -222,6 +227,11 @@ void System::jacobian(double t, const double* y, double* vals, bool freeze_inter
     const Index* d = &diag_slots_[Index(p) * D_];
     for (int cc = 0; cc < 3; ++cc)
       for (int r = 0; r < 3; ++r) vals[d[cc] + rowOff + r] += sc * dF(r, cc);
+    if (is_pin && rig_ >= 0) {
+      for (int r = 0; r < 3; ++r) vals[rig_col_slots_[p] + r] -= sc * dF(r, 2);
+      for (int cc = 0; cc < 3; ++cc) vals[rig_row_slots_[3 * Index(p) + cc]] += rigRateDF(rig_law_) * dF(2, cc);
+      dFpin_dz -= dF(2, 2);
+    }
     if (inertial && law.zeta > 0) {
       const Vec3 n(c.normal[0].value(), c.normal[1].value(), c.normal[2].value());
       const Mat3 dFv = -hertzDampingCoefficient(law, c.delta.value()) * n * n.transpose();
@@ -230,14 +240,15 @@ void System::jacobian(double t, const double* y, double* vals, bool freeze_inter
     }
   };
   if (!pin_law_.empty()) {
-    const double zp = plateZ(t);
+    const double zp = plateZ(t), zt = pinTopZ(y);
     for (int p = 0; p < np; ++p) {
       const auto x = seed<3>(Map3(y + Index(p) * D_), 0);
-      wallBlock(p, pin_law_[p],
-                pinContact<AD3>(x, r_[p], pin_.center_x_m, pin_.center_y_m, pin_.radius_m, *pin_.top_z_m), 0.0);
-      wallBlock(p, plate_law_[p], plateContact<AD3>(x, r_[p], zp), -plate_.v);
+      wallBlock(p, pin_law_[p], pinContact<AD3>(x, r_[p], pin_.center_x_m, pin_.center_y_m, pin_.radius_m, zt), 0.0,
+                true);
+      wallBlock(p, plate_law_[p], plateContact<AD3>(x, r_[p], zp), -plate_.v, false);
     }
   }
+  if (rig_ >= 0) vals[rig_diag_slot_] += rigRateDz(rig_law_) + rigRateDF(rig_law_) * dFpin_dz;
 
   // Sphere–sphere contacts: blocks on (i, j).
   for (std::size_t k = 0; k < ci_.size(); ++k) {
@@ -326,8 +337,7 @@ void System::roots(double t, const double* y, double* g) const {
     for (int p = 0; p < np; ++p) {
       const Map3 x(y + Index(p) * D_);
       g[k + p] = kContactRootOffset -
-                 pinContact<double>(x, r_[p], pin_.center_x_m, pin_.center_y_m, pin_.radius_m, *pin_.top_z_m).delta /
-                     r_[p];
+                 pinContact<double>(x, r_[p], pin_.center_x_m, pin_.center_y_m, pin_.radius_m, pinTopZ(y)).delta / r_[p];
       g[k + np + p] = kContactRootOffset - plateContact<double>(x, r_[p], zp).delta / r_[p];
     }
     k += 2 * np;
@@ -371,6 +381,7 @@ void System::quadratureRates(double t, const double* y, double* q) {
   if (D_ == 6)
     for (int p = 0; p < numParticles(); ++p)
       if (prescribed_.empty() || !prescribed_[p]) drag += F_[p].squaredNorm() / c_[p] + T_[p].squaredNorm() / cr_[p];
+  if (rig_ >= 0) drag += rigDragPower(rig_law_, rigRate(rig_law_, y[rig_], pin_fz_));
   q[kDragLoss] = drag;
   q[kMaxwellLoss] = tl.maxwell_power;
   q[kDampingLoss] = tl.damping_power;
@@ -387,6 +398,7 @@ Measures System::measure(double t, const double* y) {
   m.contact_energy_J = tl.contact_energy;
   m.contacts = tl.contacts;
   for (char a : alive_) m.intact_bonds += a;
+  if (rig_ >= 0) m.rig_energy_J = rigEnergy(rig_law_, y[rig_]), m.rig_deflection_m = -y[rig_];
   if (D_ == 12)
     for (int p = 0; p < numParticles(); ++p)
       m.kinetic_energy_J += 0.5 * m_[p] * Map3(y + Index(p) * D_ + 6).squaredNorm() +

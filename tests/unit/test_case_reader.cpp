@@ -191,7 +191,7 @@ TEST(CaseReader, ErrorsNameFileLineKeyAndRange) {
             f + ":11: protocol[2].speed_m_per_s: missing, required for a moving segment (allowed: (0, inf) m/s)");
   EXPECT_EQ(inputError([&] { readCase(dir.write("c.toml", "colour = \"red\"\n" + kMinimalCase)); }),
             f + ":1: colour: unknown key (allowed: title, agglomerate, material, bond, contact, pin, plate, "
-                "protocol, solver, output)");
+                "rig, protocol, solver, output)");
   EXPECT_EQ(inputError([&] { readCase(dir.write("c.toml", "[bond]\nmodel = 'elastic'\n[[protocol]]\nhold_s = 1\n")); }),
             f + ":1: agglomerate: missing section [agglomerate]");
   const std::string syntax = inputError([&] { readCase(dir.write("c.toml", "[bond]\nmodel = \n")); });

@@ -545,6 +545,7 @@ struct RigOptions {
   bool external = false;       ///< external forces and torques on some particles
   bool external_torque = true;
   bool friction = false;       ///< hertz_mindlin contacts (slip states, stick and slip mixed)
+  double compliance = 0;       ///< machine compliance [m/N] (the rig state z_r)
 };
 
 struct Rig {
@@ -603,6 +604,7 @@ Rig makeRig(std::mt19937_64& rng, const RigOptions& o) {
   c.pin.top_z_m = -0.94 * kR;
   c.plate_z0_m = 2 * kR * (o.nz - 1) + 0.94 * kR;
   c.walls = true;
+  c.rig_compliance_m_per_N = o.compliance;
   if (o.prescribe) {
     c.prescribed.assign(np, 0);
     c.prescribed_velocity.assign(np, Vec3::Zero());
@@ -635,7 +637,7 @@ struct ContactCensus {
 ContactCensus census(const System& sys, const SystemConfig& c, const std::vector<double>& y, double zp, double margin) {
   ContactCensus k;
   const int D = sys.dofs();
-  const double R = c.pin.radius_m, zt = *c.pin.top_z_m;
+  const double R = c.pin.radius_m, zt = sys.pinTopZ(y.data());  // with a compliant rig: top_z + z_r
   for (int p = 0; p < sys.numParticles(); ++p) {
     const Vec3 x(y[p * D], y[p * D + 1], y[p * D + 2]);
     const double r = sys.radius(p);
@@ -712,10 +714,12 @@ std::vector<double> randomState(std::mt19937_64& rng, System& sys) {
   // Slip states: with w = 0 the slip rate is max(0, |u| - c) u / (|u| tau_s); w = lambda tau_s wdot then leaves
   // |e| = |u| - lambda (|u| - c): lambda = 0.4 slips, 1.6 sticks (random per contact), so both branches are tested.
   const Index n0 = Index(sys.numParticles()) * D;
-  if (sys.fastComponents() > n0) {
+  // Machine compliance: the pin face displaced by z_r in +-1e-3 r (the contact margins are 3e-2 r).
+  if (sys.rigOffset() >= 0) y[sys.rigOffset()] = uni(rng, -1e-3, 1e-3) * kR;
+  if (sys.friction()) {
     std::vector<double> f(sys.size());
     sys.rhs(0.0, y.data(), f.data());
-    for (Index k = n0; k < sys.fastComponents(); k += 2) {
+    for (Index k = n0; k < sys.fastComponents() - (sys.rigOffset() >= 0); k += 2) {
       const double lambda = uni(rng, 0, 1) < 0.5 ? 0.4 : 1.6;
       y[k] = lambda * kSlipTime * f[k], y[k + 1] = lambda * kSlipTime * f[k + 1];
     }
@@ -844,7 +848,7 @@ void checkAssembled(std::uint64_t seed, const RigOptions& o, bool freeze, const 
       if (sys.internalOffset(b) >= 0)
         for (int q = 0; q < 6; ++q) names[sys.internalOffset(b) + q] = "w" + std::to_string(b) + "." + std::to_string(q);
     for (Index q = Index(sys.numParticles()) * D; q < sys.fastComponents(); ++q) {
-      names[q] = "slip" + std::to_string(q);
+      names[q] = q == sys.rigOffset() ? std::string("rig") : "slip" + std::to_string(q);
       blocks[q] = static_cast<int>(n + q / 2);  // one block per contact (its two slip rows)
     }
     const Index nPart = sys.fastComponents();  // frozen: particle and slip rows are compared
@@ -893,6 +897,7 @@ struct AssembledCase {
   const char* bond;
   bool freeze, prescribe, external, external_torque;
   bool friction = false;
+  double compliance = 0;
 };
 
 void runAssembled(const AssembledCase& ac) {
@@ -903,6 +908,7 @@ void runAssembled(const AssembledCase& ac) {
     o.mode = ac.mode, o.bond = ac.bond, o.prescribe = ac.prescribe, o.external = ac.external;
     o.external_torque = ac.external_torque;
     o.friction = ac.friction;
+    o.compliance = ac.compliance;
     o.nx = lattices[s % 3][0], o.ny = lattices[s % 3][1], o.nz = lattices[s % 3][2];
     checkAssembled(1000 + 17 * s, o, ac.freeze,
                    std::string(ac.name) + " lattice " + std::to_string(o.nx) + "x" + std::to_string(o.ny) + "x" +
@@ -941,6 +947,15 @@ TEST(JacobianAssembled, QuasiStaticFriction) {
 }
 TEST(JacobianAssembled, InertialFrictionDamped) {
   runAssembled({"inertial maxwell friction", SolverMode::Inertial, "maxwell", false, false, false, false, true});
+}
+// Machine compliance: C_m = 1e-4 m/N against contact stiffnesses ~5e3 N/m, so that the rig row's own term
+// -1/t_relax and its coupling -C_m/t_relax dF_pin/dq are of one order.
+TEST(JacobianAssembled, QuasiStaticCompliantRig) {
+  runAssembled({"QS maxwell compliant rig", SolverMode::QuasiStatic, "maxwell", false, false, false, false, false, 1e-4});
+}
+TEST(JacobianAssembled, QuasiStaticCompliantRigFrozenPrescribed) {
+  runAssembled({"QS compliant rig frozen prescribed", SolverMode::QuasiStatic, "maxwell", true, true, false, false, false,
+                1e-4});
 }
 TEST(JacobianAssembled, QuasiStaticFrictionFrozenInternal) {
   runAssembled({"QS friction frozen", SolverMode::QuasiStatic, "maxwell", true, false, false, false, true});
