@@ -1,4 +1,6 @@
 // Registry entry of the Hertz–Mindlin contact with Coulomb friction (law: hertz_mindlin_contact.hpp).
+// restitution_coefficient (instead of damping_ratio) sets zeta by the normal Hertz impact map (hertz_spec.cpp); the
+// tangential dashpot uses the same zeta.
 #include "models/model_specs.hpp"
 #include "models/registry.hpp"
 
@@ -11,10 +13,12 @@ ModelSpec hertzMindlinContactSpec() {
           "sphere-sphere, sphere-plate and the pin's end face",
           {{"damping_ratio", "1", 0.3, 0, 100, false,
             "zeta of the normal and tangential dashpots (inertial mode only; quasi-static mode damps by drag)"},
+           hertzDampingParams()[1],
            {"friction_coefficient", "1", 0.5, 0, 10, false, "Coulomb coefficient mu (sphere-sphere and walls)"},
            {"slip_time_s", "s", 1e-8, 0, 1, true,
             "tau_s of the regularised slip dw/dt = max(0, |e| - mu F_n / k_t) e / (|e| tau_s); a sliding contact carries the "
-            "overstress k_t tau_s |du/dt| above mu F_n"}}};
+            "overstress k_t tau_s |du/dt| above mu F_n"}},
+          {{"damping_ratio", "restitution_coefficient"}}};
 }
 
 }  // namespace ibond

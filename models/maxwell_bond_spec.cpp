@@ -46,12 +46,4 @@ ModelSpec elasticBondSpec() {
           commonBondParams()};
 }
 
-ModelSpec hertzContactSpec() {
-  return {"contact", "hertz",
-          "frictionless Hertz normal contact F = 4/3 E* sqrt(R*) delta^(3/2) with Tsuji-type damping "
-          "F_d = 2 zeta sqrt(m* k(delta)) d(delta)/dt, k = 2 E* sqrt(R* delta) (vanishes at delta = 0)",
-          {{"damping_ratio", "1", 0.3, 0, 100, false,
-            "zeta of the contact dashpot (inertial mode only; quasi-static mode damps by drag)"}}};
-}
-
 }  // namespace ibond

@@ -21,6 +21,11 @@ ModelSpec liquidBridgeContactSpec();
 /// All pending contact specs (moved to registry.cpp once the System runs them).
 std::vector<ModelSpec> pendingContactSpecs();
 
+/// damping_ratio and its alternative restitution_coefficient (hertz, hertz_mindlin): hertz_spec.cpp.
+std::vector<ParamSpec> hertzDampingParams();
+/// The damping ratio zeta of a Hertz dashpot from either parameter (restitution through hertz_restitution.hpp).
+double hertzDampingRatio(const ModelParams& p);
+
 /// Parameters shared by every bond model (stiffness, strengths, dashpot, strength scatter): maxwell_bond_spec.cpp.
 std::vector<ParamSpec> commonBondParams();
 /// eta and the per-mode relaxation-time overrides (maxwell and zener): maxwell_bond_spec.cpp.

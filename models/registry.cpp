@@ -93,11 +93,22 @@ ModelParams resolveModelParams(const ModelSpec& spec, const std::map<std::string
       throw InputError(fmt::format("{}: {}: {} is out of range for model '{}' (allowed: {})", where, key, value,
                                    spec.name, rangeText(p)));
   }
+  for (const auto& [a, b] : spec.exclusive)
+    if (given.count(a) && given.count(b))
+      throw InputError(fmt::format("{}: {} and {} are alternatives for model '{}': give one of them", where, a, b,
+                                   spec.name));
+  auto partnerGiven = [&](const std::string& name) {
+    for (const auto& [a, b] : spec.exclusive)
+      if ((a == name && given.count(b)) || (b == name && given.count(a))) return true;
+    return false;
+  };
   ModelParams out{spec.name, {}};
   for (const ParamSpec& p : spec.params) {
     auto it = given.find(p.name);
     if (it != given.end()) {
       out.values[p.name] = it->second;
+    } else if (p.optional || partnerGiven(p.name)) {
+      continue;  // absent: no value (ModelParams::has)
     } else if (p.required()) {
       throw InputError(fmt::format("{}: {}: missing, required by model '{}' ({}) (allowed: {})", where, p.name,
                                    spec.name, p.description, rangeText(p)));
@@ -116,7 +127,7 @@ std::string formatModelTable() {
     for (const ParamSpec& p : m.params) {
       std::string range = fmt::format("{}{}, {}{}", p.min_exclusive ? '(' : '[', shortNumber(p.min),
                                       shortNumber(p.max), p.max_exclusive ? ')' : ']');
-      rows.push_back({p.name, p.unit, p.required() ? "required" : shortNumber(p.default_value), range,
+      rows.push_back({p.name, p.unit, p.required() ? "required" : p.optional ? "none" : shortNumber(p.default_value), range,
                       p.description});
     }
     std::array<std::size_t, 4> width{};
@@ -125,6 +136,7 @@ std::string formatModelTable() {
     for (const auto& r : rows)
       out += fmt::format("    {:<{}}  {:<{}}  {:<{}}  {:<{}}  {}\n", r[0], width[0], r[1], width[1], r[2], width[2],
                          r[3], width[3], r[4]);
+    for (const auto& [a, b] : m.exclusive) out += fmt::format("    ({} and {} are alternatives: give one)\n", a, b);
     out += "\n";
   }
   out += fmt::format("Set a model in the case file with  [bond] model = \"<name>\"  (bond models: {}) or  "

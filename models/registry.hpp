@@ -6,6 +6,7 @@
 #include <map>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 namespace ibond {
@@ -19,7 +20,8 @@ struct ParamSpec {
   bool min_exclusive;
   std::string description;
   bool max_exclusive = false;  ///< (.., max) instead of (.., max]
-  bool required() const { return default_value != default_value; }
+  bool optional = false;       ///< no default: absent from ModelParams::values unless given (see ModelParams::has)
+  bool required() const { return default_value != default_value && !optional; }
 };
 
 struct ModelSpec {
@@ -27,6 +29,9 @@ struct ModelSpec {
   std::string name;     ///< e.g. "maxwell"
   std::string summary;  ///< one line, with the paper/equation it implements
   std::vector<ParamSpec> params;
+  /// Pairs of parameters that are alternatives: giving both is an error; when one is given the other is not
+  /// filled with its default (e.g. damping_ratio / restitution_coefficient of the contact dashpot).
+  std::vector<std::pair<std::string, std::string>> exclusive = {};
 };
 
 /// Named parameter values of one model, defaults filled in and ranges checked.
@@ -34,6 +39,7 @@ struct ModelParams {
   std::string model;
   std::map<std::string, double> values;
   double operator[](const std::string& key) const;  ///< throws std::out_of_range naming the key
+  bool has(const std::string& key) const { return values.count(key) != 0; }
 };
 
 inline constexpr double kInf = std::numeric_limits<double>::infinity();

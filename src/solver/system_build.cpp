@@ -5,6 +5,7 @@
 #include <stdexcept>
 
 #include "core/packing.hpp"
+#include "models/model_specs.hpp"
 #include "models/rotation.hpp"
 #include "models/strength_scatter.hpp"
 #include "solver/system.hpp"
@@ -17,7 +18,7 @@ System::System(const Agglomerate& a, const SystemConfig& cfg)
   const int np = static_cast<int>(a.particles.size());
   const bool inertial = mode_ == SolverMode::Inertial;
   const double rho = cfg.material.density_kg_m3, Ep = cfg.material.youngs_modulus_Pa, nup = cfg.material.poisson_ratio;
-  const double zeta_c = inertial ? cfg.contact["damping_ratio"] : 0.0;
+  const double zeta_c = inertial ? hertzDampingRatio(cfg.contact) : 0.0;
   const double Estar_pin = effectiveModulus(Ep, nup, cfg.pin.youngs_modulus_Pa, cfg.pin.poisson_ratio);
   const double Estar_plate = effectiveModulus(Ep, nup, cfg.plate.youngs_modulus_Pa, cfg.plate.poisson_ratio);
   const double Estar_pp = effectiveModulus(Ep, nup, Ep, nup);

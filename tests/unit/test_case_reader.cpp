@@ -180,7 +180,7 @@ TEST(CaseReader, ErrorsNameFileLineKeyAndRange) {
                                                "max_newton_iterations, relax_at_events, relaxation_chord_steps, "
                                                "klu_ordering, linear_solver, contact_search_gap_ratio, max_steps)");
   EXPECT_EQ(err("[contact]\nmodel = \"hertz\"\nstiffness = 1\n"),
-            f + ":13: contact: unknown key 'stiffness' for model 'hertz' (allowed: damping_ratio)");
+            f + ":13: contact: unknown key 'stiffness' for model 'hertz' (allowed: damping_ratio, restitution_coefficient)");
   EXPECT_EQ(err("[contact]\nmodel = \"dmt\"\n"), f + ":12: contact.model: unknown contact model 'dmt' (allowed: hertz, hertz_mindlin)");
   EXPECT_EQ(err("[contact]\ndamping_ratio = -1\n"),
             f + ":12: contact: damping_ratio: -1 is out of range for model 'hertz' (allowed: [0, 100])");
