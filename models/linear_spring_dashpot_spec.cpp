@@ -1,4 +1,4 @@
-// Registry entry of the linear spring–dashpot contact (pending: not in the registry table until the System runs it).
+// Registry entry of the linear spring–dashpot contact.
 // The force law is in linear_spring_dashpot.hpp.
 #include "models/model_specs.hpp"
 

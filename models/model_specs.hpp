@@ -12,14 +12,12 @@ ModelSpec elasticPlasticBondSpec();
 ModelSpec hertzContactSpec();
 ModelSpec hertzMindlinContactSpec();
 
-// Pending contact models: force laws in models/, not yet run by the System, so not in modelRegistry().
 ModelSpec linearSpringDashpotContactSpec();
 ModelSpec thorntonNingContactSpec();
 ModelSpec jkrContactSpec();
 ModelSpec dmtContactSpec();
-ModelSpec liquidBridgeContactSpec();
-/// All pending contact specs (moved to registry.cpp once the System runs them).
-std::vector<ModelSpec> pendingContactSpecs();
+/// Liquid-bridge parameters appended to every contact model by the registry (liquid_bridge_spec.cpp).
+std::vector<ParamSpec> liquidBridgeParams();
 
 /// damping_ratio and its alternative restitution_coefficient (hertz, hertz_mindlin): hertz_spec.cpp.
 std::vector<ParamSpec> hertzDampingParams();

@@ -22,10 +22,25 @@ double ModelParams::operator[](const std::string& key) const {
   return it->second;
 }
 
+namespace {
+/// Every contact model takes the liquid-bridge parameters (an additive capillary force, liquid_bridge_spec.cpp).
+ModelSpec withBridge(ModelSpec m) {
+  for (ParamSpec& p : liquidBridgeParams()) m.params.push_back(p);
+  return m;
+}
+}  // namespace
+
 const std::vector<ModelSpec>& modelRegistry() {
-  static const std::vector<ModelSpec> table{maxwellBondSpec(),         elasticBondSpec(), zenerBondSpec(),
-                                             elasticPlasticBondSpec(),  hertzContactSpec(),
-                                             hertzMindlinContactSpec()};
+  static const std::vector<ModelSpec> table{maxwellBondSpec(),
+                                            elasticBondSpec(),
+                                            zenerBondSpec(),
+                                            elasticPlasticBondSpec(),
+                                            withBridge(hertzContactSpec()),
+                                            withBridge(hertzMindlinContactSpec()),
+                                            withBridge(linearSpringDashpotContactSpec()),
+                                            withBridge(dmtContactSpec()),
+                                            withBridge(jkrContactSpec()),
+                                            withBridge(thorntonNingContactSpec())};
   return table;
 }
 

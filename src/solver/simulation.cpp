@@ -246,8 +246,9 @@ class Runner {
     const std::vector<int> found = integ_->rootsFound();
     integ_->interpolateQuadratures(t, q_.data());
     std::vector<std::pair<int, int>> broke;
-    bool rebase = false;
+    bool rebase = false, jump = false;  // jump: a contact force is discontinuous at this event (re-initialise)
     const auto& ids = sys_.particleIds();
+    const double e_before = storedEnergy(t, y_.data());  // contact-state toggles: their energy jump is booked
     for (int k = 0; k < static_cast<int>(found.size()); ++k) {
       if (!found[k]) continue;
       const RootId& r = sys_.rootId(k);
@@ -265,10 +266,12 @@ class Runner {
           break;
         case RootKind::PinContact:
         case RootKind::PlateContact:
+          jump = jump || sys_.contactOnsetDiscontinuous();
           R_.events.push_back({t, sys_.plate().displacement(t), found[k] < 0 ? "contact_on" : "contact_off",
                                ids[r.index], -1, r.kind == RootKind::PinContact ? "pin" : "plate", 0, 0, 0});
           break;
         case RootKind::PairContact: {
+          jump = jump || sys_.contactOnsetDiscontinuous();
           const auto [i, j] = sys_.pairEnds(r.index);
           R_.events.push_back({t, sys_.plate().displacement(t), found[k] < 0 ? "contact_on" : "contact_off", ids[i],
                                ids[j], "particle", 0, 0, 0});
@@ -282,9 +285,32 @@ class Runner {
         case RootKind::PlateFriction:
           logFriction(t, r, sys_.toggleFriction(r));
           break;
+        case RootKind::PairSwitch:
+        case RootKind::PinSwitch:
+        case RootKind::PlateSwitch:
+        case RootKind::PairBridge:
+        case RootKind::PinBridge:
+        case RootKind::PlateBridge: {
+          jump = true;
+          const std::string what = sys_.toggleContactState(r, t, y_.data());
+          const bool pair = r.kind == RootKind::PairSwitch || r.kind == RootKind::PairBridge;
+          const bool pin = r.kind == RootKind::PinSwitch || r.kind == RootKind::PinBridge;
+          const auto [i, j] = pair ? sys_.pairEnds(r.index) : std::make_pair(r.index, -1);
+          R_.events.push_back({t, sys_.plate().displacement(t), what, ids[i], j < 0 ? -1 : ids[j],
+                               pair ? "particle" : pin ? "pin" : "plate", 0, 0, 0});
+          break;
+        }
       }
     }
+    // A toggled contact state may change the stored energy at fixed y (jkr snap-in / detachment, the plastic work
+    // of a thornton_ning loading, bridge formation): booked as an event loss.
+    if (jump) event_loss_ += e_before - storedEnergy(t, y_.data());
     if (broke.empty()) {
+      if (jump) {
+        reinit(t, restartStep(integ_->lastStep()));
+        if (rebase) R_.events.push_back({t, sys_.plate().displacement(t), "rebase", -1, -1, "", 0, 0, 0});
+        return;
+      }
       if (rebase) {
         reinit(t, integ_->lastStep());
         R_.events.push_back({t, sys_.plate().displacement(t), "rebase", -1, -1, "", 0, 0, 0});
@@ -371,6 +397,7 @@ class Runner {
   /// flags in line with the (possibly relaxed) state, logging each change as an event, restart the integrator.
   void reinit(double t, double h0) {
     sys_.rebase(y_.data());
+    sys_.syncContactStates(t, y_.data());
     for (const auto& [r, stick] : sys_.syncFrictionModes(t, y_.data())) logFriction(t, r, stick);
     integ_->reinit(t, y_.data(), q_.data(), h0);
   }

@@ -58,7 +58,9 @@ inline EnergyBalance energyBalance(const Sample& s) {
 struct EventRecord {
   double t = 0, displacement = 0;
   std::string kind;  ///< bond_tensile, bond_shear, bond_plastic, yield_on, yield_off, contact_on, contact_off,
-                     ///< stick, slip, rebase, integrator_recovery (yield: id_a = bond, target = mode group)
+                     ///< stick, slip, rebase, integrator_recovery (yield: id_a = bond, target = mode group),
+                     ///< attach, detach (jkr), unload, reload (thornton_ning), tail_on, tail_off (dmt),
+                     ///< bridge_on, bridge_off (liquid bridge)
   long id_a = -1, id_b = -1;  ///< bond: bond index and -1; contact: particle ids (b = -1 for pin/plate)
   std::string target;         ///< pin, plate, particle, bond
   double sigma = 0, tau = 0;  ///< stresses at breakage [Pa]

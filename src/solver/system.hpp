@@ -28,6 +28,7 @@
 #include "models/hertz_contact.hpp"
 #include "models/bond_law.hpp"
 #include "models/hertz_mindlin_contact.hpp"
+#include "solver/normal_contact.hpp"
 #include "solver/sparse_pattern.hpp"
 
 namespace ibond {
@@ -61,10 +62,15 @@ struct PlateMotion {
 /// What a root function stands for.
 /// Roots in this order: tensile and shear of every bond, pin and plate contact of every particle, pair candidates,
 /// rebase of every particle, per elastic_plastic bond its 4 yield roots and its plastic-failure root, then (contact
-/// model hertz_mindlin) the stick/slip of every pair candidate, pin and plate contact.
+/// model hertz_mindlin) the stick/slip of every pair candidate, pin and plate contact, then (jkr, thornton_ning, dmt
+/// with a cut tail) the normal-law switch and (liquid bridges) the bridge root of every pair candidate, pin and plate
+/// contact.
 enum class RootKind {
   BondTensile, BondShear, PinContact, PlateContact, PairContact, Rebase, BondYield, BondPlasticFailure,
-  PairFriction, PinFriction, PlateFriction  ///< stick <-> slip of a Hertz–Mindlin contact (hysteresis, see roots())
+  PairFriction, PinFriction, PlateFriction,  ///< stick <-> slip of a Hertz–Mindlin contact (hysteresis, see roots())
+  PairSwitch, PinSwitch, PlateSwitch,        ///< normal-law state: jkr attach/detach, thornton_ning load/unload,
+                                             ///< dmt tail cut (system_contacts.cpp)
+  PairBridge, PinBridge, PlateBridge         ///< liquid bridge formation / rupture
 };
 struct RootId {
   RootKind kind;
@@ -145,6 +151,21 @@ class System {
   std::vector<std::pair<RootId, bool>> syncFrictionModes(double t, const double* y);
   /// Toggles the stick/slip flag of a friction root that fired; returns the new flag (true = stick).
   bool toggleFriction(const RootId& r);
+  /// The normal law of every contact ([contact] model) and the liquid bridges.
+  const NormalContactModel& normalModel() const { return ncm_; }
+  /// True when the normal force jumps at a contact onset/release root (dmt without tail; linear_spring_dashpot in
+  /// the inertial mode, whose dashpot force c_n rate is nonzero at delta = 0): the run re-initialises there.
+  bool contactOnsetDiscontinuous() const;
+  /// Applies a normal-law switch or bridge root that fired (system_contacts.cpp); returns the event name
+  /// (attach, detach, unload, reload, tail_on, tail_off, bridge_on, bridge_off). The force may jump: the run
+  /// books the energy jump and re-initialises.
+  std::string toggleContactState(const RootId& r, double t, const double* y);
+  /// Flags (jkr attached, bridge exists) set for contacts in overlap at y (after a breakage, at the start).
+  void syncContactStates(double t, const double* y);
+  /// Contact state of pair candidate k, or of particle p's pin / plate contact (tests, outputs).
+  const ContactState& pairState(int k) const { return pair_cs_[k]; }
+  const ContactState& pinState(int p) const { return pin_cs_[p]; }
+  const ContactState& plateState(int p) const { return plate_cs_[p]; }
   /// Conventional explicit critical step sqrt(m_min / K_max) [s].
   double explicitCriticalStep() const;
   const std::vector<long>& particleIds() const { return ids_; }
@@ -166,6 +187,12 @@ class System {
   void frictionJacobian(double t, const double* y, double* vals);
   void frictionRoots(double t, const double* y, double* g) const;
   void reanchorFriction(const double* y);
+  /// Normal-law model from [contact] and the per-contact states (system_contacts.cpp).
+  void buildNormalModel(const SystemConfig& cfg);
+  void contactRoots(double t, const double* y, double* g) const;
+  /// Overlap [m] and approach rate d(delta)/dt [m/s] of contact root r at y (rate: from v in the inertial mode,
+  /// from the overdamped rates F / c in the quasi-static mode, computed by one rhs pass into rate_scratch_).
+  std::pair<double, double> contactDeltaRate(const RootId& r, double t, const double* y, const double* ydot) const;
   /// Stick/slip root function of friction contact root r (hysteresis by the current flag).
   double frictionRoot(const RootId& r, double t, const double* y) const;
   /// Row scaling of particle p's (F, T) rows into its state rows (QS: 1/c, 1/2 W(g)/c_r; inertial 1/m, 1/I).
@@ -197,6 +224,10 @@ class System {
   // sphere–sphere contact candidates (bonded pairs are candidates once their bond is broken)
   std::vector<int> ci_, cj_, cbond_;
   std::vector<HertzLaw> pair_law_;
+  // normal law of every contact and the discrete contact states (normal_contact.hpp)
+  NormalContactModel ncm_;
+  std::vector<ContactState> pin_cs_, plate_cs_, pair_cs_;
+  mutable std::vector<double> rate_scratch_;  // rhs of the quasi-static thornton_ning switch roots
   // Hertz–Mindlin friction (empty without it): per pair candidate, per particle for pin and plate
   bool friction_ = false;
   Index fast_ = 0;                       // particle components + slip states

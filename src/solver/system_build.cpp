@@ -18,7 +18,8 @@ System::System(const Agglomerate& a, const SystemConfig& cfg)
   const int np = static_cast<int>(a.particles.size());
   const bool inertial = mode_ == SolverMode::Inertial;
   const double rho = cfg.material.density_kg_m3, Ep = cfg.material.youngs_modulus_Pa, nup = cfg.material.poisson_ratio;
-  const double zeta_c = inertial ? hertzDampingRatio(cfg.contact) : 0.0;
+  // Tsuji dashpot ratio of the Hertz-type laws (linear_spring_dashpot has its own c_n: normal_contact.hpp)
+  const double zeta_c = inertial && cfg.contact.model != "linear_spring_dashpot" ? hertzDampingRatio(cfg.contact) : 0.0;
   const double Estar_pin = effectiveModulus(Ep, nup, cfg.pin.youngs_modulus_Pa, cfg.pin.poisson_ratio);
   const double Estar_plate = effectiveModulus(Ep, nup, cfg.plate.youngs_modulus_Pa, cfg.plate.poisson_ratio);
   const double Estar_pp = effectiveModulus(Ep, nup, Ep, nup);
@@ -84,6 +85,7 @@ System::System(const Agglomerate& a, const SystemConfig& cfg)
     const double ri = r_[ci_[k]], rj = r_[cj_[k]], mi = m_[ci_[k]], mj = m_[cj_[k]];
     pair_law_.push_back({Estar_pp, ri * rj / (ri + rj), mi * mj / (mi + mj), zeta_c});
   }
+  buildNormalModel(cfg);
 
   // State layout: particles, contact slip states (friction), bond internal variables (maxwell, zener, plastic).
   Index next = static_cast<Index>(np) * D_;
@@ -123,8 +125,19 @@ System::System(const Agglomerate& a, const SystemConfig& cfg)
       for (int p = 0; p < np; ++p) roots_.push_back({RootKind::PlateFriction, p});
     }
   }
+  auto contactRootSet = [&](RootKind pair, RootKind pin, RootKind plate) {
+    for (int k = 0; k < static_cast<int>(ci_.size()); ++k) roots_.push_back({pair, k});
+    if (!cfg.walls) return;
+    for (int p = 0; p < np; ++p) roots_.push_back({pin, p});
+    for (int p = 0; p < np; ++p) roots_.push_back({plate, p});
+  };
+  if (ncm_.hasSwitch()) contactRootSet(RootKind::PairSwitch, RootKind::PinSwitch, RootKind::PlateSwitch);
+  if (ncm_.bridge) contactRootSet(RootKind::PairBridge, RootKind::PinBridge, RootKind::PlateBridge);
   F_.resize(np);
   T_.resize(np);
+  std::vector<double> y0(n_);
+  initialState(y0.data());
+  syncContactStates(0.0, y0.data());  // contacts in overlap at t = 0 are attached / bridged
 }
 
 void System::buildPattern() {

@@ -59,25 +59,26 @@ void System::accumulateLoads(double t, const double* y, double* ydot, Tl& tally)
     }
   }
 
-  auto wallLoad = [&](int p, const HertzLaw& law, const ContactGeometry<double>& c, double wall_vz, bool is_pin) {
-    if (c.delta <= 0) return;
+  auto wallLoad = [&](int p, const HertzLaw& law, const ContactState& st, const ContactGeometry<double>& c,
+                      double wall_vz, bool is_pin) {
+    if (!(c.delta > -contactReach(ncm_, law, st))) return;
     const double rate = inertial ? -c.normal.dot(vel(p) - Vec3(0, 0, wall_vz)) : 0.0;
-    const double F = hertzNormalForce<double>(law, c.delta, rate);
+    const double F = normalForce<double>(ncm_, law, st, c.delta, rate);
     F_[p] += F * c.normal;
     if constexpr (kTally) {
       (is_pin ? tally.pin_force : tally.plate_force) += is_pin ? F * c.normal.z() : F;
-      tally.contact_energy += hertzEnergy(law, c.delta);
-      tally.damping_power += hertzDampingPower(law, c.delta, rate);
-      ++tally.contacts;
+      tally.contact_energy += normalEnergy(ncm_, law, st, c.delta);
+      tally.damping_power += normalDampingPower(ncm_, law, c.delta, rate);
+      tally.contacts += (c.delta > 0 || F != 0.0);
     }
   };
   if (!pin_law_.empty()) {
     const double zp = plateZ(t);
     for (int p = 0; p < np; ++p) {
       const Map3 x(y + Index(p) * D_);
-      wallLoad(p, pin_law_[p],
+      wallLoad(p, pin_law_[p], pin_cs_[p],
                pinContact<double>(x, r_[p], pin_.center_x_m, pin_.center_y_m, pin_.radius_m, *pin_.top_z_m), 0.0, true);
-      wallLoad(p, plate_law_[p], plateContact<double>(x, r_[p], zp), -plate_.v, false);
+      wallLoad(p, plate_law_[p], plate_cs_[p], plateContact<double>(x, r_[p], zp), -plate_.v, false);
     }
   }
 
@@ -86,15 +87,15 @@ void System::accumulateLoads(double t, const double* y, double* ydot, Tl& tally)
     const int i = ci_[k], j = cj_[k];
     const Vec3 d = Map3(y + Index(j) * D_) - Map3(y + Index(i) * D_);
     const double L = d.norm(), delta = r_[i] + r_[j] - L;
-    if (delta <= 0) continue;
+    if (!(delta > -contactReach(ncm_, pair_law_[k], pair_cs_[k]))) continue;
     const Vec3 n = d / L;
     const double rate = inertial ? -n.dot(vel(j) - vel(i)) : 0.0;
-    const double F = hertzNormalForce<double>(pair_law_[k], delta, rate);
+    const double F = normalForce<double>(ncm_, pair_law_[k], pair_cs_[k], delta, rate);
     F_[j] += F * n, F_[i] -= F * n;
     if constexpr (kTally) {
-      tally.contact_energy += hertzEnergy(pair_law_[k], delta);
-      tally.damping_power += hertzDampingPower(pair_law_[k], delta, rate);
-      ++tally.contacts;
+      tally.contact_energy += normalEnergy(ncm_, pair_law_[k], pair_cs_[k], delta);
+      tally.damping_power += normalDampingPower(ncm_, pair_law_[k], delta, rate);
+      tally.contacts += (delta > 0 || F != 0.0);
     }
   }
 
@@ -211,10 +212,11 @@ void System::jacobian(double t, const double* y, double* vals, bool freeze_inter
   }
 
   // Wall contacts: 3x3 blocks on the particle's own rows.
-  auto wallBlock = [&](int p, const HertzLaw& law, const ContactGeometry<AD3>& c, double wall_vz) {
-    if (c.delta.value() <= 0) return;
+  auto wallBlock = [&](int p, const HertzLaw& law, const ContactState& st, const ContactGeometry<AD3>& c,
+                       double wall_vz) {
+    if (!(c.delta.value() > -contactReach(ncm_, law, st))) return;
     const AD3 rate = inertial ? AD3(-c.normal.dot((vel(p) - Vec3(0, 0, wall_vz)).cast<AD3>())) : AD3(0.0);
-    const AD3 F = hertzNormalForce<AD3>(law, c.delta, rate);
+    const AD3 F = normalForce<AD3>(ncm_, law, st, c.delta, rate);
     const V3<AD3> Fv = F * c.normal;
     Mat3 dF;
     for (int r = 0; r < 3; ++r) dF.row(r) = Fv[r].derivatives().transpose(), F_[p][r] += Fv[r].value();
@@ -222,9 +224,10 @@ void System::jacobian(double t, const double* y, double* vals, bool freeze_inter
     const Index* d = &diag_slots_[Index(p) * D_];
     for (int cc = 0; cc < 3; ++cc)
       for (int r = 0; r < 3; ++r) vals[d[cc] + rowOff + r] += sc * dF(r, cc);
-    if (inertial && law.zeta > 0) {
+    const double cd = inertial ? normalDampingCoefficient(ncm_, law, c.delta.value()) : 0.0;
+    if (cd > 0) {
       const Vec3 n(c.normal[0].value(), c.normal[1].value(), c.normal[2].value());
-      const Mat3 dFv = -hertzDampingCoefficient(law, c.delta.value()) * n * n.transpose();
+      const Mat3 dFv = -cd * n * n.transpose();
       for (int cc = 0; cc < 3; ++cc)
         for (int r = 0; r < 3; ++r) vals[d[6 + cc] + rowOff + r] += sc * dFv(r, cc);
     }
@@ -233,9 +236,9 @@ void System::jacobian(double t, const double* y, double* vals, bool freeze_inter
     const double zp = plateZ(t);
     for (int p = 0; p < np; ++p) {
       const auto x = seed<3>(Map3(y + Index(p) * D_), 0);
-      wallBlock(p, pin_law_[p],
+      wallBlock(p, pin_law_[p], pin_cs_[p],
                 pinContact<AD3>(x, r_[p], pin_.center_x_m, pin_.center_y_m, pin_.radius_m, *pin_.top_z_m), 0.0);
-      wallBlock(p, plate_law_[p], plateContact<AD3>(x, r_[p], zp), -plate_.v);
+      wallBlock(p, plate_law_[p], plate_cs_[p], plateContact<AD3>(x, r_[p], zp), -plate_.v);
     }
   }
 
@@ -245,20 +248,20 @@ void System::jacobian(double t, const double* y, double* vals, bool freeze_inter
     const int ends[2] = {ci_[k], cj_[k]};
     const V3<AD6> d = seed<6>(Map3(y + Index(ends[1]) * D_), 3) - seed<6>(Map3(y + Index(ends[0]) * D_), 0);
     const AD6 L = d.norm(), delta = r_[ends[0]] + r_[ends[1]] - L;
-    if (delta.value() <= 0) continue;
+    if (!(delta.value() > -contactReach(ncm_, pair_law_[k], pair_cs_[k]))) continue;
     const V3<AD6> n = d / L;
     const AD6 rate = inertial ? AD6(-n.dot((vel(ends[1]) - vel(ends[0])).cast<AD6>())) : AD6(0.0);
-    const V3<AD6> Fv = hertzNormalForce<AD6>(pair_law_[k], delta, rate) * n;  // on j; -Fv on i
+    const V3<AD6> Fv = normalForce<AD6>(ncm_, pair_law_[k], pair_cs_[k], delta, rate) * n;  // on j; -Fv on i
     Eigen::Matrix<double, 3, 6> dF;
     for (int r = 0; r < 3; ++r) {
       dF.row(r) = Fv[r].derivatives().transpose();
       F_[ends[1]][r] += Fv[r].value(), F_[ends[0]][r] -= Fv[r].value();
     }
     Mat3 dFv = Mat3::Zero();
-    const HertzLaw& law = pair_law_[k];
-    if (inertial && law.zeta > 0) {
+    const double cd = inertial ? normalDampingCoefficient(ncm_, pair_law_[k], delta.value()) : 0.0;
+    if (cd > 0) {
       const Vec3 nv(n[0].value(), n[1].value(), n[2].value());
-      dFv = -hertzDampingCoefficient(law, delta.value()) * nv * nv.transpose();
+      dFv = -cd * nv * nv.transpose();
     }
     const Index* s = &slots_[(bi_.size() + k) * kSlotStride];
     for (int a = 0; a < 2; ++a) {
@@ -353,7 +356,11 @@ void System::roots(double t, const double* y, double* g) const {
     for (int q = 0; q < 4; ++q) g[k++] = yieldRoot(law_[b], e, q);
     g[k++] = 1.0 - plasticStrain(law_[b], w) / law_[b].eps_fail;
   }
-  if (friction_) frictionRoots(t, y, g + k);
+  if (friction_) {
+    frictionRoots(t, y, g + k);
+    k += numPairCandidates() + (pin_law_.empty() ? 0 : 2 * np);
+  }
+  contactRoots(t, y, g + k);
 }
 
 Vec6 System::bondSpringForces(int b, const double* y) const {

@@ -180,8 +180,11 @@ TEST(CaseReader, ErrorsNameFileLineKeyAndRange) {
                                                "max_newton_iterations, relax_at_events, relaxation_chord_steps, "
                                                "klu_ordering, linear_solver, contact_search_gap_ratio, max_steps)");
   EXPECT_EQ(err("[contact]\nmodel = \"hertz\"\nstiffness = 1\n"),
-            f + ":13: contact: unknown key 'stiffness' for model 'hertz' (allowed: damping_ratio, restitution_coefficient)");
-  EXPECT_EQ(err("[contact]\nmodel = \"dmt\"\n"), f + ":12: contact.model: unknown contact model 'dmt' (allowed: hertz, hertz_mindlin)");
+            f + ":13: contact: unknown key 'stiffness' for model 'hertz' (allowed: damping_ratio, restitution_coefficient, "
+                "liquid_bridge_volume_m3, liquid_surface_tension_N_per_m, liquid_contact_angle_rad)");
+  EXPECT_EQ(err("[contact]\nmodel = \"dry\"\n"),
+            f + ":12: contact.model: unknown contact model 'dry' (allowed: hertz, hertz_mindlin, linear_spring_dashpot, "
+                "dmt, jkr, thornton_ning)");
   EXPECT_EQ(err("[contact]\ndamping_ratio = -1\n"),
             f + ":12: contact: damping_ratio: -1 is out of range for model 'hertz' (allowed: [0, 100])");
   EXPECT_EQ(err("[[protocol]]\nspeed_m_per_s = 1\nto_displacement_m = 1e-6\nhold_s = 2\n"),
@@ -206,7 +209,7 @@ TEST(ModelRegistry, ResolveFillsDefaultsAndChecks) {
   ASSERT_NE(maxwell, nullptr);
   EXPECT_EQ(findModel("contact", "maxwell"), nullptr);
   EXPECT_EQ(modelNames("bond"), "maxwell, elastic, zener, elastic_plastic");
-  EXPECT_EQ(modelNames("contact"), "hertz, hertz_mindlin");
+  EXPECT_EQ(modelNames("contact"), "hertz, hertz_mindlin, linear_spring_dashpot, dmt, jkr, thornton_ning");
 
   const ModelParams p = resolveModelParams(*maxwell, {{"viscosity_Pa_s", 2e8}}, "here");
   EXPECT_EQ(p.model, "maxwell");

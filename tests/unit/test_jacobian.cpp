@@ -545,6 +545,14 @@ struct RigOptions {
   bool external = false;       ///< external forces and torques on some particles
   bool external_torque = true;
   bool friction = false;       ///< hertz_mindlin contacts (slip states, stick and slip mixed)
+  /// Another normal law (normal_contact.hpp) with its parameters; material_E_Pa > 0 overrides the particles'
+  /// Young's modulus (soft spheres make the adhesive ranges comparable to the overlaps).
+  std::string contact;
+  std::map<std::string, double> contact_params;
+  double material_E_Pa = 0;
+  /// Sets contact states (attached, bridged, unloading) at the random state y before the comparison; false rejects
+  /// the state (a switching point too close).
+  std::function<bool(System&, std::vector<double>&, std::mt19937_64&)> prepare;
 };
 
 struct Rig {
@@ -598,6 +606,8 @@ Rig makeRig(std::mt19937_64& rng, const RigOptions& o) {
   c.contact = o.friction ? resolveModelParams(*findModel("contact", "hertz_mindlin"),
                                                {{"damping_ratio", 0.3}, {"friction_coefficient", 0.4}}, "test_jacobian")
                          : hertzParams(0.3);
+  if (!o.contact.empty()) c.contact = resolveModelParams(*findModel("contact", o.contact), o.contact_params, "test");
+  if (o.material_E_Pa > 0) c.material.youngs_modulus_Pa = o.material_E_Pa;
   c.pin.radius_m = 1.9 * kR;
   c.pin.center_x_m = 0, c.pin.center_y_m = 0;
   c.pin.top_z_m = -0.94 * kR;
@@ -629,6 +639,7 @@ Rig makeRig(std::mt19937_64& rng, const RigOptions& o) {
 struct ContactCensus {
   int face = 0, rim = 0, side = 0, plate = 0, pair = 0;
   int stick = 0, slip = 0;  ///< friction contacts inside / on the cone (flag "slip": g < 0 means inside)
+  int engaged = 0;          ///< contacts attached / bridged / unloading (their switch root < 0)
   bool ok = true;
 };
 
@@ -670,6 +681,27 @@ ContactCensus census(const System& sys, const SystemConfig& c, const std::vector
       if (kind != RootKind::PairFriction && kind != RootKind::PinFriction && kind != RootKind::PlateFriction) continue;
       if (std::abs(g[q]) < 0.2 * margin / kR) k.ok = false;  // 6e-3 (r_i + r_j) or 6e-3 r
       (g[q] < 0 ? k.stick : k.slip)++;
+    }
+  }
+  // Normal-law switches (jkr detachment, dmt tail cut, bridge rupture, thornton_ning reload) are distances over
+  // L = r (wall) or 2 r (pair): every one at least margin away. thornton_ning's loading root is a rate (skipped);
+  // its kinks at delta_y and delta_p are checked by the rig's own census (tnKinksClear).
+  {
+    std::vector<double> g(sys.numRoots());
+    sys.roots(0.0, y.data(), g.data());
+    for (int q = 0; q < sys.numRoots(); ++q) {
+      const RootId& id = sys.rootId(q);
+      const bool sw = id.kind == RootKind::PairSwitch || id.kind == RootKind::PinSwitch || id.kind == RootKind::PlateSwitch;
+      const bool br = id.kind == RootKind::PairBridge || id.kind == RootKind::PinBridge || id.kind == RootKind::PlateBridge;
+      if (!sw && !br) continue;
+      if (sw && sys.normalModel().model == NormalModel::ThorntonNing) {
+        const ContactState& st = id.kind == RootKind::PairSwitch ? sys.pairState(id.index)
+                                 : id.kind == RootKind::PinSwitch ? sys.pinState(id.index) : sys.plateState(id.index);
+        if (!st.unloading) continue;
+      }
+      const double L = id.kind == RootKind::PairSwitch || id.kind == RootKind::PairBridge ? 2 * kR : kR;
+      if (std::abs(g[q]) * L < margin) k.ok = false;
+      if (g[q] < 0) ++k.engaged;
     }
   }
   return k;
@@ -780,13 +812,13 @@ double fdStep(const System& sys, Index c) {
 struct AssembledResult {
   double worst = 0, worst_rel = 0, worst_outside = 0, noise = 0;
   long checked = 0, above_floor = 0, outside = 0;
-  int rigs = 0, face = 0, rim = 0, plate = 0, pair = 0, stick = 0, slip = 0, flowing = 0, elastic = 0;
+  int rigs = 0, face = 0, rim = 0, plate = 0, pair = 0, stick = 0, slip = 0, flowing = 0, elastic = 0, engaged = 0;
   void add(const Comparison& c, const ContactCensus& k) {
     stick += k.stick, slip += k.slip;
     worst = std::max(worst, c.worst), worst_rel = std::max(worst_rel, c.worst_rel);
     worst_outside = std::max(worst_outside, c.worst_outside), noise = std::max(noise, c.noise);
     checked += c.checked, above_floor += c.above_floor, outside += c.outside_checked;
-    ++rigs, face += k.face, rim += k.rim, plate += k.plate, pair += k.pair;
+    ++rigs, face += k.face, rim += k.rim, plate += k.plate, pair += k.pair, engaged += k.engaged;
   }
 };
 
@@ -801,8 +833,12 @@ void checkAssembled(std::uint64_t seed, const RigOptions& o, bool freeze, const 
     const double tc = sys.explicitCriticalStep(), t = 0.0;
     sys.plate().v = 1e-3 * kR / tc;  // moving plate (its velocity enters the contact rate)
     std::vector<double> y = randomState(rng, sys);
+    if (!o.contact.empty())  // the rig runs the law asked for
+      EXPECT_EQ(sys.normalModel().model == NormalModel::Hertz, o.contact == "hertz") << what;
+    if (o.prepare && !o.prepare(sys, y, rng)) continue;
     const ContactCensus k = census(sys, rig.cfg, y, sys.plateZ(t), kSwitchMargin * kR);
     if (!k.ok || k.face == 0 || k.rim == 0 || k.plate == 0 || k.pair == 0) continue;
+    if (o.prepare && k.engaged == 0) continue;
     if (o.friction && (k.stick == 0 || k.slip == 0)) continue;
 
     if (o.bond == "elastic_plastic") {
@@ -893,6 +929,7 @@ struct AssembledCase {
   const char* bond;
   bool freeze, prescribe, external, external_torque;
   bool friction = false;
+  RigOptions contact = {};  ///< contact, contact_params, material_E_Pa, prepare (other fields ignored)
 };
 
 void runAssembled(const AssembledCase& ac) {
@@ -903,6 +940,8 @@ void runAssembled(const AssembledCase& ac) {
     o.mode = ac.mode, o.bond = ac.bond, o.prescribe = ac.prescribe, o.external = ac.external;
     o.external_torque = ac.external_torque;
     o.friction = ac.friction;
+    o.contact = ac.contact.contact, o.contact_params = ac.contact.contact_params;
+    o.material_E_Pa = ac.contact.material_E_Pa, o.prepare = ac.contact.prepare;
     o.nx = lattices[s % 3][0], o.ny = lattices[s % 3][1], o.nz = lattices[s % 3][2];
     checkAssembled(1000 + 17 * s, o, ac.freeze,
                    std::string(ac.name) + " lattice " + std::to_string(o.nx) + "x" + std::to_string(o.ny) + "x" +
@@ -915,6 +954,7 @@ void runAssembled(const AssembledCase& ac) {
             << res.above_floor << " above floor), " << res.outside << " outside; max relative error (above floor) "
             << res.worst_rel << ", max error measure " << res.worst << ", max outside-pattern |FD|/floor "
             << res.worst_outside << ", noise " << res.noise;
+  if (res.engaged) std::cout << "; engaged contact states " << res.engaged;
   if (res.flowing + res.elastic) std::cout << "; plastic groups flowing " << res.flowing << ", elastic " << res.elastic;
   std::cout << "\n";
 }
@@ -944,6 +984,121 @@ TEST(JacobianAssembled, InertialFrictionDamped) {
 }
 TEST(JacobianAssembled, QuasiStaticFrictionFrozenInternal) {
   runAssembled({"QS friction frozen", SolverMode::QuasiStatic, "maxwell", true, false, false, false, true});
+}
+
+// ------------------------------------------------------------------------------------------------ normal laws
+// The assembled system with each normal law of normal_contact.hpp (and the liquid bridge), both modes. States with
+// contacts separated but within the law's reach are made by moving the last particle (top layer, off the pin)
+// down, away from the plate: jkr (attached since t = 0, W = 2 J/m^2 on soft spheres, delta_c ~ -0.095 r), dmt (tail
+// 1 / D^2 out to 0.5 r), the bridge (V = 0.05 r^3, S_c = 0.37 r). thornton_ning: some contacts are switched to
+// unloading at a state with deeper overlaps (delta_max = delta + 0.035 r); states with delta within the margin of
+// delta_y or delta_p are rejected.
+
+constexpr int kDown = 2;  // z component
+
+/// Moves the last particle down by `by` (its plate contact opens to ~0.06 r - by).
+bool moveLastDown(System& sys, std::vector<double>& y, double by) {
+  y[Index(sys.numParticles() - 1) * sys.dofs() + kDown] -= by;
+  return true;
+}
+
+AssembledCase lawCase(const char* name, SolverMode mode, const std::string& model, std::map<std::string, double> p,
+                      double E = 0, std::function<bool(System&, std::vector<double>&, std::mt19937_64&)> prep = {}) {
+  AssembledCase ac{name, mode, "maxwell", false, false, false, false};
+  ac.contact.contact = model, ac.contact.contact_params = std::move(p), ac.contact.material_E_Pa = E;
+  ac.contact.prepare = std::move(prep);
+  return ac;
+}
+
+TEST(JacobianAssembled, QuasiStaticLinearSpringDashpot) {
+  runAssembled(lawCase("QS linear_spring_dashpot", SolverMode::QuasiStatic, "linear_spring_dashpot",
+                       {{"normal_stiffness_N_per_m", 5e3}}));
+}
+TEST(JacobianAssembled, InertialLinearSpringDashpot) {
+  runAssembled(lawCase("inertial linear_spring_dashpot", SolverMode::Inertial, "linear_spring_dashpot",
+                       {{"normal_stiffness_N_per_m", 5e3}, {"restitution_coefficient", 0.5}}));
+}
+const std::map<std::string, double> kDmt{{"work_of_adhesion_J_per_m2", 1.0}, {"vdw_cutoff_distance_m", 1e-3 * kR},
+                                         {"vdw_range_m", 0.5 * kR}, {"damping_ratio", 0.3}};
+TEST(JacobianAssembled, QuasiStaticDmtWithTail) {
+  runAssembled(lawCase("QS dmt", SolverMode::QuasiStatic, "dmt", kDmt, 0,
+                       [](System& s, std::vector<double>& y, std::mt19937_64&) { return moveLastDown(s, y, 0.16 * kR); }));
+}
+TEST(JacobianAssembled, InertialDmtWithTail) {
+  runAssembled(lawCase("inertial dmt", SolverMode::Inertial, "dmt", kDmt, 0,
+                       [](System& s, std::vector<double>& y, std::mt19937_64&) { return moveLastDown(s, y, 0.16 * kR); }));
+}
+const std::map<std::string, double> kJkr{{"work_of_adhesion_J_per_m2", 2.0}, {"damping_ratio", 0.3}};
+TEST(JacobianAssembled, QuasiStaticJkrAttachedAndSeparated) {
+  runAssembled(lawCase("QS jkr", SolverMode::QuasiStatic, "jkr", kJkr, 5e7,
+                       [](System& s, std::vector<double>& y, std::mt19937_64&) { return moveLastDown(s, y, 0.105 * kR); }));
+}
+TEST(JacobianAssembled, InertialJkrAttachedAndSeparated) {
+  runAssembled(lawCase("inertial jkr", SolverMode::Inertial, "jkr", kJkr, 5e7,
+                       [](System& s, std::vector<double>& y, std::mt19937_64&) { return moveLastDown(s, y, 0.105 * kR); }));
+}
+const std::map<std::string, double> kBridge{{"liquid_bridge_volume_m3", 0.05 * kR * kR * kR},
+                                            {"liquid_contact_angle_rad", 0.3}, {"damping_ratio", 0.3}};
+TEST(JacobianAssembled, QuasiStaticLiquidBridge) {
+  runAssembled(lawCase("QS hertz + liquid bridge", SolverMode::QuasiStatic, "hertz", kBridge, 0,
+                       [](System& s, std::vector<double>& y, std::mt19937_64&) { return moveLastDown(s, y, 0.16 * kR); }));
+}
+TEST(JacobianAssembled, InertialLiquidBridge) {
+  runAssembled(lawCase("inertial hertz + liquid bridge", SolverMode::Inertial, "hertz", kBridge, 0,
+                       [](System& s, std::vector<double>& y, std::mt19937_64&) { return moveLastDown(s, y, 0.16 * kR); }));
+}
+
+/// thornton_ning: switch a random half of the wall contacts and the pair to unloading at deeper overlaps, then
+/// reject the state if a contact lies within the margin of delta_y (loading) or delta_p (unloading).
+bool thorntonNingStates(System& sys, std::vector<double>& y, std::mt19937_64& rng) {
+  const int D = sys.dofs(), np = sys.numParticles();
+  const double deeper = 0.035 * kR, margin = kSwitchMargin * kR;
+  for (int p = 0; p < np; ++p)
+    for (RootKind kind : {RootKind::PinSwitch, RootKind::PlateSwitch}) {
+      if (uni(rng, 0, 1) < 0.5) continue;
+      std::vector<double> yd = y;
+      yd[Index(p) * D + kDown] += kind == RootKind::PlateSwitch ? deeper : -deeper;
+      sys.toggleContactState({kind, p}, 0.0, yd.data());
+    }
+  for (int k = 0; k < sys.numPairCandidates(); ++k) {
+    if (sys.pairEnds(k) != sys.bondEnds(sys.numBonds() - 1)) continue;  // the broken pair
+    const auto [i, j] = sys.pairEnds(k);
+    std::vector<double> yd = y;
+    for (int c = 0; c < 3; ++c) yd[Index(j) * D + c] -= deeper * (y[Index(j) * D + c] - y[Index(i) * D + c]) / (2 * kR);
+    sys.toggleContactState({RootKind::PairSwitch, k}, 0.0, yd.data());
+  }
+  // kinks: delta_y on the loading branch, delta_p on the unloading branch
+  const NormalContactModel& m = sys.normalModel();
+  const MaterialInput mat;
+  const double Ew = PinInput{}.youngs_modulus_Pa, nuw = PinInput{}.poisson_ratio;
+  auto clear = [&](const ContactState& st, double Estar, double Rstar, double delta) {
+    const ThorntonNingLaw law{Estar, Rstar, m.py};
+    if (delta <= 0) return true;
+    if (!st.unloading) return std::abs(delta - law.yieldOverlap()) >= margin;
+    return std::abs(delta - thorntonNingUnloading<double>(law, st.delta_max).delta_p) >= margin;
+  };
+  const double Ewall = effectiveModulus(mat.youngs_modulus_Pa, mat.poisson_ratio, Ew, nuw);
+  const double Epp = effectiveModulus(mat.youngs_modulus_Pa, mat.poisson_ratio, mat.youngs_modulus_Pa, mat.poisson_ratio);
+  std::vector<double> g(sys.numRoots());
+  sys.roots(0.0, y.data(), g.data());
+  for (int q = 0; q < sys.numRoots(); ++q) {
+    const RootId& id = sys.rootId(q);
+    // contact roots: g = 1e-9 - delta / L (walls L = r, pairs L = r_i + r_j)
+    if (id.kind == RootKind::PinContact && !clear(sys.pinState(id.index), Ewall, kR, (1e-9 - g[q]) * kR)) return false;
+    if (id.kind == RootKind::PlateContact && !clear(sys.plateState(id.index), Ewall, kR, (1e-9 - g[q]) * kR)) return false;
+    if (id.kind == RootKind::PairContact && g[q] < 1.0 &&
+        !clear(sys.pairState(id.index), Epp, 0.5 * kR, (1e-9 - g[q]) * 2 * kR))
+      return false;
+  }
+  return true;
+}
+
+const std::map<std::string, double> kTn{{"yield_pressure_Pa", 5.5e8}, {"damping_ratio", 0.3}};
+TEST(JacobianAssembled, QuasiStaticThorntonNingLoadingAndUnloading) {
+  runAssembled(lawCase("QS thornton_ning", SolverMode::QuasiStatic, "thornton_ning", kTn, 0, thorntonNingStates));
+}
+TEST(JacobianAssembled, InertialThorntonNingLoadingAndUnloading) {
+  runAssembled(lawCase("inertial thornton_ning", SolverMode::Inertial, "thornton_ning", kTn, 0, thorntonNingStates));
 }
 
 }  // namespace

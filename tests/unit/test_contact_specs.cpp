@@ -1,7 +1,7 @@
-// The pending contact-model specs (models/model_specs.hpp: pendingContactSpecs) are well formed:
-// kind "contact", model names unique (among themselves and against the registry, which must not contain them yet),
-// parameter names unique within a model, every default (or required marker) inside its range, unit and description
-// present, and the defaults resolve through resolveModelParams (the case reader's own check).
+// The contact-model specs of the registry are well formed: every contact law the System runs is listed (hertz,
+// hertz_mindlin, linear_spring_dashpot, dmt, jkr, thornton_ning), each carries the liquid-bridge parameters,
+// parameter names are unique within a model, defaults (or required / optional markers) lie inside their ranges,
+// unit and description are present, and the defaults resolve through resolveModelParams (the case reader's check).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -15,16 +15,12 @@
 namespace ibond {
 namespace {
 
-TEST(PendingContactSpecs, WellFormed) {
-  const std::vector<ModelSpec> specs = pendingContactSpecs();
-  EXPECT_EQ(specs.size(), 5u);
+TEST(ContactSpecs, WellFormedAndCarryTheLiquidBridge) {
   std::set<std::string> names;
-  for (const ModelSpec& m : specs) {
-    EXPECT_EQ(m.kind, "contact") << m.name;
+  for (const ModelSpec& m : modelRegistry()) {
+    if (m.kind != "contact") continue;
     EXPECT_TRUE(names.insert(m.name).second) << "duplicate model name " << m.name;
-    EXPECT_EQ(findModel("contact", m.name), nullptr) << m.name << " must not be in the registry table yet";
     EXPECT_FALSE(m.summary.empty()) << m.name;
-    EXPECT_FALSE(m.params.empty()) << m.name;
     std::set<std::string> pnames;
     std::map<std::string, double> given;
     for (const ParamSpec& p : m.params) {
@@ -32,17 +28,19 @@ TEST(PendingContactSpecs, WellFormed) {
       EXPECT_FALSE(p.unit.empty()) << m.name << "." << p.name;
       EXPECT_FALSE(p.description.empty()) << m.name << "." << p.name;
       EXPECT_LE(p.min, p.max) << m.name << "." << p.name;
-      if (p.required()) continue;
+      if (p.required() || p.optional) continue;
       const double v = p.default_value;
       EXPECT_TRUE(p.min_exclusive ? v > p.min : v >= p.min) << m.name << "." << p.name << " default " << v;
       EXPECT_LE(v, p.max) << m.name << "." << p.name << " default " << v;
     }
-    // every required parameter gets a value inside its range; the rest come from the defaults
+    for (const char* b : {"liquid_bridge_volume_m3", "liquid_surface_tension_N_per_m", "liquid_contact_angle_rad"})
+      EXPECT_EQ(pnames.count(b), 1u) << m.name << " lacks " << b;
     for (const ParamSpec& p : m.params)
       if (p.required()) given[p.name] = std::isfinite(p.max) ? p.max : p.min + 1;
     EXPECT_NO_THROW(resolveModelParams(m, given, "test")) << m.name;
+    EXPECT_EQ(resolveModelParams(m, given, "test")["liquid_bridge_volume_m3"], 0.0) << m.name << ": dry by default";
   }
-  for (const char* expected : {"linear_spring_dashpot", "thornton_ning", "jkr", "dmt", "liquid_bridge"})
+  for (const char* expected : {"hertz", "hertz_mindlin", "linear_spring_dashpot", "thornton_ning", "jkr", "dmt"})
     EXPECT_EQ(names.count(expected), 1u) << expected;
 }
 
