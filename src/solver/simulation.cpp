@@ -292,12 +292,7 @@ class Runner {
         case RootKind::PinBridge:
         case RootKind::PlateBridge: {
           jump = true;
-          const std::string what = sys_.toggleContactState(r, t, y_.data());
-          const bool pair = r.kind == RootKind::PairSwitch || r.kind == RootKind::PairBridge;
-          const bool pin = r.kind == RootKind::PinSwitch || r.kind == RootKind::PinBridge;
-          const auto [i, j] = pair ? sys_.pairEnds(r.index) : std::make_pair(r.index, -1);
-          R_.events.push_back({t, sys_.plate().displacement(t), what, ids[i], j < 0 ? -1 : ids[j],
-                               pair ? "particle" : pin ? "pin" : "plate", 0, 0, 0});
+          logContactState(t, r, sys_.toggleContactState(r, t, y_.data()));
           break;
         }
       }
@@ -397,9 +392,21 @@ class Runner {
   /// flags in line with the (possibly relaxed) state, logging each change as an event, restart the integrator.
   void reinit(double t, double h0) {
     sys_.rebase(y_.data());
-    sys_.syncContactStates(t, y_.data());
+    const double e_before = storedEnergy(t, y_.data());
+    const auto switched = sys_.syncContactStates(t, y_.data());
+    if (!switched.empty()) event_loss_ += e_before - storedEnergy(t, y_.data());
+    for (const auto& [r, what] : switched) logContactState(t, r, what);
     for (const auto& [r, stick] : sys_.syncFrictionModes(t, y_.data())) logFriction(t, r, stick);
     integ_->reinit(t, y_.data(), q_.data(), h0);
+  }
+
+  void logContactState(double t, const RootId& r, const std::string& what) {
+    const auto& ids = sys_.particleIds();
+    const bool pair = r.kind == RootKind::PairSwitch || r.kind == RootKind::PairBridge;
+    const bool pin = r.kind == RootKind::PinSwitch || r.kind == RootKind::PinBridge;
+    const auto [i, j] = pair ? sys_.pairEnds(r.index) : std::make_pair(r.index, -1);
+    R_.events.push_back({t, sys_.plate().displacement(t), what, ids[i], j < 0 ? -1 : ids[j],
+                         pair ? "particle" : pin ? "pin" : "plate", 0, 0, 0});
   }
 
   void logFriction(double t, const RootId& r, bool stick) {

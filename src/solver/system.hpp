@@ -160,8 +160,10 @@ class System {
   /// (attach, detach, unload, reload, tail_on, tail_off, bridge_on, bridge_off). The force may jump: the run
   /// books the energy jump and re-initialises.
   std::string toggleContactState(const RootId& r, double t, const double* y);
-  /// Flags (jkr attached, bridge exists) set for contacts in overlap at y (after a breakage, at the start).
-  void syncContactStates(double t, const double* y);
+  /// Flags (jkr attached, bridge exists) set for contacts in overlap at y (after a breakage, at the start), and the
+  /// switches the integrator cannot locate applied (at a re-initialisation: thornton_ning unloads when the plate
+  /// reverses at a segment boundary); returns those switches with their event names.
+  std::vector<std::pair<RootId, std::string>> syncContactStates(double t, const double* y);
   /// Contact state of pair candidate k, or of particle p's pin / plate contact (tests, outputs).
   const ContactState& pairState(int k) const { return pair_cs_[k]; }
   const ContactState& pinState(int p) const { return pin_cs_[p]; }

@@ -175,19 +175,36 @@ std::string System::toggleContactState(const RootId& r, double t, const double* 
   }
 }
 
-void System::syncContactStates(double t, const double* y) {
-  if (ncm_.model != NormalModel::Jkr && !ncm_.bridge) return;
-  auto sync = [&](ContactState& s, double delta) {
-    if (delta <= 0) return;
-    if (ncm_.model == NormalModel::Jkr) s.attached = 1;
-    if (ncm_.bridge) s.bridged = 1;
+std::vector<std::pair<RootId, std::string>> System::syncContactStates(double t, const double* y) {
+  std::vector<std::pair<RootId, std::string>> changed;
+  const bool tn = ncm_.model == NormalModel::ThorntonNing, jkr = ncm_.model == NormalModel::Jkr;
+  if (!tn && !jkr && !ncm_.bridge) return changed;
+  std::vector<double> ydot;
+  if (tn && D_ == 6) ydot.resize(n_), rhs(t, y, ydot.data());
+  // A switch that the integrator could not see: a contact in overlap (jkr attached, bridge formed silently: its
+  // force is the attached one anyway), or a sign change at a re-initialisation (the plate reverses at a segment
+  // boundary: thornton_ning unloads; a jump of the state beyond delta_c or S_c: detach, rupture).
+  auto sync = [&](RootKind sw, RootKind br, int index, const HertzLaw& h, ContactState& s) {
+    const auto [delta, rate] = contactDeltaRate({sw, index}, t, y, ydot.empty() ? nullptr : ydot.data());
+    if (jkr) {
+      if (delta > 0) s.attached = 1;
+      else if (s.attached && delta < jkrLaw(ncm_, h).detachmentOverlap()) changed.push_back({{sw, index}, toggleContactState({sw, index}, t, y)});
+    }
+    if (tn && !s.unloading && delta > 0 && rate < 0) changed.push_back({{sw, index}, toggleContactState({sw, index}, t, y)});
+    if (tn && s.unloading && delta > s.delta_max) changed.push_back({{sw, index}, toggleContactState({sw, index}, t, y)});
+    if (ncm_.bridge) {
+      if (delta > 0) s.bridged = 1;
+      else if (s.bridged && -delta >= bridgeLaw(ncm_, h).ruptureDistance())
+        changed.push_back({{br, index}, toggleContactState({br, index}, t, y)});
+    }
   };
   for (int k = 0; k < numPairCandidates(); ++k)
-    if (cbond_[k] < 0 || !alive_[cbond_[k]]) sync(pair_cs_[k], contactDeltaRate({RootKind::PairSwitch, k}, t, y, nullptr).first);
+    if (cbond_[k] < 0 || !alive_[cbond_[k]]) sync(RootKind::PairSwitch, RootKind::PairBridge, k, pair_law_[k], pair_cs_[k]);
   for (std::size_t p = 0; p < pin_cs_.size(); ++p) {
-    sync(pin_cs_[p], contactDeltaRate({RootKind::PinSwitch, int(p)}, t, y, nullptr).first);
-    sync(plate_cs_[p], contactDeltaRate({RootKind::PlateSwitch, int(p)}, t, y, nullptr).first);
+    sync(RootKind::PinSwitch, RootKind::PinBridge, int(p), pin_law_[p], pin_cs_[p]);
+    sync(RootKind::PlateSwitch, RootKind::PlateBridge, int(p), plate_law_[p], plate_cs_[p]);
   }
+  return changed;
 }
 
 }  // namespace ibond

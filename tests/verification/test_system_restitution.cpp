@@ -5,7 +5,9 @@
 // Reference: the map e(zeta) of hertz_restitution.hpp (its own convergence checked in test_hertz_restitution.cpp),
 // whose nondimensional impact equation makes e independent of material, size and impact speed. The System's run
 // must reproduce the requested e within 2 % (issue 3 acceptance item) at impact speeds over two decades (0.01, 0.1,
-// 1 m/s), for "hertz" and "hertz_mindlin" (normal impact: no tangential load). The measured e is the ratio of the
+// 1 m/s), for "hertz" and "hertz_mindlin" (normal impact: no tangential load), and for "linear_spring_dashpot"
+// against its closed form e = exp(-pi zeta / sqrt(1 - zeta^2)) (linear_spring_dashpot.hpp; the dashpot force is
+// nonzero at delta = 0, so the run re-initialises at the contact onset and release). The measured e is the ratio of the
 // sphere's velocity after the contact has ended (one contact_on and one contact_off event) to v0.
 // Also: both damping_ratio and restitution_coefficient given is an error naming both keys.
 #include <gtest/gtest.h>
@@ -13,6 +15,7 @@
 #include <cmath>
 #include <iostream>
 #include <numbers>
+#include <map>
 #include <string>
 
 #include "core/errors.hpp"
@@ -24,6 +27,7 @@ namespace ibond {
 namespace {
 
 constexpr double kR = 2.5e-6, kRho = 3000, kEp = 2e9, kNup = 0.25, kEw = 200e9, kNuw = 0.3;
+constexpr double kKn = 1e4;  ///< linear_spring_dashpot stiffness [N/m]
 
 struct Impact {
   double e_measured;
@@ -37,7 +41,10 @@ Impact impact(const std::string& model, double e, double v0) {
   c.material.youngs_modulus_Pa = kEp;
   c.material.poisson_ratio = kNup;
   c.bond = resolveModelParams(*findModel("bond", "elastic"), {}, "test");
-  c.contact = resolveModelParams(*findModel("contact", model), {{"restitution_coefficient", e}}, "test");
+  const bool lsd = model == "linear_spring_dashpot";
+  std::map<std::string, double> given{{"restitution_coefficient", e}};
+  if (lsd) given["normal_stiffness_N_per_m"] = kKn;
+  c.contact = resolveModelParams(*findModel("contact", model), given, "test");
   c.pin.radius_m = 10 * kR;
   c.pin.youngs_modulus_Pa = c.plate.youngs_modulus_Pa = kEw;
   c.pin.poisson_ratio = c.plate.poisson_ratio = kNuw;
@@ -45,7 +52,8 @@ Impact impact(const std::string& model, double e, double v0) {
   // Hertz impact scales (hertz_restitution.hpp): delta0 = (m v0^2 / k_H)^(2/5), t0 = delta0 / v0.
   const double Estar = 1.0 / ((1 - kNup * kNup) / kEp + (1 - kNuw * kNuw) / kEw);
   const double m = kRho * 4.0 / 3.0 * std::numbers::pi * std::pow(kR, 3), kH = 4.0 / 3.0 * Estar * std::sqrt(kR);
-  const double delta0 = std::pow(m * v0 * v0 / kH, 0.4), t0 = delta0 / v0;
+  // linear spring: t0 = sqrt(m / k_n) (the contact lasts ~pi t0), delta0 = v0 t0
+  const double delta0 = lsd ? v0 * std::sqrt(m / kKn) : std::pow(m * v0 * v0 / kH, 0.4), t0 = delta0 / v0;
   const double gap = 0.5 * delta0;
   c.plate_z0_m = kR + gap;  // sphere at the origin moving up (+z) toward the plate face
   Agglomerate a;
@@ -71,7 +79,7 @@ Impact impact(const std::string& model, double e, double v0) {
 
 TEST(SystemRestitution, SphereOnPlateReboundsWithTheSetRestitution) {
   double worst = 0;
-  for (const std::string model : {"hertz", "hertz_mindlin"})
+  for (const std::string model : {"hertz", "hertz_mindlin", "linear_spring_dashpot"})
     for (double e : {0.9, 0.5, 0.2})
       for (double v0 : {0.01, 0.1, 1.0}) {
         const Impact im = impact(model, e, v0);
@@ -81,7 +89,7 @@ TEST(SystemRestitution, SphereOnPlateReboundsWithTheSetRestitution) {
         EXPECT_EQ(im.on, 1) << model << " e = " << e << " v0 = " << v0;
         EXPECT_EQ(im.off, 1) << model << " e = " << e << " v0 = " << v0;
       }
-  std::cout << "[restitution] System impacts (hertz, hertz_mindlin; e = 0.9, 0.5, 0.2; v0 = 0.01..1 m/s): max rel. "
+  std::cout << "[restitution] System impacts (hertz, hertz_mindlin, linear_spring_dashpot; e = 0.9, 0.5, 0.2; v0 = 0.01..1 m/s): max rel. "
                "error of e "
             << worst << "\n";
 }
