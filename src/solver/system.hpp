@@ -11,7 +11,8 @@
 //   bonds: w_b (6: m, m, m, rad, rad, rad), dw/dt = (u - w) / tau (maxwell, zener) or the plastic flow
 //          (elastic_plastic); no w for the elastic bond  (models/bond_law.hpp)
 // g is the Gibbs vector of rotation.hpp; F, T are the sums of bond loads (maxwell_bond.hpp) and contact forces
-// (hertz_contact.hpp, sphere–pin, sphere–plate and sphere–sphere after breakage). No gravity (weight ~1e-12 N).
+// (the normal law of [contact] model, normal_contact.hpp: sphere–pin, sphere–plate and sphere–sphere after breakage,
+// with the contact states of jkr, thornton_ning and liquid bridges, system_contacts.cpp). No gravity (~1e-12 N).
 // The plate face is at z_p(t) = z_p0 - d(t), d(t) piecewise linear (PlateMotion), d > 0 compresses.
 //
 // Hot loops (rhs, jacobian, roots) run over flat arrays; the Jacobian is assembled from per-law blocks (AD for
@@ -163,7 +164,8 @@ class System {
   /// Flags (jkr attached, bridge exists) set for contacts in overlap at y (after a breakage, at the start), and the
   /// switches the integrator cannot locate applied (at a re-initialisation: thornton_ning unloads when the plate
   /// reverses at a segment boundary); returns those switches with their event names.
-  std::vector<std::pair<RootId, std::string>> syncContactStates(double t, const double* y);
+  /// reversals = false (construction): only the overlap flags, no rate-based switch (the start rate is arbitrary).
+  std::vector<std::pair<RootId, std::string>> syncContactStates(double t, const double* y, bool reversals = true);
   /// Contact state of pair candidate k, or of particle p's pin / plate contact (tests, outputs).
   const ContactState& pairState(int k) const { return pair_cs_[k]; }
   const ContactState& pinState(int p) const { return pin_cs_[p]; }

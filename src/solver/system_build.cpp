@@ -137,7 +137,7 @@ System::System(const Agglomerate& a, const SystemConfig& cfg)
   T_.resize(np);
   std::vector<double> y0(n_);
   initialState(y0.data());
-  syncContactStates(0.0, y0.data());  // contacts in overlap at t = 0 are attached / bridged
+  syncContactStates(0.0, y0.data(), false);  // contacts in overlap at t = 0 are attached / bridged
 }
 
 void System::buildPattern() {

@@ -175,12 +175,13 @@ std::string System::toggleContactState(const RootId& r, double t, const double* 
   }
 }
 
-std::vector<std::pair<RootId, std::string>> System::syncContactStates(double t, const double* y) {
+std::vector<std::pair<RootId, std::string>> System::syncContactStates(double t, const double* y, bool reversals) {
   std::vector<std::pair<RootId, std::string>> changed;
   const bool tn = ncm_.model == NormalModel::ThorntonNing, jkr = ncm_.model == NormalModel::Jkr;
   if (!tn && !jkr && !ncm_.bridge) return changed;
   std::vector<double> ydot;
-  if (tn && D_ == 6) ydot.resize(n_), rhs(t, y, ydot.data());
+  const bool tn_switch = tn && reversals;
+  if (tn_switch && D_ == 6) ydot.resize(n_), rhs(t, y, ydot.data());
   // A switch that the integrator could not see: a contact in overlap (jkr attached, bridge formed silently: its
   // force is the attached one anyway), or a sign change at a re-initialisation (the plate reverses at a segment
   // boundary: thornton_ning unloads; a jump of the state beyond delta_c or S_c: detach, rupture).
@@ -190,8 +191,8 @@ std::vector<std::pair<RootId, std::string>> System::syncContactStates(double t, 
       if (delta > 0) s.attached = 1;
       else if (s.attached && delta < jkrLaw(ncm_, h).detachmentOverlap()) changed.push_back({{sw, index}, toggleContactState({sw, index}, t, y)});
     }
-    if (tn && !s.unloading && delta > 0 && rate < 0) changed.push_back({{sw, index}, toggleContactState({sw, index}, t, y)});
-    if (tn && s.unloading && delta > s.delta_max) changed.push_back({{sw, index}, toggleContactState({sw, index}, t, y)});
+    if (tn_switch && !s.unloading && delta > 0 && rate < 0) changed.push_back({{sw, index}, toggleContactState({sw, index}, t, y)});
+    if (tn_switch && s.unloading && delta > s.delta_max) changed.push_back({{sw, index}, toggleContactState({sw, index}, t, y)});
     if (ncm_.bridge) {
       if (delta > 0) s.bridged = 1;
       else if (s.bridged && -delta >= bridgeLaw(ncm_, h).ruptureDistance())
