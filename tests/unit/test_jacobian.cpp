@@ -833,8 +833,9 @@ void checkAssembled(std::uint64_t seed, const RigOptions& o, bool freeze, const 
     const double tc = sys.explicitCriticalStep(), t = 0.0;
     sys.plate().v = 1e-3 * kR / tc;  // moving plate (its velocity enters the contact rate)
     std::vector<double> y = randomState(rng, sys);
-    if (!o.contact.empty())  // the rig runs the law asked for
+    if (!o.contact.empty()) {  // the rig runs the law asked for
       EXPECT_EQ(sys.normalModel().model == NormalModel::Hertz, o.contact == "hertz") << what;
+    }
     if (o.prepare && !o.prepare(sys, y, rng)) continue;
     const ContactCensus k = census(sys, rig.cfg, y, sys.plateZ(t), kSwitchMargin * kR);
     if (!k.ok || k.face == 0 || k.rim == 0 || k.plate == 0 || k.pair == 0) continue;

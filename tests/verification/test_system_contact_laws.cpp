@@ -94,7 +94,9 @@ TEST(SystemContactLaws, JkrPullOffForceAndDetachment) {
   double fmin = 0;
   for (const Sample& s : r.samples) {
     fmin = std::min(fmin, s.m.plate_force_N);
-    if (s.displacement < delta_c * (1 + 1e-4)) EXPECT_EQ(s.m.plate_force_N, 0.0) << "d = " << s.displacement;
+    if (s.displacement < delta_c * (1 + 1e-4)) {
+      EXPECT_EQ(s.m.plate_force_N, 0.0) << "d = " << s.displacement;
+    }
   }
   std::cout << "[jkr system] min plate force " << fmin << " N, -3/2 pi W R* = " << -pull_off << " N (rel. error "
             << std::abs(-fmin - pull_off) / pull_off << ")\n";
