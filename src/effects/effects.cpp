@@ -82,6 +82,31 @@ std::vector<CaseOverride> friction(double s, EffectContext& ctx) {
   return out;
 }
 
+/// contact-plasticity: Thornton–Ning yield pressure p_y = E_particle 10^(-1 - 2 s), from E/10 (s -> 0, above the
+/// Hertz pressures of a crush) to E/1000 (s = 1).
+constexpr double kYieldPressureDecades = 2.0;
+/// adhesion: JKR work of adhesion W = kWorkOfAdhesionMax s (2 x a surface energy of ~0.1 J/m^2 of a hydrated oxide).
+constexpr double kWorkOfAdhesionMax = 0.2;
+
+/// Effects that select a contact model: s = 0 is the frictionless hertz model.
+std::vector<CaseOverride> contactModel(const char* effect, const char* model, const char* key, double value, double s,
+                                       EffectContext& ctx) {
+  const std::string o = origin(effect, s);
+  if (s == 0)
+    return ctx.base().contact.model == "hertz" ? std::vector<CaseOverride>{}
+                                                : std::vector<CaseOverride>{{"contact.model", std::string("hertz"), o}};
+  return {{"contact.model", std::string(model), o}, {std::string("contact.") + key, value, o}};
+}
+
+std::vector<CaseOverride> contactPlasticity(double s, EffectContext& ctx) {
+  const double py = ctx.base().material.youngs_modulus_Pa * std::pow(10.0, -1.0 - kYieldPressureDecades * s);
+  return contactModel("contact-plasticity", "thornton_ning", "yield_pressure_Pa", py, s, ctx);
+}
+
+std::vector<CaseOverride> adhesion(double s, EffectContext& ctx) {
+  return contactModel("adhesion", "jkr", "work_of_adhesion_J_per_m2", kWorkOfAdhesionMax * s, s, ctx);
+}
+
 std::vector<CaseOverride> sensor(double s, EffectContext& ctx) {
   const std::string o = origin("sensor", s);
   if (s == 0) return {{"rig.force_offset_N", 0.0, o}, {"rig.force_drift_N_per_s", 0.0, o}};
@@ -126,6 +151,13 @@ const std::vector<EffectSpec>& effectRegistry() {
        strengthScatter},
       {"friction", "contact.model = hertz_mindlin, contact.friction_coefficient",
        "mu = s (hertz_mindlin); s = 0: the frictionless hertz model", friction},
+      {"contact-plasticity", "contact.model = thornton_ning, contact.yield_pressure_Pa",
+       "p_y = E 10^(-1 - 2 s) (E = the particles' Young's modulus: from E / 10 at s -> 0 to E / 1000 at s = 1; "
+       "Thornton & Ning 1998 limiting contact pressure); s = 0: the frictionless hertz model",
+       contactPlasticity},
+      {"adhesion", "contact.model = jkr, contact.work_of_adhesion_J_per_m2",
+       "W = 0.2 s J/m^2 (JKR; twice a surface energy of 0.1 J/m^2 at s = 1); s = 0: the frictionless hertz model",
+       adhesion},
       {"sensor", "rig.force_offset_N, rig.force_drift_N_per_s",
        "offset = 0.02 s F_ref, drift = 0.02 s F_ref / T (at s = 1 the load cell is off by 2 % of the reference load "
        "at the start and by 4 % at the end of the protocol); s = 0: exact load cell",
@@ -150,8 +182,8 @@ std::string formatEffectTable() {
   std::string out = "Effects: ibond run CASE --effect name=s (repeatable), strength s in [0, 1], 0 = off.\n\n";
   for (const EffectSpec& e : effectRegistry())
     out += fmt::format("effect \"{}\"\n  sets     {}\n  mapping  {}\n\n", e.name, e.keys, e.mapping);
-  out += "Not registered yet (their models do not run in the solver yet): contact-plasticity, adhesion, "
-         "liquid-bridge, placement.\n";
+  out += "Not registered yet: liquid-bridge (its volume needs a particle-size reference), placement (no placement "
+         "model yet).\n";
   return out;
 }
 

@@ -50,8 +50,8 @@ TEST(Effects, RegistryHoldsTheImplementedEffectsOnly) {
   std::vector<std::string> names;
   for (const EffectSpec& e : effectRegistry()) names.push_back(e.name);
   EXPECT_EQ(names, (std::vector<std::string>{"compliance", "viscosity", "bond-plasticity", "strength-scatter",
-                                             "friction", "sensor"}));
-  for (const char* pending : {"contact-plasticity", "adhesion", "liquid-bridge", "placement"})
+                                             "friction", "contact-plasticity", "adhesion", "sensor"}));
+  for (const char* pending : {"liquid-bridge", "placement"})
     EXPECT_EQ(findEffect(pending), nullptr) << pending;
   const std::string table = formatEffectTable();
   for (const std::string& n : names) EXPECT_NE(table.find("effect \"" + n + "\""), std::string::npos);
@@ -98,6 +98,19 @@ TEST(Effects, EachEffectSetsItsKeysToTheDocumentedValues) {
     EXPECT_EQ(withEffect("friction", 0, base).contact.model, "hertz");
   }
   {
+    const Case c = withEffect("contact-plasticity", s, base);
+    EXPECT_EQ(c.contact.model, "thornton_ning");
+    EXPECT_NEAR(c.contact["yield_pressure_Pa"], base.material.youngs_modulus_Pa * std::pow(10.0, -1 - 2 * s),
+                1e-12 * c.contact["yield_pressure_Pa"]);
+    EXPECT_EQ(withEffect("contact-plasticity", 0, base).contact.model, "hertz");
+  }
+  {
+    const Case c = withEffect("adhesion", s, base);
+    EXPECT_EQ(c.contact.model, "jkr");
+    EXPECT_DOUBLE_EQ(c.contact["work_of_adhesion_J_per_m2"], 0.2 * s);
+    EXPECT_EQ(withEffect("adhesion", 0, base).contact.model, "hertz");
+  }
+  {
     const Case c = withEffect("sensor", s, base);
     EXPECT_DOUBLE_EQ(c.rig.force_offset_N, 0.02 * s * 1e-3);
     EXPECT_DOUBLE_EQ(c.rig.force_drift_N_per_s, 0.02 * s * 1e-3 / kT);
@@ -121,8 +134,8 @@ TEST(Effects, BadRequestsAreClearErrors) {
   EXPECT_NE(messageOf([] { parseEffectRequest("viscosity=-0.1"); }).find("out of range"), std::string::npos);
   EXPECT_NE(messageOf([] { parseEffectRequest("viscosity=nan"); }).find("out of range"), std::string::npos);
   EXPECT_NE(messageOf([] { parseEffectRequest("viscosity=0.5x"); }).find("not a number"), std::string::npos);
-  const std::string unknown = messageOf([] { parseEffectRequest("adhesion=0.5"); });
-  EXPECT_NE(unknown.find("unknown effect 'adhesion' (allowed: compliance, viscosity"), std::string::npos) << unknown;
+  const std::string unknown = messageOf([] { parseEffectRequest("placement=0.5"); });
+  EXPECT_NE(unknown.find("unknown effect 'placement' (allowed: compliance, viscosity"), std::string::npos) << unknown;
   EXPECT_NE(messageOf([] { parseEffectRequest("viscosity"); }).find("expected name=s"), std::string::npos);
   EXPECT_EQ(parseEffectRequest("friction=0.25").strength, 0.25);
 
@@ -133,6 +146,11 @@ TEST(Effects, BadRequestsAreClearErrors) {
               EffectContext ctx(base);
               effectOverrides({{"viscosity", 0.5}, {"bond-plasticity", 0.5}}, ctx);
             }).find("set bond.model to different values"),
+            std::string::npos);
+  EXPECT_NE(messageOf([&] {
+              EffectContext ctx(base);
+              effectOverrides({{"friction", 0.5}, {"adhesion", 0.5}}, ctx);
+            }).find("set contact.model to different values"),
             std::string::npos);
   EXPECT_NE(messageOf([&] {
               EffectContext ctx(base);
