@@ -162,4 +162,30 @@ std::string formatModelTable() {
   return out;
 }
 
+namespace {
+/// A Markdown table cell: '|' escaped.
+std::string cell(const std::string& t) {
+  std::string out;
+  for (char c : t) out += c == '|' ? std::string("\\|") : std::string(1, c);
+  return out;
+}
+}  // namespace
+
+std::string formatModelMarkdown() {
+  std::string out;
+  for (const ModelSpec& m : modelRegistry()) {
+    out += fmt::format("**{} model `{}`** — {}\n\n", m.kind, m.name, cell(m.summary));
+    out += "| parameter | unit | default | range | description |\n|---|---|---|---|---|\n";
+    for (const ParamSpec& p : m.params) {
+      const std::string range = fmt::format("{}{}, {}{}", p.min_exclusive ? '(' : '[', shortNumber(p.min),
+                                            shortNumber(p.max), p.max_exclusive ? ')' : ']');
+      const std::string def = p.required() ? "required" : p.optional ? "none" : shortNumber(p.default_value);
+      out += fmt::format("| `{}` | {} | {} | {} | {} |\n", p.name, p.unit, def, range, cell(p.description));
+    }
+    for (const auto& [a, b] : m.exclusive) out += fmt::format("\n`{}` and `{}` are alternatives: give one.\n", a, b);
+    out += "\n";
+  }
+  return out;
+}
+
 }  // namespace ibond

@@ -58,5 +58,8 @@ ModelParams resolveModelParams(const ModelSpec& spec, const std::map<std::string
 
 /// Human-readable table for `ibond models`.
 std::string formatModelTable();
+/// The same table as Markdown (`ibond models --markdown`; README.md holds it between the markers
+/// <!-- models:begin --> and <!-- models:end -->, written by scripts/update_readme_models and checked by CTest).
+std::string formatModelMarkdown();
 
 }  // namespace ibond

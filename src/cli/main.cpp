@@ -87,6 +87,8 @@ int main(int argc, char** argv) {
       ->take_all();
   auto* effects = app.add_subcommand("effects", "list every registered effect and how s maps to case keys");
   auto* models = app.add_subcommand("models", "list every model and its parameters");
+  bool markdown = false;
+  models->add_flag("--markdown", markdown, "as Markdown tables (the README's model table)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -95,7 +97,7 @@ int main(int argc, char** argv) {
   }
   try {
     if (*models) {
-      std::cout << ibond::formatModelTable();
+      std::cout << (markdown ? ibond::formatModelMarkdown() : ibond::formatModelTable());
       return 0;
     }
     if (*effects) {
