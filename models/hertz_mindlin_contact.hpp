@@ -18,9 +18,8 @@
 //   The regularisation makes the contact onset continuous: k_t' -> 0 at delta = 0 (k_t' ~ delta^(1/4)), so the
 //   normal push 1/2 k_t' |e|^2 of the tangential energy vanishes there, while the cone radius mu F_el / k_t ~
 //   delta^(1/4) still -> 0, so the slip rate is continuous with the out-of-contact one (w follows u). With the
-//   earlier delta / sqrt(delta + delta_0) (k_t'(0+) = 8 G* sqrt(R* / delta_0)) the push jumped by ~1e-8 N at the
-//   onset, and a pair resting at delta = 0 chattered on/off at steps of 1e-14 s (measured on the 5 % variant of
-//   the default case).
+//   earlier delta / sqrt(delta + delta_0) (k_t'(0+) = 8 G* sqrt(R* / delta_0)) the push jumped by ~1e-8 N at
+//   every contact onset (for |e| ~ tau_s |du/dt| ~ 1e-11 m on titania spheres): a discontinuity of the rhs.
 //   stored energy U_t = 1/2 psi k_t |e|^2 with a weight psi (1; on the rim of the pin psi = n_z^2, so that the
 //   friction of the pin's face fades continuously to zero on its side); loads Q = -dU_t/dq:
 //   Q = -(psi k_t B^T e + 1/2 |e|^2 (psi k_t' ddelta/dq + k_t dpsi/dq))     (exactly conservative while sticking)
@@ -32,8 +31,8 @@
 // above, a = 0.01 c (c = mu F_el / (psi k_t), the cone radius). A slowly sliding contact sits at the kink of the
 // plain max(0, x) law (x = tau_s |dw/dt| ~ 0), where Newton iterates that cross x = 0 see the Jacobian jump
 // between stick and slip; with the ramp it is continuous. The price: a contact sliding at rate v carries the
-// excess x = sqrt(2 a tau_s v) (instead of tau_s v) while tau_s v < a/2, i.e. sqrt(0.02 tau_s v / c) of mu F_n.
-// with the slip time tau_s: the overstress of a sliding contact is psi k_t tau_s |du/dt|. Out of contact (and while a
+// excess x = sqrt(2 a tau_s v) (instead of tau_s v) while tau_s v < a/2, i.e. sqrt(0.02 tau_s v / c) of mu F_n,
+// and tau_s v + a/2 above (tau_s the slip time; overstress psi k_t x). Out of contact (and while a
 // bonded pair's bond holds) c = 0: w follows u, so a contact always starts with e ~ tau_s du/dt ~ 0.
 // Slip power (dissipated): psi k_t e . dw/dt >= 0.
 // Damping part (inertial mode): f_d = c_t de/dt = c_t (du/dt - dw/dt), c_t = 2 zeta sqrt(m* psi k_t) (Tsuji-type,

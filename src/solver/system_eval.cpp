@@ -437,10 +437,6 @@ Measures System::measure(double t, const double* y) {
   return m;
 }
 
-}  // namespace ibond
-
-namespace ibond {
-
 int System::contactSlot(const RootId& r) const {
   const int np = numParticles();
   if (r.kind == RootKind::PinContact) return r.index;
