@@ -248,7 +248,7 @@ class Runner {
     integ_->interpolateQuadratures(t, q_.data());
     std::vector<std::pair<int, int>> broke;
     bool rebase = false, jump = false;  // jump: a contact force is discontinuous at this event (re-initialise)
-    const double e_before = storedEnergy(t, y_.data());  // contact-state toggles: their energy jump is booked
+    std::optional<double> e_before;  // stored energy before the first contact-state toggle (its jump is booked)
     for (int k = 0; k < static_cast<int>(found.size()); ++k) {
       if (!found[k]) continue;
       const RootId& r = sys_.rootId(k);
@@ -285,6 +285,7 @@ class Runner {
         case RootKind::PinBridge:
         case RootKind::PlateBridge: {
           jump = true;
+          if (!e_before) e_before = storedEnergy(t, y_.data());
           logContactState(t, r, sys_.toggleContactState(r, t, y_.data()));
           break;
         }
@@ -292,16 +293,11 @@ class Runner {
     }
     // A toggled contact state may change the stored energy at fixed y (jkr snap-in / detachment, the plastic work
     // of a thornton_ning loading, bridge formation): booked as an event loss.
-    if (jump) event_loss_ += e_before - storedEnergy(t, y_.data());
+    if (e_before) event_loss_ += *e_before - storedEnergy(t, y_.data());
     if (broke.empty()) {
-      if (jump) {
-        reinit(t, restartStep(integ_->lastStep()));
+      if (jump || rebase) {  // a force jump restarts like a forcing change; a rebase keeps the step
+        reinit(t, jump ? restartStep(integ_->lastStep()) : integ_->lastStep());
         if (rebase) R_.events.push_back({t, sys_.plate().displacement(t), "rebase", -1, -1, "", 0, 0, 0});
-        return;
-      }
-      if (rebase) {
-        reinit(t, integ_->lastStep());
-        R_.events.push_back({t, sys_.plate().displacement(t), "rebase", -1, -1, "", 0, 0, 0});
       }
       return;
     }

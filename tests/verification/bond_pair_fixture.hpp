@@ -9,6 +9,7 @@
 
 #include "models/bond_kinematics.hpp"
 #include "models/registry.hpp"
+#include "solver/integrator.hpp"
 #include "solver/system.hpp"
 
 namespace ibond::bond_pair {
@@ -95,6 +96,30 @@ inline void applyModeLoad(Pair& p, int k, double F) {
   p.cfg.prescribed = {1, 0};
   p.cfg.external_force = {Vec3::Zero(), F * kin.B.block<1, 3>(k, 6).transpose()};
   p.cfg.external_torque = {Vec3::Zero(), F * kin.B.block<1, 3>(k, 9).transpose()};
+}
+
+/// The tight integrator settings of the analytic bond tests: rtol 1e-9, atol 1e-21 m / 1e-16 rad (System's
+/// per-component tolerances), steps of at most t_end / 20.
+inline Integrator::Options tightOptions(const System& sys, double t_end) {
+  SolverInput si;
+  si.rtol = 1e-9;
+  si.atol_position_m = 1e-21;
+  si.atol_angle_rad = 1e-16;
+  Integrator::Options o;
+  o.rtol = si.rtol;
+  o.atol.resize(sys.size());
+  sys.absoluteTolerances(si, o.atol.data());
+  o.max_step = t_end / 20;
+  return o;
+}
+
+/// The System's rhs and Jacobian (and, with `quadratures`, its energy quadrature rates) as integrator callbacks.
+inline Integrator::Callbacks systemCallbacks(System& sys, bool quadratures = false) {
+  Integrator::Callbacks cb;
+  cb.rhs = [&sys](double t, const double* yy, double* f) { sys.rhs(t, yy, f); };
+  cb.jacobian = [&sys](double t, const double* yy, double* v) { sys.jacobian(t, yy, v); };
+  if (quadratures) cb.quadratures = [&sys](double t, const double* yy, double* q) { sys.quadratureRates(t, yy, q); };
+  return cb;
 }
 
 }  // namespace ibond::bond_pair

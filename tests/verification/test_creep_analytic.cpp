@@ -50,20 +50,8 @@ struct CreepRun {
 
 /// CVODES from y over [0, t_end] with the energy quadratures; n equidistant samples of u and f from the interpolant.
 CreepRun integrate(System& sys, const Pair& p, std::vector<double> y, double t_end, int n) {
-  SolverInput si;
-  si.rtol = 1e-9;
-  si.atol_position_m = 1e-21;
-  si.atol_angle_rad = 1e-16;
-  std::vector<double> atol(sys.size());
-  sys.absoluteTolerances(si, atol.data());
-  Integrator::Callbacks cb;
-  cb.rhs = [&sys](double t, const double* yy, double* f) { sys.rhs(t, yy, f); };
-  cb.jacobian = [&sys](double t, const double* yy, double* v) { sys.jacobian(t, yy, v); };
-  cb.quadratures = [&sys](double t, const double* yy, double* q) { sys.quadratureRates(t, yy, q); };
-  Integrator::Options o;
-  o.rtol = si.rtol;
-  o.atol = atol;
-  o.max_step = t_end / 20;
+  const Integrator::Callbacks cb = bond_pair::systemCallbacks(sys, /*quadratures=*/true);
+  Integrator::Options o = bond_pair::tightOptions(sys, t_end);
   o.num_quadratures = kNumQuadratures;
   o.quadrature_rtol = 1e-10;
   o.quadrature_atol = 1e-30;  // J; the energies here are ~1e-14 J

@@ -50,19 +50,8 @@ struct Trace {
 /// particle coordinates out of the local error test, the Maxwell variables in it.
 Trace integrate(System& sys, std::vector<double> y, double t_end, int n, IntegratorKind kind = IntegratorKind::Cvode,
                 bool krylov = false) {
-  SolverInput si;
-  si.rtol = 1e-9;
-  si.atol_position_m = 1e-21;
-  si.atol_angle_rad = 1e-16;
-  std::vector<double> atol(sys.size());
-  sys.absoluteTolerances(si, atol.data());
-  Integrator::Callbacks cb;
-  cb.rhs = [&sys](double t, const double* yy, double* f) { sys.rhs(t, yy, f); };
-  cb.jacobian = [&sys](double t, const double* yy, double* v) { sys.jacobian(t, yy, v); };
-  Integrator::Options o;
-  o.rtol = si.rtol;
-  o.atol = atol;
-  o.max_step = t_end / 20;
+  const Integrator::Callbacks cb = bond_pair::systemCallbacks(sys);
+  Integrator::Options o = bond_pair::tightOptions(sys, t_end);
   if (kind == IntegratorKind::Ida) o.error_controlled = sys.slavedCoordinatesMask();
   o.krylov = krylov;
   const auto ip = makeIntegrator(kind, sys.pattern(), cb, o, 0.0, y.data());
