@@ -22,7 +22,7 @@ find_library(KLU_LIBRARY klu REQUIRED)
 
 # The model library (pure force laws + registry) and the solver core.
 file(GLOB IBOND_MODEL_SOURCES CONFIGURE_DEPENDS models/*.cpp)
-file(GLOB IBOND_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/solver/*.cpp src/io/*.cpp src/effects/*.cpp)
+file(GLOB IBOND_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/geometry/*.cpp src/solver/*.cpp src/io/*.cpp src/effects/*.cpp)
 add_library(ibond_lib STATIC ${IBOND_MODEL_SOURCES} ${IBOND_CORE_SOURCES})
 target_include_directories(ibond_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR} ${KLU_INCLUDE_DIR})
 target_link_libraries(ibond_lib PUBLIC

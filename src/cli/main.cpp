@@ -3,6 +3,8 @@
 //   ibond run CASE.toml --out DIR --effect name=s   ... with effects applied (src/effects/effects.hpp; repeatable)
 //   ibond models                      list every model and its parameters (name, unit, default, range)
 //   ibond effects                     list every registered effect and its map s -> case keys
+//   ibond build-agglomerate --sphere R | --shape F.stl | ... --primary-radius R --out DIR   agglomerate from a shape
+//   ibond build-clump --shape F.stl | ... --spheres N --out DIR   multi-sphere approximation of a shape
 // Exit status: 0 success, 2 bad input (message names file, line, key), 3 solver failure, 1 anything else.
 // Bad input is detected before anything is written; outputs are written only after a successful run.
 #include <CLI/CLI.hpp>
@@ -13,6 +15,8 @@
 #include <filesystem>
 #include <iostream>
 
+#include "cli/build_agglomerate.hpp"
+#include "cli/build_clump.hpp"
 #include "core/errors.hpp"
 #include "effects/effects.hpp"
 #include "io/agglomerate_input.hpp"
@@ -74,6 +78,7 @@ int runCase(const std::string& case_file, const std::string& out_dir, bool plot,
 int main(int argc, char** argv) {
   CLI::App app{"ibond: implicit solver for bonded-particle agglomerates (SUNDIALS IDAS/CVODES BDF + KLU). SI units throughout."};
   app.require_subcommand(1);
+  app.failure_message([](const CLI::App* a, const CLI::Error& e) { return "error: " + CLI::FailureMessage::simple(a, e); });
   std::string case_file, out_dir;
   bool no_plot = false, quiet = false;
   std::vector<std::string> effect_args;
@@ -89,6 +94,10 @@ int main(int argc, char** argv) {
   auto* models = app.add_subcommand("models", "list every model and its parameters");
   bool markdown = false;
   models->add_flag("--markdown", markdown, "as Markdown tables (the README's model table)");
+  ibond::BuildAgglomerateCommand build_agglomerate;
+  build_agglomerate.add(app);
+  ibond::BuildClumpCommand build_clump;
+  build_clump.add(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -100,6 +109,8 @@ int main(int argc, char** argv) {
       std::cout << (markdown ? ibond::formatModelMarkdown() : ibond::formatModelTable());
       return 0;
     }
+    if (*build_agglomerate.app) return build_agglomerate.run();
+    if (*build_clump.app) return build_clump.run();
     if (*effects) {
       std::cout << ibond::formatEffectTable();
       return 0;

@@ -34,8 +34,6 @@ constexpr double kPi = 3.14159265358979323846;
 
 // ---------------------------------------------------------------------------------------------- helpers
 
-double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
-
 std::string num(double v) {
   std::ostringstream os;
   os.precision(6);
@@ -47,12 +45,15 @@ void require(bool ok, const std::string& message) {
   if (!ok) throw InputError("packing: " + message);
 }
 
-void validate(const PackingParams& p) {
-  require(p.count >= 1, "count = " + std::to_string(p.count) + " is out of range (allowed: count >= 1)");
-  require(p.radius_spread >= 0 && p.radius_spread < 1,
-          "radius_spread = " + num(p.radius_spread) + " is out of range (allowed: 0 <= radius_spread < 1)");
-  require(p.solid_fraction > 0 && p.solid_fraction <= 0.64,
-          "solid_fraction = " + num(p.solid_fraction) + " is out of range (allowed: 0 < solid_fraction <= 0.64)");
+void validateCounts(int count, double radius_spread, double solid_fraction) {
+  require(count >= 1, "count = " + std::to_string(count) + " is out of range (allowed: count >= 1)");
+  require(radius_spread >= 0 && radius_spread < 1,
+          "radius_spread = " + num(radius_spread) + " is out of range (allowed: 0 <= radius_spread < 1)");
+  require(solid_fraction > 0 && solid_fraction <= 0.64,
+          "solid_fraction = " + num(solid_fraction) + " is out of range (allowed: 0 < solid_fraction <= 0.64)");
+}
+
+void validateAxes(const PackingParams& p) {
   const int axes = p.shape == PackingShape::Sphere ? 1 : 3;
   for (int k = 0; k < axes; ++k) {
     require(std::isfinite(p.semi_axes[k]) && p.semi_axes[k] > 0,
@@ -208,7 +209,7 @@ A3 closestOnSortedEllipsoid(const A3& e, const A3& y) {
 // ------------------------------------------------------------------------------------------- container
 
 /// The sphere or ellipsoid the particles must fit in. "Clearance" = distance of a centre to the surface.
-class Container {
+class Container final : public PackingContainer {
  public:
   explicit Container(const PackingParams& p)
       : sphere_(p.shape == PackingShape::Sphere),
@@ -217,19 +218,27 @@ class Container {
     rho_min_ = e_.minCoeff() * e_.minCoeff() / e_.maxCoeff();
   }
 
-  double volume() const { return 4.0 / 3.0 * kPi * e_.prod(); }
-  double minSemiAxis() const { return e_.minCoeff(); }
-  const Vec3& semiAxes() const { return e_; }
+  double volume() const override { return 4.0 / 3.0 * kPi * e_.prod(); }
+  double largestBallRadius() const override { return e_.minCoeff(); }
+  std::string largestBallName() const override { return "smallest semi-axis"; }
+
+  /// Uniform in the unit ball (rejection), scaled by the semi-axes.
+  Vec3 randomPoint(std::mt19937_64& rng) const override {
+    for (;;) {
+      const Vec3 u(2 * uniform01(rng) - 1, 2 * uniform01(rng) - 1, 2 * uniform01(rng) - 1);
+      if (u.squaredNorm() <= 1) return u.cwiseProduct(e_);
+    }
+  }
 
   /// Distance of c to the surface, positive inside, negative outside.
-  double clearance(const Vec3& c) const {
+  double clearance(const Vec3& c) const override {
     if (sphere_) return e_.x() - c.norm();
     const double dist = (closest(c) - c).norm();
     return c.cwiseQuotient(e_).squaredNorm() <= 1 ? dist : -dist;
   }
 
   /// True iff the sphere (c, r) lies fully inside (clearance >= r), with a cheap sufficient pre-test.
-  bool holds(const Vec3& c, double r) const {
+  bool holds(const Vec3& c, double r) const override {
     if (sphere_) return c.norm() + r <= e_.x();
     return surelyHolds(c, r) || clearance(c) >= r;
   }
@@ -237,7 +246,7 @@ class Container {
   /// c itself if its sphere of radius r (< min semi-axis) lies inside, else a centre near c that does:
   /// x = p - r n (p closest surface point, n outward normal), exact when r <= the smallest radius of
   /// curvature a_min^2 / a_max (a ball that small rolls freely inside), else checked and pulled inwards.
-  Vec3 pushInside(const Vec3& c, double r) const {
+  Vec3 pushInside(const Vec3& c, double r) const override {
     const double rr = r * (1 + 1e-9);
     if (sphere_) {
       const double n = c.norm();
@@ -293,22 +302,20 @@ struct PackState {
 };
 
 /// Radii with  sum 4/3 pi r^3 = phi V,  then centres uniform inside the shape.
-PackState initialState(const PackingParams& p, const Container& box, std::mt19937_64& rng) {
+PackState initialState(int count, double radius_spread, double solid_fraction, const PackingContainer& box,
+                       std::mt19937_64& rng) {
   PackState st;
   double sum_f3 = 0;
-  for (int k = 0; k < p.count; ++k) {
-    const double f = 1 + p.radius_spread * (2 * uniform01(rng) - 1);
+  for (int k = 0; k < count; ++k) {
+    const double f = 1 + radius_spread * (2 * uniform01(rng) - 1);
     st.r.push_back(f);
     sum_f3 += f * f * f;
   }
-  const double r_mean = std::cbrt(p.solid_fraction * box.volume() / (4.0 / 3.0 * kPi * sum_f3));
+  const double r_mean = std::cbrt(solid_fraction * box.volume() / (4.0 / 3.0 * kPi * sum_f3));
   for (double& r : st.r) r *= r_mean;
   st.r_min = *std::min_element(st.r.begin(), st.r.end());
   st.r_max = *std::max_element(st.r.begin(), st.r.end());
-  while (static_cast<int>(st.x.size()) < p.count) {
-    const Vec3 u(2 * uniform01(rng) - 1, 2 * uniform01(rng) - 1, 2 * uniform01(rng) - 1);
-    if (u.squaredNorm() <= 1) st.x.push_back(u.cwiseProduct(box.semiAxes()));
-  }
+  while (static_cast<int>(st.x.size()) < count) st.x.push_back(box.randomPoint(rng));
   return st;
 }
 
@@ -334,7 +341,7 @@ void refresh(NeighbourList& nl, const PackState& st) {
 
 /// One Gauss-Seidel sweep (pairs pushed apart by omega * overlap, then wall projection).
 /// Returns the largest overlap met.
-double sweep(PackState& st, NeighbourList& nl, const Container& box, double omega) {
+double sweep(PackState& st, NeighbourList& nl, const PackingContainer& box, double omega) {
   refresh(nl, st);
   double worst = 0;
   for (const auto& [i, j] : nl.pairs) {
@@ -360,7 +367,7 @@ double maxOverlap(const std::vector<Vec3>& x, const std::vector<double>& r) {
 }
 
 /// Largest scale t <= s at which the spheres (x_i, t r_i) neither overlap nor leave the shape.
-double overlapFreeScale(const PackState& st, const Container& box) {
+double overlapFreeScale(const PackState& st, const PackingContainer& box) {
   std::vector<double> reach(st.r.size());
   for (size_t i = 0; i < reach.size(); ++i) reach[i] = st.s * st.r[i];
   double t = st.s;
@@ -385,7 +392,7 @@ struct GrowthSchedule {
 
 /// Relaxes at the current scale until the largest overlap met in a sweep is below tol (true), or gives up
 /// after max_sweeps. Counts the sweeps.
-bool relax(PackState& st, NeighbourList& nl, const Container& box, double tol, long max_sweeps, double omega,
+bool relax(PackState& st, NeighbourList& nl, const PackingContainer& box, double tol, long max_sweeps, double omega,
            long& sweeps) {
   for (long k = 0; k < max_sweeps; ++k, ++sweeps)
     if (sweep(st, nl, box, omega) < tol) return true;
@@ -395,7 +402,7 @@ bool relax(PackState& st, NeighbourList& nl, const Container& box, double tol, l
 /// Grows s from s_start to s_end, relaxing to overlaps below grow_tol s r_min after each step. A failed
 /// relaxation returns to the last relaxed configuration and retries with half the step. Returns false
 /// when jammed (step below ds_min or sweep budget spent); st is then the last relaxed configuration.
-bool grow(PackState& st, NeighbourList& nl, const Container& box, const GrowthSchedule& g, double s_end,
+bool grow(PackState& st, NeighbourList& nl, const PackingContainer& box, const GrowthSchedule& g, double s_end,
           long budget, long& sweeps) {
   st.s = g.s_start;
   if (!relax(st, nl, box, g.grow_tol * st.s * st.r_min, budget, g.omega, sweeps)) return false;
@@ -416,7 +423,7 @@ bool grow(PackState& st, NeighbourList& nl, const Container& box, const GrowthSc
 
 /// Relaxes at the current scale until no overlap above 1e-4 r_min is left at s = 1 (checked every few
 /// sweeps), or the sweep budget is spent.
-bool settle(PackState& st, NeighbourList& nl, const Container& box, const GrowthSchedule& g, long budget,
+bool settle(PackState& st, NeighbourList& nl, const PackingContainer& box, const GrowthSchedule& g, long budget,
             long& sweeps) {
   for (;;) {
     relax(st, nl, box, 0, g.check_every, g.omega, sweeps);
@@ -432,7 +439,7 @@ std::string notReached(double phi, size_t n) {
 
 /// Grows to s = 1 + overshoot and settles; shrinking to s = 1 then leaves no overlap above 1e-4 r_min.
 /// Throws InputError (naming solid_fraction and the fraction reached) when the packing jams.
-void growAndRelax(PackState& st, const Container& box, double phi, const GrowthSchedule& g) {
+void growAndRelax(PackState& st, const PackingContainer& box, double phi, const GrowthSchedule& g) {
   NeighbourList nl;
   nl.skin = 0.3 * st.r_min;
   const long budget = std::clamp(static_cast<long>(g.work / static_cast<double>(st.x.size())), g.min_sweeps,
@@ -453,15 +460,26 @@ void growAndRelax(PackState& st, const Container& box, double phi, const GrowthS
 
 // ------------------------------------------------------------------------------------------ public API
 
+std::unique_ptr<PackingContainer> makeEllipsoidContainer(const PackingParams& p) {
+  validateAxes(p);
+  return std::make_unique<Container>(p);
+}
+
 std::vector<Particle> generatePacking(const PackingParams& p) {
-  validate(p);
-  const Container box(p);
-  std::mt19937_64 rng(p.seed);
-  PackState st = initialState(p, box, rng);
-  if (st.r_max >= box.minSemiAxis())
-    throw InputError(notReached(p.solid_fraction, st.r.size()) + "the largest particle (radius " + num(st.r_max) +
-                     " m) does not fit in the shape (smallest semi-axis " + num(box.minSemiAxis()) + " m)");
-  growAndRelax(st, box, p.solid_fraction, GrowthSchedule{});
+  validateCounts(p.count, p.radius_spread, p.solid_fraction);
+  return generatePacking(*makeEllipsoidContainer(p), p.count, p.radius_spread, p.solid_fraction, p.seed);
+}
+
+std::vector<Particle> generatePacking(const PackingContainer& box, int count, double radius_spread,
+                                      double solid_fraction, std::uint64_t seed) {
+  validateCounts(count, radius_spread, solid_fraction);
+  std::mt19937_64 rng(seed);
+  PackState st = initialState(count, radius_spread, solid_fraction, box, rng);
+  if (st.r_max >= box.largestBallRadius())
+    throw InputError(notReached(solid_fraction, st.r.size()) + "the largest particle (radius " + num(st.r_max) +
+                     " m) does not fit in the shape (" + box.largestBallName() + " " + num(box.largestBallRadius()) +
+                     " m)");
+  growAndRelax(st, box, solid_fraction, GrowthSchedule{});
   std::vector<Particle> out(st.x.size());
   for (size_t k = 0; k < out.size(); ++k) out[k] = Particle{static_cast<long>(k), st.x[k], st.r[k]};
   return out;
@@ -517,6 +535,18 @@ std::vector<int> componentRoots(const Agglomerate& a) {
 }
 
 }  // namespace
+
+std::vector<int> clusterSizes(const Agglomerate& a) {
+  const int n = static_cast<int>(a.particles.size());
+  const std::vector<int> root = componentRoots(a);
+  std::vector<int> size(n, 0);
+  for (int k = 0; k < n; ++k) ++size[root[k]];
+  std::vector<int> sizes;
+  for (int s : size)
+    if (s > 0) sizes.push_back(s);
+  std::sort(sizes.rbegin(), sizes.rend());
+  return sizes;
+}
 
 int keepLargestCluster(Agglomerate& a) {
   const int n = static_cast<int>(a.particles.size());

@@ -1,16 +1,28 @@
 # One bad-input test (registered by tests/bad_input.cmake):
 #   cmake -DIBOND=<ibond> -DCASE=<case.toml> -DEXPECT=<regex> -DOUT=<dir> -P check_bad_input.cmake
-# Runs `ibond run CASE --out OUT` and passes only if ibond rejects the input cleanly: exit status exactly 2
-# (not 0, not 1, not a crash or signal), an "error: " message on stderr matching EXPECT, and no OUT directory.
-foreach(var IBOND CASE EXPECT OUT)
+#   cmake -DIBOND=<ibond> -DARGS="<subcommand and options>" -DINPUT=<tests/input> -DEXPECT=... -DOUT=... -P ...
+# Runs `ibond run CASE --out OUT` (or `ibond ARGS --out OUT`, %INPUT% in ARGS replaced by INPUT) and passes
+# only if ibond rejects the input cleanly: exit status exactly 2 (not 0, not 1, not a crash or signal), an
+# "error: " message on stderr matching EXPECT, and no OUT directory.
+foreach(var IBOND EXPECT OUT)
   if(NOT DEFINED ${var})
     message(FATAL_ERROR "check_bad_input.cmake: -D${var}=... is required")
   endif()
 endforeach()
 
+if(DEFINED ARGS)
+  string(REPLACE "%INPUT%" "${INPUT}" _args "${ARGS}")
+  separate_arguments(_args UNIX_COMMAND "${_args}")
+  set(_command "${IBOND}" ${_args} --out "${OUT}")
+elseif(DEFINED CASE)
+  set(_command "${IBOND}" run "${CASE}" --out "${OUT}")
+else()
+  message(FATAL_ERROR "check_bad_input.cmake: -DCASE=... or -DARGS=... is required")
+endif()
+
 file(REMOVE_RECURSE "${OUT}")
 execute_process(
-  COMMAND "${IBOND}" run "${CASE}" --out "${OUT}"
+  COMMAND ${_command}
   RESULT_VARIABLE rc
   OUTPUT_VARIABLE out
   ERROR_VARIABLE err
@@ -31,6 +43,6 @@ if(EXISTS "${OUT}")
 endif()
 
 if(problems)
-  message(FATAL_ERROR "bad input ${CASE} was not rejected cleanly:${problems}\n--- stderr ---\n${err}\n--- stdout ---\n${out}")
+  message(FATAL_ERROR "bad input ${CASE}${ARGS} was not rejected cleanly:${problems}\n--- stderr ---\n${err}\n--- stdout ---\n${out}")
 endif()
 message(STATUS "rejected as expected: ${err}")
