@@ -103,6 +103,7 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
                  {"time_per_breakage_event_s_median", median(walls)},
                  {"time_per_breakage_event_s_mean", mean(walls)},
                  {"relaxation_factorizations", r.relax_factorizations},
+                 {"relaxation_krylov_iterations", r.relax_krylov_iterations},
                  {"relaxation_failures", r.relax_failures},
                  {"slow_manifold_starts", r.slow_manifold_starts},
                  {"integrator_recoveries", r.recoveries}};

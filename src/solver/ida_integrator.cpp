@@ -27,7 +27,15 @@
 namespace ibond {
 namespace {
 
-constexpr double kKeepRatio = 4.0;  ///< krylov: the preconditioner is kept while c_j stays within this factor
+/// krylov: the preconditioner is kept while c_j stays within this factor of its c_f. In the quasi-static mode c_j
+/// only enters the Maxwell rows (c_j + 1/tau on their diagonal) and the free modes, two clusters GMRES resolves in
+/// a few iterations: measured on the N = 1000 agglomerate loaded to 0.8 um, 4 instead of 12 integrator
+/// factorisations with 100 instead of 4, and the same force to 1e-5 of the peak.
+constexpr double kKeepRatio = 100.0;
+/// krylov: ... and while GMRES needs at most this many iterations per Newton iteration since the factorisation
+/// (evaluated once 3 Newton iterations have been made on it); a stale preconditioner (a topology change since, many
+/// contacts made) is refactored rather than paid for in KLU solves.
+constexpr double kSlowKrylovPerNewton = 4.0;
 constexpr int kKrylovDim = 20;      ///< krylov: GMRES Krylov subspace dimension
 
 class IdaIntegrator final : public Integrator {
@@ -116,7 +124,11 @@ class IdaIntegrator final : public Integrator {
     preconditioner_factorizations_ = 0;
     setState(t, y);
     call(IDAReInit(mem_, t, y_.get(), yp_.get()), "IDAReInit");
-    have_preconditioner_ = false;  // the topology may have changed: refactor at the first setup
+    // The pattern is fixed for the run (broken bonds stay as explicit zeros): the kept preconditioner stays valid
+    // across a re-initialisation; a topology change shows up as slow GMRES or a Newton failure and refactors it.
+    ncf_at_factor_ = 0;
+    nli_at_factor_ = 0;
+    nni_at_factor_ = 0;
     if (q_) {
       std::copy(q, q + opt_.num_quadratures, N_VGetArrayPointer(q_.get()));
       call(IDAQuadReInit(mem_, q_.get()), "IDAQuadReInit");
@@ -222,8 +234,13 @@ class IdaIntegrator final : public Integrator {
     IdaIntegrator* s = self(p);
     long ncf = 0;
     IDAGetNumNonlinSolvConvFails(s->mem_, &ncf);
+    long nli = 0, nni = 0;
+    IDAGetNumLinIters(s->mem_, &nli);
+    IDAGetNumNonlinSolvIters(s->mem_, &nni);
+    const long newton_since = nni - s->nni_at_factor_;
+    const bool slow = newton_since >= 3 && double(nli - s->nli_at_factor_) > kSlowKrylovPerNewton * double(newton_since);
     const bool keep = s->have_preconditioner_ && cj < kKeepRatio * s->cj_factor_ &&
-                      cj > s->cj_factor_ / kKeepRatio && ncf == s->ncf_at_factor_;
+                      cj > s->cj_factor_ / kKeepRatio && ncf == s->ncf_at_factor_ && !slow;
     if (keep) return 0;
     if (const int r = s->newtonMatrix(t, y, cj, SUNSparseMatrix_Data(s->A_.get())); r != 0) return r;
     const int flag = SUNLinSolSetup(s->ls_.get(), s->A_.get());
@@ -231,6 +248,8 @@ class IdaIntegrator final : public Integrator {
     s->have_preconditioner_ = true;
     s->cj_factor_ = cj;
     s->ncf_at_factor_ = ncf;
+    s->nli_at_factor_ = nli;
+    s->nni_at_factor_ = nni;
     ++s->preconditioner_factorizations_;
     return 0;
   }
@@ -263,6 +282,7 @@ class IdaIntegrator final : public Integrator {
   // krylov: the kept preconditioner (KLU factorisation of A_ = J - c_f I)
   bool have_preconditioner_ = false;
   double cj_factor_ = 0;
+  long nli_at_factor_ = 0, nni_at_factor_ = 0;
   long ncf_at_factor_ = 0, preconditioner_factorizations_ = 0;
 };
 

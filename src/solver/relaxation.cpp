@@ -17,8 +17,12 @@ constexpr double kMinBacktrack = 0.125;  // (exact in binary)
 /// the convergence test looks at the residual velocity only, and with 1e-4 the soft modes were left unrelaxed
 /// (small force, large remaining displacement), so the cascades of the default case broke 5 bonds instead of the
 /// 25 of the direct solves; with 1e-8 they broke 25.
-constexpr int kKrylovDim = 10;
+constexpr int kKrylovDim = 40;
 constexpr double kKrylovTol = 1e-8;
+/// Once GMRES needs more iterations than this on the kept factorisation, the next fresh step factorises (a
+/// factorisation costs ~60 KLU solves at N = 1000). Measured on the N = 1000 agglomerate loaded to 2 um (4 breakage
+/// events, 16 bonds), Krylov dimension 10 without this rule -> 40 with it (and the integrator keeping its preconditioner, ida_integrator.cpp): 67 s instead of 113 s of CPU time.
+constexpr int kKrylovRefactorIters = 12;
 }  // namespace
 
 Relaxer::Relaxer(System& sys, double rtol, std::vector<double> atol, const std::string& klu_ordering,
@@ -74,6 +78,11 @@ bool Relaxer::krylovSolve(double t, const double* y, double dtau, double* x) {
   N_VConst(0.0, gx_.get());
   check(SUNLinSolSetup(gmres_.get(), nullptr), "SUNLinSolSetup (relaxation GMRES)");
   const int flag = SUNLinSolSolve(gmres_.get(), nullptr, gx_.get(), gb_.get(), kKrylovTol * std::sqrt(bnorm));
+  const int iters = SUNLinSolNumIters(gmres_.get());
+  krylov_iterations_ += iters;
+  // A factorisation costs about as much as kKrylovRefactorIters KLU solves: once GMRES needs more, the kept one
+  // is too stale to be worth keeping (the next fresh step factorises).
+  stale_factor_ = iters > kKrylovRefactorIters;
   if (flag != 0) return false;  // not converged (SUNLS_RES_REDUCED, ...) or failed: refactorise instead
   const double* r = N_VGetArrayPointer(gx_.get());
   std::copy(r, r + n, x);
@@ -109,6 +118,7 @@ void Relaxer::factor(double t, const double* y, double dtau, bool jacobian_curre
   check(SUNLinSolSetup(ls_.get(), A_.get()), "SUNLinSolSetup (relaxation KLU factorisation)");
   dtau_ = dtau;
   have_factor_ = true;
+  stale_factor_ = false;
 }
 
 void Relaxer::solve(double* x) {
@@ -121,6 +131,7 @@ void Relaxer::solve(double* x) {
 RelaxationStats Relaxer::relax(double t, double* y, double h_ref, double tol, int max_iter) {
   RelaxationStats st;
   const Index n = sys_.size();
+  krylov_iterations_ = 0;
   particleRhs(t, y, f_.data());
   double res = norm(f_.data(), y, h_ref);
   double dtau = h_ref;   // the pseudo-time step of the next factorisation
@@ -133,7 +144,7 @@ RelaxationStats Relaxer::relax(double t, double* y, double h_ref, double tol, in
     }
     ++st.iterations;
     const bool fresh = refactor;
-    const bool tried_krylov = fresh && krylov_ && have_factor_;
+    const bool tried_krylov = fresh && krylov_ && have_factor_ && !stale_factor_;
     bool by_krylov = false;
     if (tried_krylov) {
       for (Index k = 0; k < n; ++k) delta[k] = dtau * f_[k];
@@ -186,6 +197,7 @@ RelaxationStats Relaxer::relax(double t, double* y, double h_ref, double tol, in
     }
   }
   st.residual = res;
+  st.krylov_iterations = krylov_iterations_;
   return st;
 }
 

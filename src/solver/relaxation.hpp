@@ -29,6 +29,7 @@ namespace ibond {
 struct RelaxationStats {
   int iterations = 0;
   int factorizations = 0;
+  long krylov_iterations = 0;  ///< GMRES iterations (each one KLU solve)
   bool converged = false;
   double residual = 0;  ///< final || h_ref f_s ||_WRMS
 };
@@ -68,7 +69,9 @@ class Relaxer {
   bool chord_steps_ = true;
   bool krylov_ = false;
   bool have_factor_ = false;
-  double dtau_krylov_ = 0;  // dtau of the matrix GMRES applies
+  bool stale_factor_ = false;  // the last GMRES solve on the kept factorisation was slow: refactor next
+  double dtau_krylov_ = 0;
+  long krylov_iterations_ = 0;  // dtau of the matrix GMRES applies
   LinSolPtr gmres_;
   VectorPtr gx_, gb_;
 };

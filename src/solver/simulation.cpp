@@ -327,6 +327,7 @@ class Runner {
         const RelaxationStats rs = relaxer_->relax(t, y_.data(), h_ref);
         cost.relax_iterations += rs.iterations;
         R_.relax_factorizations += rs.factorizations;
+        R_.relax_krylov_iterations += rs.krylov_iterations;
         if (!rs.converged) {  // keep the unrelaxed state: the integrator resolves the transient
           y_ = y_before;
           ++R_.relax_failures;

@@ -102,6 +102,7 @@ struct RunResult {
   double wall_s = 0;
   double explicit_step_s = 0;
   long relax_factorizations = 0;
+  long relax_krylov_iterations = 0;  ///< GMRES iterations of the event relaxations (each one KLU solve)
   long relax_failures = 0;  ///< event relaxations that did not converge (state kept unrelaxed)
   long slow_manifold_starts = 0;  ///< breakage events restarted on the slow manifold (relaxation.hpp)
   double first_break_plate_force = std::numeric_limits<double>::quiet_NaN();  ///< at the first breakage [N]
