@@ -453,6 +453,8 @@ void growAndRelax(PackState& st, const Container& box, double phi, const GrowthS
 
 // ------------------------------------------------------------------------------------------ public API
 
+double shapeClearance(const PackingParams& p, const Vec3& c) { return Container(p).clearance(c); }
+
 std::vector<Particle> generatePacking(const PackingParams& p) {
   validate(p);
   const Container box(p);

@@ -30,6 +30,9 @@ struct PackingParams {
 /// Dense random packing; particle ids are 0..N-1. Throws InputError for impossible parameters.
 std::vector<Particle> generatePacking(const PackingParams& p);
 
+/// Distance of c to the surface of the packing's shape (centred at the origin), positive inside, negative outside.
+double shapeClearance(const PackingParams& p, const Vec3& c);
+
 /// All index pairs (i < j) whose surface gap is below gap_ratio * (r_i + r_j) (negative gap = overlap),
 /// found with a cell list. Sorted by (i, j).
 std::vector<std::pair<int, int>> pairsWithGapBelow(const std::vector<Particle>& particles, double gap_ratio);

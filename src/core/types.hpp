@@ -22,10 +22,23 @@ struct BondSpec {
   double radius = 0;  ///< bond (cylinder) radius R_b [m]
 };
 
+/// A rigid multi-sphere body (core/clump.hpp): member spheres at t = 0 (world frame) and the mass properties of
+/// their union per unit density.
+struct Clump {
+  std::vector<Vec3> centres;      ///< member centres at t = 0 [m]
+  std::vector<double> radii;      ///< member radii [m]
+  double volume_m3 = 0;           ///< volume of the union [m^3]
+  Vec3 centroid{0, 0, 0};         ///< centroid of the union at t = 0 [m]
+  Mat3 second_moment_m5 = Mat3::Zero();  ///< J = integral of (|r|^2 I - r r^T) dV about the centroid [m^5]; I = rho J
+};
+
 /// Primary particles and their bonds at t = 0 (stress-free reference configuration).
+/// With clumps (the multisphere representation), particles[k] is clump k's body: id, x = its centroid, radius =
+/// its bounding radius (outputs only); there are no bonds.
 struct Agglomerate {
   std::vector<Particle> particles;
   std::vector<BondSpec> bonds;
+  std::vector<Clump> clumps;  ///< empty: every particle is a plain sphere
 };
 
 }  // namespace ibond

@@ -7,6 +7,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "core/clump.hpp"
 #include "core/errors.hpp"
 #include "core/packing.hpp"
 #include "io/csv.hpp"
@@ -17,6 +18,26 @@ Agglomerate loadAgglomerate(const Case& c, AgglomerateReport* report) {
   const AgglomerateInput& in = c.agglomerate;
   AgglomerateReport r;
   Agglomerate a;
+  if (in.representation == Representation::Multisphere) {
+    Clump clump;
+    if (in.clump_csv) {
+      r.source = in.clump_csv->string();
+      std::vector<Vec3> centres;
+      std::vector<double> radii;
+      readClumpCsv(*in.clump_csv, centres, radii);
+      validateClump(centres, radii, r.source);
+      clump = unionMassProperties(centres, radii);
+    } else {
+      r.source = c.file.string() + ": agglomerate.clump_spheres";
+      r.generated = true;
+      clump = clumpFillingShape(*in.generate, in.clump_spheres, in.clump_fill_grid);
+      const Vec3& e = in.generate->semi_axes;
+      r.envelope_volume_m3 = 4.0 / 3.0 * 3.141592653589793 * e.x() * e.y() * e.z();
+    }
+    r.clump_members = static_cast<int>(clump.radii.size());
+    if (report) *report = r;
+    return clumpAgglomerate(clump);
+  }
   if (in.particles_csv) {
     r.source = in.particles_csv->string();
     a.particles = readParticlesCsv(*in.particles_csv);
@@ -45,6 +66,10 @@ Agglomerate loadAgglomerate(const Case& c, AgglomerateReport* report) {
 ZExtent zExtent(const Agglomerate& a) {
   if (a.particles.empty()) throw std::invalid_argument("zExtent: empty agglomerate");
   ZExtent e{std::numeric_limits<double>::infinity(), -std::numeric_limits<double>::infinity()};
+  for (const Clump& k : a.clumps)  // a multi-sphere body: the extent of its members
+    for (std::size_t m = 0; m < k.radii.size(); ++m)
+      e.bottom = std::min(e.bottom, k.centres[m].z() - k.radii[m]), e.top = std::max(e.top, k.centres[m].z() + k.radii[m]);
+  if (!a.clumps.empty()) return e;
   for (const Particle& p : a.particles) {
     e.bottom = std::min(e.bottom, p.x.z() - p.radius);
     e.top = std::max(e.top, p.x.z() + p.radius);

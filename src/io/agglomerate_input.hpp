@@ -13,6 +13,8 @@ struct AgglomerateReport {
   bool gap_rule_bonds = false;    ///< bonds made by the gap rule (no bonds_csv)
   int removed_particles = 0;      ///< generated only: particles outside the largest bonded cluster
   std::string source;             ///< particles file, or "<case>: agglomerate.generate"
+  int clump_members = 0;          ///< multisphere: member spheres of the clump
+  double envelope_volume_m3 = 0;  ///< multisphere filled from [agglomerate.generate]: 4/3 pi a b c
 };
 
 /// Reads the CSVs or generates the packing (bonds by the gap rule when there is no bonds_csv; a generated

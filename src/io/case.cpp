@@ -156,6 +156,21 @@ PackingParams readGenerate(const Source& src, const toml::table& t) {
   return p;
 }
 
+/// representation = "multisphere": exactly one of clump_csv and clump_spheres (which fills the shape of
+/// [agglomerate.generate]); no particles_csv / bonds_csv.
+void readMultisphere(const Source& src, const toml::table& t, const AgglomerateInput& a) {
+  const std::string one = "give exactly one of clump_csv and clump_spheres (with [agglomerate.generate] for the shape)";
+  for (const char* key : {"particles_csv", "bonds_csv"})
+    if (t.contains(key))
+      src.fail(lineOf(*t.get(key)), std::string("agglomerate.") + key, "not used with representation = \"multisphere\"; " + one);
+  if (a.clump_csv && t.contains("clump_spheres"))
+    src.fail(lineOf(*t.get("clump_spheres")), "agglomerate.clump_spheres", "conflicts with agglomerate.clump_csv; " + one);
+  if (!a.clump_csv && !t.contains("clump_spheres")) src.fail(lineOf(t), "agglomerate", "multisphere: no clump; " + one);
+  if (t.contains("clump_spheres") && !a.generate)
+    src.fail(lineOf(*t.get("clump_spheres")), "agglomerate.clump_spheres",
+             "needs [agglomerate.generate] (its shape and semi-axes are the envelope the spheres fill)");
+}
+
 void readAgglomerate(const Source& src, const toml::table& t, const fs::path& base, AgglomerateInput& a) {
   readTable(src, t, "agglomerate.",
             {
@@ -165,7 +180,20 @@ void readAgglomerate(const Source& src, const toml::table& t, const fs::path& ba
                 real("bond_radius_ratio", "1", leftOpen(0, 1), a.bond_radius_ratio),
                 real("overlap_tolerance", "1", kFraction, a.overlap_tolerance),
                 table("generate", [&](const toml::table& g) { a.generate = readGenerate(src, g); }),
+                choice<Representation>("representation",
+                                       {{"bonded", Representation::Bonded}, {"multisphere", Representation::Multisphere}},
+                                       a.representation),
+                path("clump_csv", base, a.clump_csv),
+                integer("clump_spheres", closed(1, 1000), a.clump_spheres),
+                integer("clump_fill_grid", closed(8, 128), a.clump_fill_grid),
             });
+  if (a.representation == Representation::Multisphere) {
+    readMultisphere(src, t, a);
+    return;
+  }
+  for (const char* key : {"clump_csv", "clump_spheres", "clump_fill_grid"})
+    if (t.contains(key))
+      src.fail(lineOf(*t.get(key)), std::string("agglomerate.") + key, "only with representation = \"multisphere\"");
   const std::string one = "give exactly one of particles_csv and [agglomerate.generate]";
   if (a.particles_csv && a.generate)
     src.fail(lineOf(*t.get("generate")), "agglomerate.generate", "conflicts with agglomerate.particles_csv; " + one);

@@ -22,7 +22,14 @@
 
 namespace ibond {
 
+/// How the agglomerate is represented: bonded primary particles (BPM) or one rigid multi-sphere clump.
+enum class Representation { Bonded, Multisphere };
+
 struct AgglomerateInput {
+  Representation representation = Representation::Bonded;
+  std::optional<std::filesystem::path> clump_csv;  ///< multisphere: members x_m,y_m,z_m,radius_m
+  int clump_spheres = 0;                           ///< multisphere: members filling the [agglomerate.generate] shape
+  int clump_fill_grid = 32;                        ///< grid points along the longest axis of that fill
   std::optional<std::filesystem::path> particles_csv;  ///< absolute (resolved against the case file's folder)
   std::optional<std::filesystem::path> bonds_csv;      ///< absent: gap rule
   std::optional<PackingParams> generate;               ///< exactly one of particles_csv / generate

@@ -144,6 +144,17 @@ std::vector<Particle> readParticlesCsv(const fs::path& path) {
   return out;
 }
 
+void readClumpCsv(const fs::path& path, std::vector<Vec3>& centres, std::vector<double>& radii) {
+  const CsvFile csv(path, "clump", {"x_m", "y_m", "z_m", "radius_m"});
+  for (const auto& row : csv.rows()) {
+    centres.emplace_back(csv.real(row, "x_m"), csv.real(row, "y_m"), csv.real(row, "z_m"));
+    radii.push_back(csv.real(row, "radius_m"));
+    if (!(radii.back() > 0))
+      csv.fail(row.line, fmt::format("radius_m: {} must be > 0 (allowed: (0, inf) m)", radii.back()));
+  }
+  if (centres.empty()) throw InputError(fmt::format("{}: no member spheres (only a header)", csv.name()));
+}
+
 std::vector<BondSpec> readBondsCsv(const fs::path& path, const std::vector<Particle>& particles) {
   const CsvFile csv(path, "bonds", {"i", "j", "radius_m"});
   std::map<long, int> index;

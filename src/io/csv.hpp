@@ -18,6 +18,9 @@ namespace ibond {
 /// non-integer id, radius <= 0, duplicate id, no particle rows.
 std::vector<Particle> readParticlesCsv(const std::filesystem::path& path);
 
+/// clump.csv (multi-sphere clump members): header with x_m,y_m,z_m,radius_m. Errors as readParticlesCsv (no ids).
+void readClumpCsv(const std::filesystem::path& path, std::vector<Vec3>& centres, std::vector<double>& radii);
+
 /// Maps ids to indices into `particles`. Errors: unknown id, self-bond (i == j), duplicate bond (either
 /// order), radius <= 0 or larger than min(r_i, r_j). A header-only file gives no bonds.
 std::vector<BondSpec> readBondsCsv(const std::filesystem::path& path, const std::vector<Particle>& particles);

@@ -6,6 +6,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <Eigen/Eigenvalues>
+
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
 #include "io/load_cell.hpp"
@@ -197,13 +199,36 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
   return j;
 }
 
+nlohmann::json clumpSummary(const Case& c, const Agglomerate& a) {
+  const Clump& k = a.clumps.front();
+  const double rho = c.material.density_kg_m3;
+  const Eigen::SelfAdjointEigenSolver<Mat3> eig(rho * k.second_moment_m5);
+  nlohmann::json j;
+  j["bodies"] = a.clumps.size();
+  j["members"] = k.radii.size();
+  j["volume_m3"] = k.volume_m3;
+  j["mass_kg"] = rho * k.volume_m3;
+  j["principal_inertia_kg_m2"] = {eig.eigenvalues()[0], eig.eigenvalues()[1], eig.eigenvalues()[2]};
+  double sum = 0;
+  for (double r : k.radii) sum += 4.0 / 3.0 * 3.141592653589793 * r * r * r;
+  j["sum_of_member_volumes_m3"] = sum;
+  if (const auto& g = c.agglomerate.generate; g && c.agglomerate.clump_spheres > 0) {
+    const double Ve = 4.0 / 3.0 * 3.141592653589793 * g->semi_axes.prod();
+    j["envelope_volume_m3"] = Ve;
+    j["volume_error_vs_envelope"] = k.volume_m3 / Ve - 1;
+  }
+  return j;
+}
+
 void writeOutputs(const std::filesystem::path& dir, const Case& c, const Agglomerate& a, const System& sys,
                   const std::vector<Segment>& segs, const RunResult& r) {
   std::filesystem::create_directories(dir);
   writeFileAtomic(dir / "force_displacement.csv", forceDisplacementCsv(r, c.rig));
   writeFileAtomic(dir / "events.csv", eventsCsv(r));
   writeFileAtomic(dir / "steps.csv", stepsCsv(r));
-  writeFileAtomic(dir / "solver_stats.json", runSummary(c, sys, segs, r).dump(2) + "\n");
+  nlohmann::json summary = runSummary(c, sys, segs, r);
+  if (!a.clumps.empty()) summary["clump"] = clumpSummary(c, a);
+  writeFileAtomic(dir / "solver_stats.json", summary.dump(2) + "\n");
   std::string parts = "id,x_m,y_m,z_m,radius_m\n";
   const int D = sys.dofs();
   for (int p = 0; p < sys.numParticles(); ++p) {

@@ -397,7 +397,7 @@ class Runner {
       const auto [i, j] = sys_.pairEnds(r.index);
       R_.events.push_back({t, sys_.plate().displacement(t), kind, ids[i], ids[j], "particle", 0, 0, 0});
     } else {
-      R_.events.push_back({t, sys_.plate().displacement(t), kind, ids[r.index], -1,
+      R_.events.push_back({t, sys_.plate().displacement(t), kind, ids[sys_.wallBody(r.index)], -1,
                            r.kind == RootKind::PinContact ? "pin" : "plate", 0, 0, 0});
     }
   }
@@ -406,7 +406,7 @@ class Runner {
     const auto& ids = sys_.particleIds();
     const bool pair = r.kind == RootKind::PairSwitch || r.kind == RootKind::PairBridge;
     const bool pin = r.kind == RootKind::PinSwitch || r.kind == RootKind::PinBridge;
-    const auto [i, j] = pair ? sys_.pairEnds(r.index) : std::make_pair(r.index, -1);
+    const auto [i, j] = pair ? sys_.pairEnds(r.index) : std::make_pair(sys_.wallBody(r.index), -1);
     R_.events.push_back({t, sys_.plate().displacement(t), what, ids[i], j < 0 ? -1 : ids[j],
                          pair ? "particle" : pin ? "pin" : "plate", 0, 0, 0});
   }

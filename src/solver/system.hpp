@@ -200,6 +200,14 @@ class System {
   std::pair<int, int> pairEnds(int k) const { return {ci_[k], cj_[k]}; }
   int numPairCandidates() const { return static_cast<int>(ci_.size()); }
   double radius(int p) const { return r_[p]; }
+  /// Wall (pin, plate) contacts: one per particle, or one per member sphere of a clump (system_clump.cpp).
+  int numWallContacts() const { return static_cast<int>(pin_law_.size()); }
+  /// The particle (body) of wall contact k.
+  int wallBody(int k) const { return clump_ ? mbody_[k] : k; }
+  bool hasClumps() const { return clump_; }
+  /// World-frame inertia tensor of body p at state y [kg m^2] (a sphere: I_p times the identity).
+  Mat3 inertiaTensor(int p, const double* y) const;
+  double mass(int p) const { return m_[p]; }
 
  private:
   struct Slots;  // CSC slots of one two-particle interaction
@@ -228,6 +236,16 @@ class System {
   void resetLoads();
   template <class Tally>
   void accumulateLoads(double t, const double* y, double* ydot, Tally& tally);
+
+  // Multi-sphere clumps (system_clump.cpp; equations in models/rigid_body.hpp).
+  void checkClumpConfig(const Agglomerate& a, const SystemConfig& cfg) const;
+  void addClumpBody(const Clump& c, double rho, double Estar_pin, double Estar_plate, double zeta);
+  void rebaseClumps(const double* y);
+  /// Centre and velocity of wall contact k's sphere (inertial: from v, omega; quasi-static: from ydot if given).
+  std::pair<Vec3, Vec3> wallSphere(int k, const double* y, const double* ydot) const;
+  void clumpWallJacobian(double t, const double* y, double* vals);
+  void clumpEulerRates(const double* y, double* ydot) const;
+  void clumpEulerJacobian(const double* y, double* vals) const;
 
   SolverMode mode_;
   int D_;
@@ -280,6 +298,12 @@ class System {
   std::vector<Index> slots_;        // per interaction, stride kSlotStride (bonds first, then pairs)
   std::vector<Index> diag_slots_;   // per particle, D entries
   std::vector<RootId> roots_;
+  // clumps (clump_): per wall contact its body, sphere radius and arm c_m = R_ref s_m; per body I_ref, I_ref^-1
+  bool clump_ = false;
+  std::vector<int> mbody_;
+  std::vector<double> mr_;
+  std::vector<Vec3> marm_;
+  std::vector<Mat3> Iref_, Iinv_;
   // scratch
   std::vector<Vec3> F_, T_;
 };

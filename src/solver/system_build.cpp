@@ -23,10 +23,16 @@ System::System(const Agglomerate& a, const SystemConfig& cfg)
   const double Estar_pin = effectiveModulus(Ep, nup, cfg.pin.youngs_modulus_Pa, cfg.pin.poisson_ratio);
   const double Estar_plate = effectiveModulus(Ep, nup, cfg.plate.youngs_modulus_Pa, cfg.plate.poisson_ratio);
   const double Estar_pp = effectiveModulus(Ep, nup, Ep, nup);
+  clump_ = !a.clumps.empty();
+  if (clump_) checkClumpConfig(a, cfg);  // system_clump.cpp
   for (const Particle& p : a.particles) {
     ids_.push_back(p.id);
     r_.push_back(p.radius);
     x0_.push_back(p.x);
+    if (clump_) {  // a rigid multi-sphere body: mass properties of the union, one wall contact per member
+      addClumpBody(a.clumps[ids_.size() - 1], rho, Estar_pin, Estar_plate, zeta_c);
+      continue;
+    }
     const double m = rho * 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius, 3);
     m_.push_back(m);
     inertia_.push_back(0.4 * m * p.radius * p.radius);
@@ -76,9 +82,10 @@ System::System(const Agglomerate& a, const SystemConfig& cfg)
     std::vector<std::pair<int, int>> bonded;
     for (int b = 0; b < numBonds(); ++b) bonded.emplace_back(std::min(bi_[b], bj_[b]), std::max(bi_[b], bj_[b]));
     std::sort(bonded.begin(), bonded.end());
-    for (const auto& [i, j] : pairsWithGapBelow(a.particles, cfg.contact_search_gap_ratio))
-      if (!std::binary_search(bonded.begin(), bonded.end(), std::make_pair(i, j)))
-        ci_.push_back(i), cj_.push_back(j), cbond_.push_back(-1);
+    if (!clump_)  // no clump–clump contacts (README, multi-sphere clumps)
+      for (const auto& [i, j] : pairsWithGapBelow(a.particles, cfg.contact_search_gap_ratio))
+        if (!std::binary_search(bonded.begin(), bonded.end(), std::make_pair(i, j)))
+          ci_.push_back(i), cj_.push_back(j), cbond_.push_back(-1);
   }
   for (std::size_t k = 0; k < ci_.size(); ++k) {
     const double ri = r_[ci_[k]], rj = r_[cj_[k]], mi = m_[ci_[k]], mj = m_[cj_[k]];
@@ -120,12 +127,11 @@ System::System(const Agglomerate& a, const SystemConfig& cfg)
 
   for (int b = 0; b < numBonds(); ++b) roots_.push_back({RootKind::BondTensile, b});
   for (int b = 0; b < numBonds(); ++b) roots_.push_back({RootKind::BondShear, b});
-  if (cfg.walls) {
-    for (int p = 0; p < np; ++p) roots_.push_back({RootKind::PinContact, p});
-    for (int p = 0; p < np; ++p) roots_.push_back({RootKind::PlateContact, p});
-  }
+  const int nwc = numWallContacts();  // per particle, or per clump member
+  for (int p = 0; p < nwc; ++p) roots_.push_back({RootKind::PinContact, p});
+  for (int p = 0; p < nwc; ++p) roots_.push_back({RootKind::PlateContact, p});
   for (int k = 0; k < static_cast<int>(ci_.size()); ++k) roots_.push_back({RootKind::PairContact, k});
-  touching_.assign((cfg.walls ? 2 * Index(np) : 0) + Index(ci_.size()), 0);  // set from the state by syncContacts
+  touching_.assign(2 * Index(nwc) + Index(ci_.size()), 0);  // set from the state by syncContacts
   for (int p = 0; p < np; ++p) roots_.push_back({RootKind::Rebase, p});
   for (int b : plastic_) {
     for (int g = 0; g < 4; ++g) roots_.push_back({RootKind::BondYield, 4 * b + g});
@@ -140,9 +146,8 @@ System::System(const Agglomerate& a, const SystemConfig& cfg)
   }
   auto contactRootSet = [&](RootKind pair, RootKind pin, RootKind plate) {
     for (int k = 0; k < static_cast<int>(ci_.size()); ++k) roots_.push_back({pair, k});
-    if (!cfg.walls) return;
-    for (int p = 0; p < np; ++p) roots_.push_back({pin, p});
-    for (int p = 0; p < np; ++p) roots_.push_back({plate, p});
+    for (int p = 0; p < nwc; ++p) roots_.push_back({pin, p});
+    for (int p = 0; p < nwc; ++p) roots_.push_back({plate, p});
   };
   if (ncm_.hasSwitch()) contactRootSet(RootKind::PairSwitch, RootKind::PinSwitch, RootKind::PlateSwitch);
   if (ncm_.bridge) contactRootSet(RootKind::PairBridge, RootKind::PinBridge, RootKind::PlateBridge);
@@ -262,6 +267,7 @@ void System::rebase(double* y) {
     r.ct_j = rotateByGibbs<double>(gj, r.ct_j);
   }
   if (friction_) reanchorFriction(y);  // needs the orientations before the reset
+  if (clump_) rebaseClumps(y);
   for (int p = 0; p < numParticles(); ++p)
     for (int k = 3; k < 6; ++k) y[Index(p) * D_ + k] = 0.0;
 }
@@ -274,8 +280,8 @@ double System::explicitCriticalStep() const {
     kmax = std::max({kmax, k[0], k[1]});
   }
   if (kmax == 0)  // no bonds: the Hertz stiffness of a wall contact at 1 % overlap of the smallest particle
-    for (std::size_t p = 0; p < r_.size(); ++p)
-      kmax = std::max(kmax, 2 * plate_law_.at(p).Estar * std::sqrt(r_[p] * 0.01 * r_[p]));
+    for (const HertzLaw& h : plate_law_)  // R* = the sphere's (member's) radius
+      kmax = std::max(kmax, 2 * h.Estar * std::sqrt(h.Rstar * 0.01 * h.Rstar));
   return std::sqrt(mmin / kmax);
 }
 

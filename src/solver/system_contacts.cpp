@@ -85,7 +85,7 @@ std::pair<double, double> System::contactDeltaRate(const RootId& r, double t, co
                                                     const double* ydot) const {
   const bool inertial = D_ == 12;
   auto vel = [&](int p) { return inertial ? Vec3(Map3(y + Index(p) * D_ + 6)) : Vec3(Map3(ydot + Index(p) * D_)); };
-  const bool want_rate = inertial || ydot;
+  const bool want_rate = inertial || ydot;  // (wallSphere: the same rates for the wall contacts)
   switch (r.kind) {
     case RootKind::PairSwitch:
     case RootKind::PairBridge: {
@@ -96,13 +96,15 @@ std::pair<double, double> System::contactDeltaRate(const RootId& r, double t, co
     }
     case RootKind::PinSwitch:
     case RootKind::PinBridge: {
-      const auto c = pinContact<double>(Map3(y + Index(r.index) * D_), r_[r.index], pin_.center_x_m, pin_.center_y_m,
-                                        pin_.radius_m, *pin_.top_z_m);
-      return {c.delta, want_rate ? -c.normal.dot(vel(r.index)) : 0.0};
+      const auto [x, v] = wallSphere(r.index, y, ydot);
+      const auto c = pinContact<double>(x, pin_law_[r.index].Rstar, pin_.center_x_m, pin_.center_y_m, pin_.radius_m,
+                                        *pin_.top_z_m);
+      return {c.delta, want_rate ? -c.normal.dot(v) : 0.0};
     }
     default: {  // plate
-      const auto c = plateContact<double>(Map3(y + Index(r.index) * D_), r_[r.index], plateZ(t));
-      return {c.delta, want_rate ? -c.normal.dot(vel(r.index) - Vec3(0, 0, -plate_.v)) : 0.0};
+      const auto [x, v] = wallSphere(r.index, y, ydot);
+      const auto c = plateContact<double>(x, plate_law_[r.index].Rstar, plateZ(t));
+      return {c.delta, want_rate ? -c.normal.dot(v - Vec3(0, 0, -plate_.v)) : 0.0};
     }
   }
 }
@@ -117,16 +119,14 @@ void System::contactRoots(double t, const double* y, double* g) const {
     const_cast<System*>(this)->rhs(t, y, rate_scratch_.data());
     ydot = rate_scratch_.data();
   }
-  const int np = numParticles();
-  const bool walls = !pin_law_.empty();
+  const int nwc = numWallContacts();
   auto eachContact = [&](RootKind pair, RootKind pin, RootKind plate, auto&& fn) {
     for (int k = 0; k < numPairCandidates(); ++k) {
       const bool bonded = cbond_[k] >= 0 && alive_[cbond_[k]];
       *g++ = bonded ? 1.0 : fn(RootId{pair, k}, pair_law_[k], pair_cs_[k], r_[ci_[k]] + r_[cj_[k]]);
     }
-    if (!walls) return;
-    for (int p = 0; p < np; ++p) *g++ = fn(RootId{pin, p}, pin_law_[p], pin_cs_[p], r_[p]);
-    for (int p = 0; p < np; ++p) *g++ = fn(RootId{plate, p}, plate_law_[p], plate_cs_[p], r_[p]);
+    for (int p = 0; p < nwc; ++p) *g++ = fn(RootId{pin, p}, pin_law_[p], pin_cs_[p], pin_law_[p].Rstar);
+    for (int p = 0; p < nwc; ++p) *g++ = fn(RootId{plate, p}, plate_law_[p], plate_cs_[p], plate_law_[p].Rstar);
   };
   if (sw)
     eachContact(RootKind::PairSwitch, RootKind::PinSwitch, RootKind::PlateSwitch,

@@ -2,6 +2,7 @@
 // (equations in system.hpp; force laws in models/).
 #include <cmath>
 
+#include "models/rigid_body.hpp"
 #include "models/rotation.hpp"
 #include "solver/system.hpp"
 #include "solver/system_slots.hpp"
@@ -63,12 +64,14 @@ void System::accumulateLoads(double t, const double* y, double* ydot, Tl& tally)
   }
 
   pin_fz_ = 0;
+  // vs: velocity of the sphere's centre (inertial mode); arm: its offset from the body's centroid (clumps) or null
   auto wallLoad = [&](int p, const HertzLaw& law, const ContactState& st, const ContactGeometry<double>& c,
-                      double wall_vz, bool is_pin) {
+                      const Vec3& vs, double wall_vz, bool is_pin, const Vec3* arm) {
     if (!(c.delta > -contactReach(ncm_, law, st))) return;
-    const double rate = inertial ? -c.normal.dot(vel(p) - Vec3(0, 0, wall_vz)) : 0.0;
+    const double rate = inertial ? -c.normal.dot(vs - Vec3(0, 0, wall_vz)) : 0.0;
     const double F = normalForce<double>(ncm_, law, st, c.delta, rate);
     F_[p] += F * c.normal;
+    if (arm) T_[p] += arm->cross(F * c.normal);
     if (is_pin) pin_fz_ += F * c.normal.z();
     if constexpr (kTally) {
       (is_pin ? tally.pin_force : tally.plate_force) += is_pin ? F * c.normal.z() : F;
@@ -77,13 +80,27 @@ void System::accumulateLoads(double t, const double* y, double* ydot, Tl& tally)
       tally.contacts += (c.delta > 0 || F != 0.0);
     }
   };
-  if (!pin_law_.empty()) {
+  if (!pin_law_.empty() && !clump_) {
     const double zp = plateZ(t), zt = pinTopZ(y);
     for (int p = 0; p < np; ++p) {
       const Map3 x(y + Index(p) * D_);
+      const Vec3 v = inertial ? Vec3(vel(p)) : Vec3::Zero();
       wallLoad(p, pin_law_[p], pin_cs_[p],
-               pinContact<double>(x, r_[p], pin_.center_x_m, pin_.center_y_m, pin_.radius_m, zt), 0.0, true);
-      wallLoad(p, plate_law_[p], plate_cs_[p], plateContact<double>(x, r_[p], zp), -plate_.v, false);
+               pinContact<double>(x, r_[p], pin_.center_x_m, pin_.center_y_m, pin_.radius_m, zt), v, 0.0, true,
+               nullptr);
+      wallLoad(p, plate_law_[p], plate_cs_[p], plateContact<double>(x, r_[p], zp), v, -plate_.v, false, nullptr);
+    }
+  } else if (clump_) {  // every member sphere of a clump, its force through the member centre (rigid_body.hpp)
+    const double zp = plateZ(t), zt = pinTopZ(y);
+    for (int k = 0; k < numWallContacts(); ++k) {
+      const int p = mbody_[k];
+      const Vec3 arm = memberArm<double>(Map3(y + Index(p) * D_ + 3), marm_[k]);
+      const Vec3 x = Map3(y + Index(p) * D_) + arm;
+      const Vec3 v = inertial ? Vec3(vel(p) + omg(p).cross(arm)) : Vec3::Zero();
+      wallLoad(p, pin_law_[k], pin_cs_[k],
+               pinContact<double>(x, mr_[k], pin_.center_x_m, pin_.center_y_m, pin_.radius_m, zt), v, 0.0, true,
+               &arm);
+      wallLoad(p, plate_law_[k], plate_cs_[k], plateContact<double>(x, mr_[k], zp), v, -plate_.v, false, &arm);
     }
   }
 
@@ -141,6 +158,7 @@ void System::rhs(double t, const double* y, double* ydot) {
       out(9) = T_[p] / inertia_[p];
     }
   }
+  if (clump_ && D_ == 12) clumpEulerRates(y, ydot);  // Euler's equations with the full inertia tensor
   if (rig_ >= 0) ydot[rig_] = rigRate(rig_law_, y[rig_], pin_fz_);
 }
 
@@ -247,7 +265,9 @@ void System::jacobian(double t, const double* y, double* vals, bool freeze_inter
         for (int r = 0; r < 3; ++r) vals[d[6 + cc] + rowOff + r] += sc * dFv(r, cc);
     }
   };
-  if (!pin_law_.empty()) {
+  if (clump_) {
+    clumpWallJacobian(t, y, vals);
+  } else if (!pin_law_.empty()) {
     const double zp = plateZ(t), zt = pinTopZ(y);
     for (int p = 0; p < np; ++p) {
       const auto x = seed<3>(Map3(y + Index(p) * D_), 0);
@@ -321,6 +341,7 @@ void System::jacobian(double t, const double* y, double* vals, bool freeze_inter
       }
     }
   }
+  if (clump_ && inertial) clumpEulerJacobian(y, vals);  // d(domega/dt)/d(g, omega) at fixed torque
 }
 
 // Contact roots, with a flag per contact (touching or not) and a band against chattering (delta the overlap, L the
@@ -352,7 +373,17 @@ void System::roots(double t, const double* y, double* g) const {
     g[nb + b] = 1.0 - st[1] / law_[b].tau_max;
   }
   int k = 2 * nb;
-  if (!pin_law_.empty()) {
+  const int nwc = numWallContacts();
+  if (clump_) {
+    const double zp = plateZ(t);
+    for (int m = 0; m < nwc; ++m) {
+      const Vec3 x = wallSphere(m, y, nullptr).first;
+      g[k + m] = contactRoot(
+          m, pinContact<double>(x, mr_[m], pin_.center_x_m, pin_.center_y_m, pin_.radius_m, pinTopZ(y)).delta / mr_[m]);
+      g[k + nwc + m] = contactRoot(nwc + m, plateContact<double>(x, mr_[m], zp).delta / mr_[m]);
+    }
+    k += 2 * nwc;
+  } else if (!pin_law_.empty()) {
     const double zp = plateZ(t);
     for (int p = 0; p < np; ++p) {
       const Map3 x(y + Index(p) * D_);
@@ -363,7 +394,7 @@ void System::roots(double t, const double* y, double* g) const {
     }
     k += 2 * np;
   }
-  const int pair0 = pin_law_.empty() ? 0 : 2 * np;  // flag slot of pair candidate 0
+  const int pair0 = 2 * nwc;  // flag slot of pair candidate 0
   for (std::size_t c = 0; c < ci_.size(); ++c, ++k) {
     if (cbond_[c] >= 0 && alive_[cbond_[c]]) {
       g[k] = 1.0;
@@ -433,15 +464,17 @@ Measures System::measure(double t, const double* y) {
   if (D_ == 12)
     for (int p = 0; p < numParticles(); ++p)
       m.kinetic_energy_J += 0.5 * m_[p] * Map3(y + Index(p) * D_ + 6).squaredNorm() +
-                            0.5 * inertia_[p] * Map3(y + Index(p) * D_ + 9).squaredNorm();
+                            (clump_ ? rotationalKineticEnergy(Iref_[p], Map3(y + Index(p) * D_ + 3),
+                                                              Map3(y + Index(p) * D_ + 9))
+                                    : 0.5 * inertia_[p] * Map3(y + Index(p) * D_ + 9).squaredNorm());
   return m;
 }
 
 int System::contactSlot(const RootId& r) const {
-  const int np = numParticles();
+  const int nwc = numWallContacts();
   if (r.kind == RootKind::PinContact) return r.index;
-  if (r.kind == RootKind::PlateContact) return np + r.index;
-  return (pin_law_.empty() ? 0 : 2 * np) + r.index;
+  if (r.kind == RootKind::PlateContact) return nwc + r.index;
+  return 2 * nwc + r.index;
 }
 
 bool System::toggleContact(const RootId& r) {

@@ -49,6 +49,7 @@
 #include <string>
 #include <vector>
 
+#include "core/clump.hpp"
 #include "models/bond_kinematics.hpp"
 #include "models/hertz_contact.hpp"
 #include "models/bond_law.hpp"
@@ -1249,6 +1250,112 @@ TEST(JacobianAssembled, QuasiStaticThorntonNingLoadingAndUnloading) {
 }
 TEST(JacobianAssembled, InertialThorntonNingLoadingAndUnloading) {
   runAssembled(lawCase("inertial thornton_ning", SolverMode::Inertial, "thornton_ning", kTn, 0, thorntonNingStates));
+}
+
+
+// ---------------------------------------------------------------------------------------------------- clumps
+// Assembled Jacobian of a three-sphere clump (core/clump.hpp, solver/system_clump.cpp) at random orientations after
+// a rebase (so that the arms and the inertia are not in the body frame), one member on the pin face, one on the
+// plate; both modes; the columns of x, g (and v, omega) are compared with the same scaled measure as above.
+namespace clump_jacobian {
+
+struct Out {
+  double worst = 0;
+  int checked = 0;
+};
+
+void check(SolverMode mode, const std::string& contact, std::uint64_t seed, double& worst) {
+  std::mt19937_64 rng(seed);
+  const std::vector<Vec3> c = {Vec3(-0.8 * kR, 0, 0), Vec3(0.7 * kR, 0.2 * kR, 0.1 * kR), Vec3(0, 0.8 * kR, 0.5 * kR)};
+  const std::vector<double> r = {kR, 0.8 * kR, 0.7 * kR};
+  const Clump k = unionMassProperties(c, r, 120);
+  const Agglomerate a = clumpAgglomerate(k);
+  for (int attempt = 0; attempt < 200; ++attempt) {
+    const Vec3 g0 = 0.4 * uni3(rng, 1.0), g1 = 0.4 * uni3(rng, 1.0), x = k.centroid + uni3(rng, 0.1 * kR);
+    // member centres at state (x, g1) after a rebase at g0: x + R(g1) R(g0) (c_m - centroid)
+    std::vector<Vec3> xm;
+    for (const Vec3& cm : c) xm.push_back(x + rotateByGibbs<double>(g1, rotateByGibbs<double>(g0, Vec3(cm - k.centroid))));
+    int lo = 0, hi = 0;
+    for (int m = 1; m < 3; ++m) {
+      if (xm[m].z() - r[m] < xm[lo].z() - r[lo]) lo = m;
+      if (xm[m].z() + r[m] > xm[hi].z() + r[hi]) hi = m;
+    }
+    if (lo == hi) continue;
+    SystemConfig cfg;
+    cfg.mode = mode;
+    cfg.material = {3000, 2e9, 0.25};
+    cfg.bond = resolveModelParams(*findModel("bond", "elastic"), {}, "test");
+    std::map<std::string, double> v;
+    if (contact == "hertz") v["damping_ratio"] = mode == SolverMode::Inertial ? 0.3 : 0.0;
+    if (contact == "thornton_ning") v["yield_pressure_Pa"] = 1e8;
+    cfg.contact = resolveModelParams(*findModel("contact", contact), v, "test");
+    cfg.pin = {0.3 * kR, xm[lo].x(), xm[lo].y(), xm[lo].z() - r[lo] + 0.01 * r[lo], 200e9, 0.3};
+    cfg.plate.youngs_modulus_Pa = 200e9;
+    cfg.plate_z0_m = xm[hi].z() + r[hi] - 0.012 * r[hi];
+    System sys(a, cfg);
+    // contacts away from their kinks: every other member clear of the pin (face, rim, side) and of the plate
+    bool ok = true;
+    for (int m = 0; m < 3; ++m) {
+      if (m == lo || m == hi) continue;
+      const auto pc = pinContact<double>(xm[m], r[m], cfg.pin.center_x_m, cfg.pin.center_y_m, cfg.pin.radius_m,
+                                         *cfg.pin.top_z_m);
+      ok = ok && pc.delta < -0.01 * r[m] && xm[m].z() + r[m] < cfg.plate_z0_m - 0.01 * r[m];
+    }
+    if (!ok || std::hypot(xm[hi].x() - xm[lo].x(), xm[hi].y() - xm[lo].y()) < 0.4 * kR) continue;
+    std::vector<double> y(sys.size());
+    sys.initialState(y.data());
+    for (int q = 0; q < 3; ++q) y[3 + q] = g0[q];
+    sys.rebase(y.data());
+    for (int q = 0; q < 3; ++q) y[q] = x[q], y[3 + q] = g1[q];
+    const double tc = sys.explicitCriticalStep();
+    if (mode == SolverMode::Inertial) {
+      const Vec3 vv = uni3(rng, 1e-3 * kR / tc), ww = uni3(rng, 1e-3 / tc);
+      for (int q = 0; q < 3; ++q) y[6 + q] = vv[q], y[9 + q] = ww[q];
+      sys.plate().v = 1e-3 * kR / tc;
+    }
+    if (contact == "thornton_ning") sys.syncContactStates(0.0, y.data(), false);
+    const Measures m0 = sys.measure(0.0, y.data());
+    EXPECT_EQ(m0.contacts, 2);
+    const Index n = sys.size();
+    std::vector<double> vals(sys.pattern().nnz()), f(n), yp;
+    sys.jacobian(0.0, y.data(), vals.data());
+    MatrixXd Ja = MatrixXd::Zero(n, n), Jn(n, n);
+    for (Index col = 0; col < n; ++col)
+      for (Index q = sys.pattern().colPtr()[col]; q < sys.pattern().colPtr()[col + 1]; ++q)
+        Ja(sys.pattern().rowIdx()[q], col) = vals[q];
+    VectorXd scale(n);
+    for (Index col = 0; col < n; ++col) {
+      const int kk = int(col % sys.dofs());
+      scale[col] = kk < 3 ? kR : kk < 6 ? 1.0 : kk < 9 ? kR / tc : 1.0 / tc;
+      const double h = (kk < 3 ? 1e-4 : kk < 6 ? 1e-4 : 1e-2) * scale[col];
+      Jn.col(col) = richardson(
+          [&](double hh) -> VectorXd {
+            yp = y;
+            yp[col] += hh;
+            sys.rhs(0.0, yp.data(), f.data());
+            return Eigen::Map<VectorXd>(f.data(), n);
+          },
+          h);
+    }
+    std::vector<int> blocks(n);
+    for (Index row = 0; row < n; ++row) blocks[row] = int(row / 3);
+    const Comparison cmp = compareScaled(Ja, Jn, scale, blocks);
+    expectPass(cmp, std::string("clump ") + (mode == SolverMode::Inertial ? "inertial " : "quasi-static ") + contact,
+               worst);
+    return;
+  }
+  ADD_FAILURE() << "no clump state with the wanted contacts";
+}
+
+}  // namespace clump_jacobian
+
+TEST(JacobianAssembled, ClumpBothModes) {
+  double worst = 0;
+  clump_jacobian::check(SolverMode::QuasiStatic, "hertz", 11, worst);
+  clump_jacobian::check(SolverMode::Inertial, "hertz", 12, worst);
+  clump_jacobian::check(SolverMode::QuasiStatic, "thornton_ning", 13, worst);
+  clump_jacobian::check(SolverMode::Inertial, "linear_spring_dashpot", 14, worst);
+  std::cout << "[ jacobian ] clumps: max error measure " << worst << "\n";
 }
 
 }  // namespace
