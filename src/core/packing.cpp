@@ -465,6 +465,8 @@ std::unique_ptr<PackingContainer> makeEllipsoidContainer(const PackingParams& p)
   return std::make_unique<Container>(p);
 }
 
+double shapeClearance(const PackingParams& p, const Vec3& c) { return Container(p).clearance(c); }
+
 std::vector<Particle> generatePacking(const PackingParams& p) {
   validateCounts(p.count, p.radius_spread, p.solid_fraction);
   return generatePacking(*makeEllipsoidContainer(p), p.count, p.radius_spread, p.solid_fraction, p.seed);

@@ -63,6 +63,9 @@ std::vector<Particle> generatePacking(const PackingContainer& box, int count, do
 /// Uniform double in [0, 1) from the top 53 bits of one draw (platform independent).
 inline double uniform01(std::mt19937_64& rng) { return static_cast<double>(rng() >> 11) * 0x1.0p-53; }
 
+/// Distance of c to the surface of the packing's shape (centred at the origin), positive inside, negative outside.
+double shapeClearance(const PackingParams& p, const Vec3& c);
+
 /// All index pairs (i < j) whose surface gap is below gap_ratio * (r_i + r_j) (negative gap = overlap),
 /// found with a cell list. Sorted by (i, j).
 std::vector<std::pair<int, int>> pairsWithGapBelow(const std::vector<Particle>& particles, double gap_ratio);
