@@ -1,13 +1,16 @@
 // ibond command line:
 //   ibond run CASE.toml --out DIR     run a compression case, write results (see src/io/outputs.hpp) and a plot
 //   ibond run CASE.toml --out DIR --effect name=s   ... with effects applied (src/effects/effects.hpp; repeatable)
+//   ibond run CASE.toml --out DIR --integrator explicit [--mass-scaling F]   the explicit integrator (inertial mode)
+//   ibond compare CASE.toml --out DIR [--explicit-until-s T]   implicit vs explicit run (src/io/compare.hpp)
 //   ibond models                      list every model and its parameters (name, unit, default, range)
 //   ibond effects                     list every registered effect and its map s -> case keys
-// Exit status: 0 success, 2 bad input (message names file, line, key), 3 solver failure, 1 anything else.
-// Bad input is detected before anything is written; outputs are written only after a successful run.
+// Exit status: 0 success, 2 bad input (message names file, line, key or option), 3 solver failure, 1 anything
+// else. Bad input is detected before anything is written; outputs are written only after a successful run.
 #include <CLI/CLI.hpp>
 #include <fmt/format.h>
 
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -15,58 +18,134 @@
 
 #include "core/errors.hpp"
 #include "effects/effects.hpp"
-#include "io/agglomerate_input.hpp"
+#include "io/atomic_file.hpp"
 #include "io/case.hpp"
+#include "io/compare.hpp"
 #include "io/outputs.hpp"
-#include "io/setup.hpp"
 #include "models/registry.hpp"
-#include "solver/settle.hpp"
-#include "solver/simulation.hpp"
+#include "solver/case_run.hpp"
 
 namespace {
 
-int runCase(const std::string& case_file, const std::string& out_dir, bool plot, bool quiet,
-            const std::vector<std::string>& effect_args) {
-  using namespace ibond;
-  std::vector<EffectRequest> effects;
-  for (const std::string& e : effect_args) effects.push_back(parseEffectRequest(e));
-  const Case c = readCaseWithEffects(case_file, effects);
-  if (!quiet)
-    for (const CaseOverride& o : c.overrides)
-      std::fprintf(stderr, "ibond: %s: %s = %s\n", o.origin.c_str(), o.key.c_str(),
-                   std::holds_alternative<double>(o.value) ? fmt::format("{}", std::get<double>(o.value)).c_str()
-                                                           : std::get<std::string>(o.value).c_str());
-  AgglomerateReport rep;
-  const Agglomerate a = loadAgglomerate(c, &rep);
-  const Setup setup = makeSetup(c, a);
-  System sys(a, setup.config);
-  if (!quiet)
-    std::fprintf(stderr, "ibond: %s: %d particles, %d bonds, %ld equations, Jacobian nnz %ld, mode %s\n",
-                 case_file.c_str(), sys.numParticles(), sys.numBonds(), long(sys.size()), long(sys.pattern().nnz()),
-                 c.solver.mode == SolverMode::QuasiStatic ? "quasi-static" : "inertial");
-  RunSettings rs{c.solver, c.output.samples_per_segment, !quiet, {}};
-  if (setup.config.mode == SolverMode::Inertial && setup.segments.front().d_start > 0)
-    rs.start_state = settledInertialStart(a, setup.config, sys, c.solver, setup.segments.front());
-  const RunResult r = runSimulation(sys, setup.segments, rs);
-  writeOutputs(out_dir, c, a, sys, setup.segments, r);
-  const auto summary = runSummary(c, sys, setup.segments, r);
-  if (!quiet)
-    std::fprintf(stderr,
-                 "ibond: done in %.1f s: %ld steps, median step %.3g s = %.3g x explicit critical step, %ld bonds "
-                 "broken, peak force %.4g N, energy balance error %.2g of plate work\n",
-                 r.wall_s, r.stats.steps, summary["step_size_s"]["median"].get<double>(),
-                 summary["median_step_over_explicit_critical_step"].get<double>(),
-                 summary["events"]["bonds_broken"].get<long>(), summary["results"]["peak_force_N"].get<double>(),
-                 summary["energy_J"]["balance_error_relative_to_max_plate_work"].get<double>());
-  if (plot) {
-    const std::string script = std::string(IBOND_SOURCE_DIR) + "/scripts/plot_force_displacement.py";
-    // Debian's interpreter carries python3-matplotlib; another python3 first on PATH may not.
-    const std::string python = std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-    const std::string cmd = python + " '" + script + "' '" + out_dir + "'";
-    if (std::system(cmd.c_str()) != 0)
-      std::fprintf(stderr, "ibond: warning: plotting failed (%s); the CSV results are complete\n", cmd.c_str());
+using namespace ibond;
+
+/// Command-line choices that become case overrides.
+struct CaseOptions {
+  std::vector<std::string> effects;
+  std::string integrator;   ///< empty: the case's
+  double mass_scaling = 1;  ///< --mass-scaling F (non-physical)
+};
+
+/// --integrator X sets solver.integrator; "explicit" also sets solver.mode = "inertial" (what it integrates).
+/// --mass-scaling F multiplies material.density_kg_m3 by F (recorded as non-physical).
+std::vector<CaseOverride> cliOverrides(const CaseOptions& o, const Case& base) {
+  std::vector<CaseOverride> ov;
+  if (!o.integrator.empty()) {
+    const std::string origin = "--integrator " + o.integrator;
+    ov.push_back({"solver.integrator", o.integrator, origin});
+    if (o.integrator == "explicit") ov.push_back({"solver.mode", std::string("inertial"), origin});
   }
+  if (!(o.mass_scaling >= 1 && o.mass_scaling <= 1e12))
+    throw InputError(fmt::format("--mass-scaling: {} is out of range (allowed: [1, 1e12], the factor on every "
+                                 "particle mass)", o.mass_scaling));
+  if (o.mass_scaling != 1)
+    ov.push_back({"material.density_kg_m3", base.material.density_kg_m3 * o.mass_scaling,
+                  fmt::format("--mass-scaling {} (non-physical)", o.mass_scaling)});
+  return ov;
+}
+
+Case readCaseWith(const std::string& file, const CaseOptions& o, const std::vector<CaseOverride>& extra = {}) {
+  std::vector<EffectRequest> requests;
+  for (const std::string& e : o.effects) requests.push_back(parseEffectRequest(e));
+  const Case base = readCase(file);
+  EffectContext ctx(base);
+  std::vector<CaseOverride> ov = requests.empty() ? std::vector<CaseOverride>{} : effectOverrides(requests, ctx);
+  for (const CaseOverride& x : cliOverrides(o, base)) ov.push_back(x);
+  for (const CaseOverride& x : extra) ov.push_back(x);
+  return ov.empty() ? base : readCase(file, ov);
+}
+
+void printOverrides(const Case& c) {
+  for (const CaseOverride& o : c.overrides)
+    std::fprintf(stderr, "ibond: %s: %s = %s\n", o.origin.c_str(), o.key.c_str(),
+                 std::holds_alternative<double>(o.value) ? fmt::format("{}", std::get<double>(o.value)).c_str()
+                                                         : std::get<std::string>(o.value).c_str());
+}
+
+std::string python() {
+  // Debian's interpreter carries python3-matplotlib; another python3 first on PATH may not.
+  return std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+}
+
+void plot(const char* script_name, const std::string& dir) {
+  const std::string script = std::string(IBOND_SOURCE_DIR) + "/scripts/" + script_name;
+  const std::string cmd = python() + " '" + script + "' '" + dir + "'";
+  if (std::system(cmd.c_str()) != 0)
+    std::fprintf(stderr, "ibond: warning: plotting failed (%s); the CSV results are complete\n", cmd.c_str());
+}
+
+void printDone(const CaseRun& run) {
+  const RunResult& r = run.result;
+  const auto summary = runSummary(run.c, *run.sys, run.segments, r);
+  std::fprintf(stderr,
+               "ibond: done in %.1f s: %ld steps, median step %.3g s = %.3g x explicit critical step, %ld bonds "
+               "broken, peak force %.4g N, energy balance error %.2g of plate work\n",
+               r.wall_s, r.stats.steps, summary["step_size_s"]["median"].get<double>(),
+               summary["median_step_over_explicit_critical_step"].get<double>(),
+               summary["events"]["bonds_broken"].get<long>(), summary["results"]["peak_force_N"].get<double>(),
+               summary["energy_J"]["balance_error_relative_to_max_plate_work"].get<double>());
+}
+
+int runCommand(const std::string& case_file, const std::string& out_dir, bool do_plot, bool quiet,
+               const CaseOptions& o) {
+  const Case c = readCaseWith(case_file, o);
+  if (!quiet) printOverrides(c);
+  const CaseRun run = runCase(c, quiet);
+  writeOutputs(out_dir, run.c, run.agglomerate, *run.sys, run.segments, run.result);
+  if (!quiet) printDone(run);
+  if (do_plot) plot("plot_force_displacement.py", out_dir);
   return 0;
+}
+
+/// Implicit run (the case's settings) and explicit run (inertial mode) into DIR/implicit, DIR/explicit; then
+/// DIR/compare.json, compare.md and compare.png.
+int compareCommand(const std::string& case_file, const std::string& out_dir, bool do_plot, bool quiet,
+                   const CaseOptions& o, double until_s) {
+  if (!(until_s > 0)) throw InputError(fmt::format("--explicit-until-s: {} is out of range (allowed: (0, inf] s)", until_s));
+  if (!o.integrator.empty()) throw InputError("--integrator: not used by compare (it runs the case's own integrator and the explicit one)");
+  const Case ci = readCaseWith(case_file, o);
+  const Case ce = readCaseWith(case_file, o, {{"solver.integrator", std::string("explicit"), "ibond compare"},
+                                              {"solver.mode", std::string("inertial"), "ibond compare"}});
+  if (!quiet) printOverrides(ce);
+  const CaseRun imp = runCase(ci, quiet);
+  if (!quiet) printDone(imp);
+  const CaseRun exp = runCase(ce, quiet, until_s);
+  if (!quiet) printDone(exp);
+  const std::filesystem::path dir(out_dir);
+  writeOutputs(dir / "implicit", imp.c, imp.agglomerate, *imp.sys, imp.segments, imp.result);
+  writeOutputs(dir / "explicit", exp.c, exp.agglomerate, *exp.sys, exp.segments, exp.result);
+  const nlohmann::json j = compareRuns(imp, exp);
+  writeFileAtomic(dir / "compare.json", j.dump(2) + "\n");
+  writeFileAtomic(dir / "compare.md", compareMarkdown(j));
+  if (!quiet)
+    std::fprintf(stderr, "ibond: compare: RMS force difference %.3g of the peak, wall time ratio explicit/implicit "
+                 "%.3g%s; %s/compare.md\n", j["difference"]["rms_force_over_implicit_peak"].get<double>(),
+                 j["wall_time_ratio_explicit_over_implicit"].get<double>(), exp.capped ? " (extrapolated)" : "",
+                 out_dir.c_str());
+  if (do_plot) plot("plot_compare.py", out_dir);
+  return 0;
+}
+
+void addCaseOptions(CLI::App* cmd, CaseOptions& o, bool integrator) {
+  cmd->add_option("--effect", o.effects, "apply an effect of strength s in [0, 1]: name=s (see `ibond effects`)")
+      ->expected(1)
+      ->take_all();
+  if (integrator)
+    cmd->add_option("--integrator", o.integrator,
+                    "override solver.integrator (auto, cvode, ida, explicit; explicit also sets solver.mode = "
+                    "inertial)");
+  cmd->add_option("--mass-scaling", o.mass_scaling,
+                  "multiply every particle mass by F >= 1 (non-physical; recorded in the outputs)");
 }
 
 }  // namespace
@@ -76,15 +155,23 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   std::string case_file, out_dir;
   bool no_plot = false, quiet = false;
-  std::vector<std::string> effect_args;
+  CaseOptions opts;
+  double until_s = HUGE_VAL;
   auto* run = app.add_subcommand("run", "run a compression case");
   run->add_option("case", case_file, "case file (TOML)")->required();
   run->add_option("--out", out_dir, "output directory (created; files written atomically)")->required();
   run->add_flag("--no-plot", no_plot, "do not call scripts/plot_force_displacement.py");
   run->add_flag("--quiet", quiet, "no progress on stderr");
-  run->add_option("--effect", effect_args, "apply an effect of strength s in [0, 1]: name=s (see `ibond effects`)")
-      ->expected(1)
-      ->take_all();
+  addCaseOptions(run, opts, true);
+  auto* compare = app.add_subcommand("compare", "run a case with its implicit integrator and the explicit one, compare");
+  compare->add_option("case", case_file, "case file (TOML)")->required();
+  compare->add_option("--out", out_dir, "output directory: implicit/, explicit/, compare.json, compare.md, compare.png")
+      ->required();
+  compare->add_flag("--no-plot", no_plot, "do not call scripts/plot_compare.py");
+  compare->add_flag("--quiet", quiet, "no progress on stderr");
+  compare->add_option("--explicit-until-s", until_s,
+                      "stop the explicit run at this protocol time [s]; its cost is extrapolated to the whole protocol");
+  addCaseOptions(compare, opts, false);
   auto* effects = app.add_subcommand("effects", "list every registered effect and how s maps to case keys");
   auto* models = app.add_subcommand("models", "list every model and its parameters");
   bool markdown = false;
@@ -104,7 +191,8 @@ int main(int argc, char** argv) {
       std::cout << ibond::formatEffectTable();
       return 0;
     }
-    return runCase(case_file, out_dir, !no_plot, quiet, effect_args);
+    if (*compare) return compareCommand(case_file, out_dir, !no_plot, quiet, opts, until_s);
+    return runCommand(case_file, out_dir, !no_plot, quiet, opts);
   } catch (const ibond::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

@@ -106,7 +106,7 @@ std::vector<Field> solverFields(SolverInput& s) {
       integer("max_order", closed(1, 5), s.max_order),
       choice<IntegratorChoice>("integrator",
                                {{"auto", IntegratorChoice::Auto}, {"cvode", IntegratorChoice::Cvode},
-                                {"ida", IntegratorChoice::Ida}},
+                                {"ida", IntegratorChoice::Ida}, {"explicit", IntegratorChoice::Explicit}},
                                s.integrator),
       integer("max_newton_iterations", closed(0, 100), s.max_newton_iterations),
       boolean("relax_at_events", s.relax_at_events),
@@ -116,6 +116,7 @@ std::vector<Field> solverFields(SolverInput& s) {
       choice<std::string>("linear_solver", {{"auto", "auto"}, {"klu", "klu"}, {"gmres", "gmres"}}, s.linear_solver),
       real("contact_search_gap_ratio", "1", closed(0, 10), s.contact_search_gap_ratio),
       integer("max_steps", closed(1, 1e12), s.max_steps),
+      real("explicit_safety_factor", "1", leftOpen(0, 2), s.explicit_safety_factor),
   };
 }
 
@@ -244,10 +245,15 @@ void readProtocol(const Source& src, const toml::array& segments, std::vector<Se
   }
 }
 
-/// solver.linear_solver = "gmres" exists for the IDAS integrator only (ida_integrator.cpp).
-void checkLinearSolver(const Source& src, const toml::table& t, const SolverInput& s) {
+/// solver.integrator = "explicit" needs the inertial mode; solver.linear_solver = "gmres" exists for the IDAS
+/// integrator only (ida_integrator.cpp).
+void checkSolverChoices(const Source& src, const toml::table& t, const SolverInput& s) {
   const bool ida = s.integrator == IntegratorChoice::Ida ||
                    (s.integrator == IntegratorChoice::Auto && s.mode == SolverMode::QuasiStatic);
+  if (s.integrator == IntegratorChoice::Explicit && s.mode != SolverMode::Inertial)
+    src.fail(t.get("integrator") ? lineOf(*t.get("integrator")) : lineOf(t), "solver.integrator",
+             "\"explicit\" integrates the inertial mode, but solver.mode is \"quasi-static\"",
+             "auto, cvode, ida; explicit with solver.mode = \"inertial\"");
   if (s.linear_solver == "gmres" && !ida)
     src.fail(lineOf(*t.get("linear_solver")), "solver.linear_solver",
              "\"gmres\" needs the IDAS integrator",
@@ -341,7 +347,7 @@ Case readCaseTable(Case c, const toml::table& root, const Source& src) {
                 table("solver",
                       [&](const toml::table& t) {
                         readTable(src, t, "solver.", solverFields(c.solver));
-                        checkLinearSolver(src, t, c.solver);
+                        checkSolverChoices(src, t, c.solver);
                       }),
                 table("output", [&](const toml::table& t) { readTable(src, t, "output.", outputFields(c.output)); }),
             });

@@ -79,7 +79,8 @@ struct SegmentInput {
 enum class SolverMode { QuasiStatic, Inertial };
 /// Which SUNDIALS integrator: auto = IDAS in the quasi-static mode (slaved particle coordinates out of the error
 /// test), CVODES in the inertial mode.
-enum class IntegratorChoice { Auto, Cvode, Ida };
+/// explicit = velocity-Verlet DEM stepping of the inertial mode (solver/explicit_integrator.hpp).
+enum class IntegratorChoice { Auto, Cvode, Ida, Explicit };
 
 struct SolverInput {
   SolverMode mode = SolverMode::QuasiStatic;
@@ -101,6 +102,8 @@ struct SolverInput {
   std::string linear_solver = "auto";
   double contact_search_gap_ratio = 0.0;   ///< sphere–sphere contact candidates besides bonded pairs: gap < ratio (r_i + r_j)
   long max_steps = 2000000;
+  /// integrator = "explicit": S of the step h = S sqrt(m_min / K_max), K_max over bonds and current contacts
+  double explicit_safety_factor = 0.2;
 };
 
 struct OutputInput {

@@ -26,8 +26,22 @@ double mean(const std::vector<double>& v) {
 }
 
 
-std::string forceDisplacementCsv(const RunResult& r, const RigInput& rig) {
-  std::string out =
+/// Overrides that make the run non-physical (origin marked "non-physical", e.g. --mass-scaling).
+std::vector<std::string> nonPhysicalOverrides(const Case& c) {
+  std::vector<std::string> out;
+  for (const CaseOverride& o : c.overrides)
+    if (o.origin.find("non-physical") != std::string::npos)
+      out.push_back(fmt::format("{}: {} = {}", o.origin, o.key,
+                                std::holds_alternative<double>(o.value) ? fmt::format("{}", std::get<double>(o.value))
+                                                                        : std::get<std::string>(o.value)));
+  return out;
+}
+
+std::string forceDisplacementCsv(const RunResult& r, const Case& c) {
+  const RigInput& rig = c.rig;
+  std::string out;
+  for (const std::string& what : nonPhysicalOverrides(c)) out += "# non-physical: " + what + "\n";
+  out +=
       "time_s,plate_displacement_m,plate_force_N,pin_force_N,plate_force_true_N,pin_force_true_N,"
       "specimen_displacement_m,rig_deflection_m,intact_bonds,contacts,bond_energy_J,contact_energy_J,rig_energy_J,"
       "kinetic_energy_J,plate_work_J,drag_loss_J,maxwell_loss_J,damping_loss_J,friction_loss_J,event_relaxation_loss_J,"
@@ -126,6 +140,20 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
     effects.push_back({{"origin", o.origin}, {"key", o.key}, {"value", v}});
   }
   j["case_overrides"] = effects;
+  j["non_physical"] = nonPhysicalOverrides(c);
+  if (r.explicit_stats) {
+    const ExplicitStats& e = *r.explicit_stats;
+    j["explicit"] = {{"scheme", "velocity Verlet; rotation by the composed rotation vector; internal variables by "
+                                "forward Euler; events at step granularity (roots after every step)"},
+                     {"safety_factor", e.safety_factor},
+                     {"damping_factor", e.damping_factor},
+                     {"step_min_s", e.step_min_s},
+                     {"step_max_s", e.step_max_s},
+                     {"critical_step_bonds_s", e.critical_step_bonds_s},
+                     {"critical_step_min_s", e.critical_step_min_s},
+                     {"contact_limited_steps", e.contact_limited_steps},
+                     {"wall_s_per_step", s.steps > 0 ? r.wall_s / s.steps : 0.0}};
+  }
   j["rig"] = {{"compliance_m_per_N", c.rig.compliance_m_per_N},
               {"force_offset_N", c.rig.force_offset_N},
               {"force_drift_N_per_s", c.rig.force_drift_N_per_s},
@@ -200,7 +228,7 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
 void writeOutputs(const std::filesystem::path& dir, const Case& c, const Agglomerate& a, const System& sys,
                   const std::vector<Segment>& segs, const RunResult& r) {
   std::filesystem::create_directories(dir);
-  writeFileAtomic(dir / "force_displacement.csv", forceDisplacementCsv(r, c.rig));
+  writeFileAtomic(dir / "force_displacement.csv", forceDisplacementCsv(r, c));
   writeFileAtomic(dir / "events.csv", eventsCsv(r));
   writeFileAtomic(dir / "steps.csv", stepsCsv(r));
   writeFileAtomic(dir / "solver_stats.json", runSummary(c, sys, segs, r).dump(2) + "\n");

@@ -7,11 +7,15 @@
 #include <limits>
 #include <optional>
 
+#include "solver/explicit_integrator.hpp"
 #include "solver/relaxation.hpp"
 #include "solver/settle.hpp"
 
 namespace ibond {
 namespace {
+
+/// Accepted steps of an explicit run between two entries of the step log (steps.csv): 1e5-1e7 steps of one size.
+constexpr long kExplicitStepLogStride = 100;
 
 IntegratorKind integratorKind(SolverMode mode, IntegratorChoice c) {
   if (c == IntegratorChoice::Cvode) return IntegratorKind::Cvode;
@@ -66,14 +70,20 @@ class Runner {
     }
     o.klu_ordering = s.solver.klu_ordering;
     o.krylov = useKrylov(s.solver.linear_solver, kind, sys.size());
-    if (o.krylov && kind != IntegratorKind::Ida)
+    if (o.krylov && (kind != IntegratorKind::Ida || s.solver.integrator == IntegratorChoice::Explicit))
       throw InputError("solver.linear_solver = \"gmres\" needs the IDAS integrator (solver.integrator = \"ida\", or "
                        "\"auto\" in the quasi-static mode)");
     o.num_roots = sys.numRoots();
     o.root_directions = sys.rootDirections();
     o.num_quadratures = kNumQuadratures;
-    integ_ = makeIntegrator(kind, sys.pattern(), cb, o, segs[0].t_start, y_.data());
-    R_.integrator = kind == IntegratorKind::Ida ? "idas" : "cvodes";
+    explicit_ = s.solver.integrator == IntegratorChoice::Explicit;
+    if (explicit_) {
+      integ_ = makeExplicitIntegrator(sys, o, {s.solver.explicit_safety_factor}, segs[0].t_start, y_.data());
+      R_.integrator = "explicit";
+    } else {
+      integ_ = makeIntegrator(kind, sys.pattern(), cb, o, segs[0].t_start, y_.data());
+      R_.integrator = kind == IntegratorKind::Ida ? "idas" : "cvodes";
+    }
     // Quasi-static mode: the relaxer settles the preloaded start and (relax_at_events) relaxes breakage events.
     // The inertial mode starts from s.start_state, settled on a quasi-static twin (settle.hpp).
     if (sys.mode() == SolverMode::QuasiStatic)
@@ -104,6 +114,7 @@ class Runner {
     R_.stats = integ_->stats();
     R_.timers = integ_->timers();
     R_.timers.events += event_wall_;
+    if (const ExplicitStats* es = explicitStats(*integ_)) R_.explicit_stats = *es;
     R_.wall_s = wallClock() - w0;
     return std::move(R_);
   }
@@ -161,8 +172,12 @@ class Runner {
     if (nst > s_.solver.max_steps)
       throw SolverError("more than solver.max_steps = " + std::to_string(s_.solver.max_steps) + " integrator steps");
     const double h = integ_->lastStep();
-    R_.step_log.push_back({t, h, st.newton_conv_fails, st.err_test_fails});
-    noteLimiter();
+    if (explicit_) {  // no error estimate to attribute; a thinned step log
+      if (nst % kExplicitStepLogStride == 0) R_.step_log.push_back({t, h, 0, 0});
+    } else {
+      R_.step_log.push_back({t, h, st.newton_conv_fails, st.err_test_fails});
+      noteLimiter();
+    }
     if (pending_) {
       ++pending_->steps_to_recover;
       if (h >= 0.5 * pending_h_) closePending();
@@ -445,9 +460,9 @@ class Runner {
     long broken = 0;
     for (double bt : R_.bond_break_time) broken += !std::isnan(bt);
     const IntegratorStats st = integ_->stats();
-    std::fprintf(stderr, "[%5.1f%%] t = %.4g s, d = %.4g m, bonds broken %ld, steps %zu (h = %.2g s, Newton "
+    std::fprintf(stderr, "[%5.1f%%] t = %.4g s, d = %.4g m, bonds broken %ld, steps %ld (h = %.2g s, Newton "
                  "failures %ld), events %zu, elapsed %.1f s\n", 100 * (t - t0) / (t1 - t0), t,
-                 sys_.plate().displacement(t), broken, R_.step_log.size(), integ_->lastStep(), st.newton_conv_fails,
+                 sys_.plate().displacement(t), broken, st.steps, integ_->lastStep(), st.newton_conv_fails,
                  R_.events.size(), now - start_wall_);
   }
 
@@ -459,6 +474,7 @@ class Runner {
   std::unique_ptr<Integrator> integ_;
   std::optional<Relaxer> relaxer_;
   bool relax_at_events_ = false;
+  bool explicit_ = false;  // solver.integrator = "explicit" (explicit_integrator.hpp)
   static constexpr int kMaxRecoveriesInARow = 3;
   int recoveries_in_a_row_ = 0;
   RunResult R_;

@@ -1,6 +1,8 @@
 // A compression test run: the protocol segments integrated, events handled, curve and statistics recorded.
 //
-// Integrator (integrator.hpp): IDAS in the quasi-static mode, CVODES in the inertial mode (solver.integrator).
+// Integrator (integrator.hpp): IDAS in the quasi-static mode, CVODES in the inertial mode (solver.integrator), or
+// the explicit velocity-Verlet stepping of the inertial mode (explicit_integrator.hpp, solver.integrator =
+// "explicit": events at step granularity through the same handlers; the step log keeps every 100th step).
 // In the quasi-static mode the particle coordinates are slaved: they relax in t_relax << h towards the
 // equilibrium set by the Maxwell variables w and the plate, so they are taken out of IDAS' local error test
 // (Newton still converges them at every step) and the step size follows w and the event times. Under CVODES
@@ -22,10 +24,12 @@
 #pragma once
 #include <functional>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "io/case.hpp"
+#include "solver/explicit_integrator.hpp"
 #include "solver/integrator.hpp"
 #include "solver/system.hpp"
 
@@ -106,6 +110,7 @@ struct RunResult {
   long slow_manifold_starts = 0;  ///< breakage events restarted on the slow manifold (relaxation.hpp)
   double first_break_plate_force = std::numeric_limits<double>::quiet_NaN();  ///< at the first breakage [N]
   long recoveries = 0;  ///< integrator convergence failures recovered by a relaxation (simulation.cpp)
+  std::optional<ExplicitStats> explicit_stats;  ///< solver.integrator = "explicit" only
   StepLimiters limiters;
 };
 

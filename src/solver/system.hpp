@@ -145,6 +145,8 @@ class System {
   const RootId& rootId(int k) const { return roots_[k]; }
   std::vector<int> rootDirections() const;
   void quadratureRates(double t, const double* y, double* qdot);
+  /// rhs and quadratureRates from one load pass (the explicit integrator's one force evaluation per step).
+  void rhsWithQuadratures(double t, const double* y, double* ydot, double* qdot);
 
   // --- observables and topology
   Measures measure(double t, const double* y);
@@ -196,6 +198,14 @@ class System {
   const ContactState& plateState(int p) const { return plate_cs_[p]; }
   /// Conventional explicit critical step sqrt(m_min / K_max) [s].
   double explicitCriticalStep() const;
+  /// Largest normal stiffness dF/d(delta) [N/m] of the contacts that carry a force at state y (pin, plate and
+  /// unbonded pairs; central difference of the normal law at zero rate, so every law of normal_contact.hpp):
+  /// the overlap-dependent part of the explicit critical step (explicit_integrator.hpp). 0 without contacts.
+  double maxContactStiffness(double t, const double* y) const;
+  /// Largest damping ratio zeta of the bond and contact dashpots (0 in the quasi-static mode).
+  double maxDampingRatio() const;
+  /// Smallest particle mass [kg].
+  double minMass() const { return *std::min_element(m_.begin(), m_.end()); }
   const std::vector<long>& particleIds() const { return ids_; }
   std::pair<int, int> pairEnds(int k) const { return {ci_[k], cj_[k]}; }
   int numPairCandidates() const { return static_cast<int>(ci_.size()); }
@@ -228,6 +238,10 @@ class System {
   void resetLoads();
   template <class Tally>
   void accumulateLoads(double t, const double* y, double* ydot, Tally& tally);
+  template <class Tally>
+  void rhsPass(double t, const double* y, double* ydot, Tally& tally);
+  template <class Tally>
+  void quadraturesFromTally(const Tally& tally, const double* y, double* q) const;
 
   SolverMode mode_;
   int D_;
@@ -274,6 +288,7 @@ class System {
   std::vector<Index> rig_row_slots_;     // per particle, 3: (row z_r, column x_p + k)
   Index rig_diag_slot_ = -1;
   double pin_fz_ = 0;                    // sum of the pin contact z forces of the last load pass [N]
+  double bond_zeta_ = 0;                 // damping_ratio of the bond dashpots (0 quasi-static)
   double rebase_g2_ = 1.0;               // rebase when |g|^2 reaches this
   // Jacobian
   SparsePattern pattern_;

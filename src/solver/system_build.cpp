@@ -49,6 +49,7 @@ System::System(const Agglomerate& a, const SystemConfig& cfg)
   // Bonds: reference vectors at creation (t0 is any normal of the bond axis), law constants, w offsets.
   ModelParams bondParams = cfg.bond;
   if (!inertial) bondParams.values["damping_ratio"] = 0.0;  // quasi-static: the drag dissipates
+  bond_zeta_ = bondParams.has("damping_ratio") ? bondParams["damping_ratio"] : 0.0;
   for (const BondSpec& b : a.bonds) {
     const Vec3 d = a.particles[b.j].x - a.particles[b.i].x;
     BondReference ref;
@@ -277,6 +278,13 @@ double System::explicitCriticalStep() const {
     for (std::size_t p = 0; p < r_.size(); ++p)
       kmax = std::max(kmax, 2 * plate_law_.at(p).Estar * std::sqrt(r_[p] * 0.01 * r_[p]));
   return std::sqrt(mmin / kmax);
+}
+
+double System::maxDampingRatio() const {
+  double z = std::max(bond_zeta_, ncm_.zeta_lsd);
+  for (const auto* laws : {&pin_law_, &plate_law_, &pair_law_})
+    for (const HertzLaw& h : *laws) z = std::max(z, h.zeta);
+  return z;
 }
 
 std::vector<int> System::rootDirections() const {

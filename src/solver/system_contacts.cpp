@@ -11,6 +11,8 @@
 //   bridge     none:     g = eps - delta / L        (forms at contact)
 //              exists:   g = (-delta - S_c) / L     (rupture, Lian et al. 1993)
 // Each toggle makes the new function start away from zero, so one transition fires one event.
+#include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "models/linear_spring_dashpot.hpp"
@@ -105,6 +107,25 @@ std::pair<double, double> System::contactDeltaRate(const RootId& r, double t, co
       return {c.delta, want_rate ? -c.normal.dot(vel(r.index) - Vec3(0, 0, -plate_.v)) : 0.0};
     }
   }
+}
+
+double System::maxContactStiffness(double t, const double* y) const {
+  double kmax = 0;
+  auto stiffness = [&](const RootId& id, const HertzLaw& h, const ContactState& s, double L) {
+    const double delta = contactDeltaRate(id, t, y, nullptr).first;
+    if (!(delta > -contactReach(ncm_, h, s))) return;
+    const double e = 1e-6 * std::max(std::abs(delta), 1e-6 * L);
+    const double dF = normalForce<double>(ncm_, h, s, delta + e, 0.0) - normalForce<double>(ncm_, h, s, delta - e, 0.0);
+    kmax = std::max(kmax, dF / (2 * e));
+  };
+  for (int k = 0; k < numPairCandidates(); ++k)
+    if (cbond_[k] < 0 || !alive_[cbond_[k]])
+      stiffness({RootKind::PairSwitch, k}, pair_law_[k], pair_cs_[k], r_[ci_[k]] + r_[cj_[k]]);
+  for (std::size_t p = 0; p < pin_law_.size(); ++p) {
+    stiffness({RootKind::PinSwitch, int(p)}, pin_law_[p], pin_cs_[p], r_[p]);
+    stiffness({RootKind::PlateSwitch, int(p)}, plate_law_[p], plate_cs_[p], r_[p]);
+  }
+  return kmax;
 }
 
 void System::contactRoots(double t, const double* y, double* g) const {

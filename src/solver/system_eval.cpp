@@ -118,10 +118,21 @@ void System::accumulateLoads(double t, const double* y, double* ydot, Tl& tally)
 }
 
 void System::rhs(double t, const double* y, double* ydot) {
+  std::nullptr_t none;
+  rhsPass(t, y, ydot, none);
+}
+
+void System::rhsWithQuadratures(double t, const double* y, double* ydot, double* q) {
+  Tally tl;
+  rhsPass(t, y, ydot, tl);
+  quadraturesFromTally(tl, y, q);
+}
+
+template <class Tl>
+void System::rhsPass(double t, const double* y, double* ydot, Tl& tally) {
   for (int b = 0; b < numBonds(); ++b)
     if (woff_[b] >= 0 && !alive_[b]) std::fill(ydot + woff_[b], ydot + woff_[b] + law_[b].nw, 0.0);
-  std::nullptr_t none;
-  accumulateLoads(t, y, ydot, none);
+  accumulateLoads(t, y, ydot, tally);
   for (int p = 0; p < numParticles(); ++p) {
     const double* s = y + Index(p) * D_;
     double* f = ydot + Index(p) * D_;
@@ -407,6 +418,12 @@ VecW System::internalState(int b, const double* y) const {
 void System::quadratureRates(double t, const double* y, double* q) {
   Tally tl;
   accumulateLoads(t, y, nullptr, tl);
+  quadraturesFromTally(tl, y, q);
+}
+
+// The energy rates from the tally of a load pass (F_, T_ and pin_fz_ of that pass); y as in that pass.
+template <class Tl>
+void System::quadraturesFromTally(const Tl& tl, const double* y, double* q) const {
   q[kPlateWork] = tl.plate_force * plate_.v;
   double drag = 0;
   if (D_ == 6)
