@@ -22,7 +22,7 @@ class ExplicitIntegrator final : public Integrator {
  public:
   ExplicitIntegrator(System& sys, Options opt, ExplicitOptions eo, double t0, const double* y0)
       : Integrator(sys.pattern(), Callbacks{}, std::move(opt)), sys_(sys), eo_(eo), y_(n_), yp_(n_), a_(n_),
-        a_new_(n_), q_(opt_.num_quadratures, 0.0), qp_(q_), qd_(q_), qd_new_(q_), g_(sys.numRoots()),
+        a_new_(n_), q_(kNumQuadratures, 0.0), qp_(q_), qd_(q_), qd_new_(q_), g_(sys.numRoots()),
         g_new_(sys.numRoots()), found_(sys.numRoots(), 0) {
     if (sys.mode() != SolverMode::Inertial)
       throw SolverError("the explicit integrator integrates the inertial mode (solver.mode = \"inertial\")");

@@ -47,7 +47,8 @@ struct ExplicitStats {
 };
 
 /// The explicit integrator over `sys` (inertial mode). opt: num_roots, root_directions, num_quadratures; the
-/// tolerances and linear-solver options are unused. Throws SolverError for a quasi-static system.
+/// tolerances and linear-solver options are unused; the quadratures are always the kNumQuadratures energy rates of
+/// System. Throws SolverError for a quasi-static system.
 std::unique_ptr<Integrator> makeExplicitIntegrator(System& sys, Integrator::Options opt, ExplicitOptions eo, double t0,
                                                    const double* y0);
 /// The step statistics of an integrator made by makeExplicitIntegrator (nullptr for any other).

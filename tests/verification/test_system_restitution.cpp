@@ -9,6 +9,7 @@
 // against its closed form e = exp(-pi zeta / sqrt(1 - zeta^2)) (linear_spring_dashpot.hpp; the dashpot force is
 // nonzero at delta = 0, so the run re-initialises at the contact onset and release). The measured e is the ratio of the
 // sphere's velocity after the contact has ended (one contact_on and one contact_off event) to v0.
+// The explicit integrator on the same impacts: ExplicitIntegratorMatchesTheModelAndCvodes (below).
 // Also: both damping_ratio and restitution_coefficient given is an error naming both keys.
 #include <gtest/gtest.h>
 
@@ -34,7 +35,8 @@ struct Impact {
   int on, off;
 };
 
-Impact impact(const std::string& model, double e, double v0) {
+Impact impact(const std::string& model, double e, double v0, IntegratorChoice integrator = IntegratorChoice::Cvode,
+              double explicit_safety_factor = 0.2) {
   SystemConfig c;
   c.mode = SolverMode::Inertial;
   c.material.density_kg_m3 = kRho;
@@ -61,7 +63,8 @@ Impact impact(const std::string& model, double e, double v0) {
   System sys(a, c);
   RunSettings rs;
   rs.solver.mode = SolverMode::Inertial;
-  rs.solver.integrator = IntegratorChoice::Cvode;
+  rs.solver.integrator = integrator;
+  rs.solver.explicit_safety_factor = explicit_safety_factor;
   rs.solver.rtol = 1e-9;
   rs.solver.atol_position_m = 1e-7 * delta0;
   rs.solver.atol_velocity_m_per_s = 1e-9 * v0;
@@ -92,6 +95,32 @@ TEST(SystemRestitution, SphereOnPlateReboundsWithTheSetRestitution) {
   std::cout << "[restitution] System impacts (hertz, hertz_mindlin, linear_spring_dashpot; e = 0.9, 0.5, 0.2; v0 = 0.01..1 m/s): max rel. "
                "error of e "
             << worst << "\n";
+}
+
+// The explicit integrator (explicit_integrator.hpp) on the same impacts: the restitution of the model within 2 %
+// and within 1 % of the CVODES run (2 % for linear_spring_dashpot; the explicit step follows the contact stiffness
+// of the current overlap). hertz at
+// the default safety factor 0.2; linear_spring_dashpot at 0.02: its dashpot force jumps at delta = 0, which the
+// explicit run meets at step granularity, a first-order error whose sign depends on where the onset falls in a step
+// (measured at e = 0.5, v0 = 0.1 m/s: +3.1 % at S = 0.2, -0.6 % at 0.1, +1.3 % at 0.05, +0.08 % at 0.025, +0.5 % at
+// 0.0125; hertz, whose force is smooth at the onset: -0.3 %, +0.2 %, +0.07 %, +0.01 %).
+TEST(SystemRestitution, ExplicitIntegratorMatchesTheModelAndCvodes) {
+  double worst = 0, worst_cv = 0;
+  for (const std::string model : {"hertz", "linear_spring_dashpot"})
+    for (double e : {0.9, 0.5, 0.2})
+      for (double v0 : {0.01, 1.0}) {
+        const double S = model == "hertz" ? 0.2 : 0.02;
+        const Impact ex = impact(model, e, v0, IntegratorChoice::Explicit, S), cv = impact(model, e, v0);
+        const double err = std::abs(ex.e_measured - e) / e, err_cv = std::abs(ex.e_measured - cv.e_measured) / e;
+        worst = std::max(worst, err), worst_cv = std::max(worst_cv, err_cv);
+        EXPECT_LT(err, 0.02) << model << " e = " << e << " v0 = " << v0 << ": explicit " << ex.e_measured;
+        EXPECT_LT(err_cv, model == "hertz" ? 0.01 : 0.02) << model << " e = " << e << " v0 = " << v0 << ": explicit " << ex.e_measured
+                                << ", cvodes " << cv.e_measured;
+        EXPECT_EQ(ex.on, 1) << model << " e = " << e << " v0 = " << v0;
+        EXPECT_EQ(ex.off, 1) << model << " e = " << e << " v0 = " << v0;
+      }
+  std::cout << "[restitution] explicit integrator: max rel. error of e " << worst << " (vs the model), " << worst_cv
+            << " (vs cvodes)\n";
 }
 
 TEST(SystemRestitution, DampingRatioAndRestitutionAreAlternatives) {
