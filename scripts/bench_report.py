@@ -18,8 +18,8 @@ import sys
 def load(d):
     with open(os.path.join(d, "solver_stats.json")) as f:
         s = json.load(f)
-    with open(os.path.join(d, "force_displacement.csv")) as f:
-        rows = list(csv.DictReader(f))
+    with open(os.path.join(d, "force_displacement.csv")) as f:  # '#' lines: non-physical settings
+        rows = list(csv.DictReader(line for line in f if not line.startswith("#")))
     with open(os.path.join(d, "events.csv")) as f:
         ev = list(csv.DictReader(f))
     t_break = min([float(e["time_s"]) for e in ev if e["kind"].startswith("bond")] + [float("inf")])

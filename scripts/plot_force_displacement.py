@@ -15,8 +15,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 
 def read(path):
-    with open(path, newline="") as f:
-        return list(csv.DictReader(f))
+    with open(path, newline="") as f:  # lines starting with '#' (non-physical settings) are skipped
+        return list(csv.DictReader(line for line in f if not line.startswith("#")))
 
 
 def main(out_dir):

@@ -254,7 +254,7 @@ void checkSolverChoices(const Source& src, const toml::table& t, const SolverInp
     src.fail(t.get("integrator") ? lineOf(*t.get("integrator")) : lineOf(t), "solver.integrator",
              "\"explicit\" integrates the inertial mode, but solver.mode is \"quasi-static\"",
              "auto, cvode, ida; explicit with solver.mode = \"inertial\"");
-  if (s.linear_solver == "gmres" && !ida)
+  if (s.linear_solver == "gmres" && !ida && s.integrator != IntegratorChoice::Explicit)  // explicit: no linear solver
     src.fail(lineOf(*t.get("linear_solver")), "solver.linear_solver",
              "\"gmres\" needs the IDAS integrator",
              "auto, klu, or gmres with integrator = ida (or auto in the quasi-static mode)");

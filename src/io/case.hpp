@@ -103,7 +103,7 @@ struct SolverInput {
   double contact_search_gap_ratio = 0.0;   ///< sphere–sphere contact candidates besides bonded pairs: gap < ratio (r_i + r_j)
   long max_steps = 2000000;
   /// integrator = "explicit": S of the step h = S sqrt(m_min / K_max), K_max over bonds and current contacts
-  double explicit_safety_factor = 0.2;
+  double explicit_safety_factor = 0.1;
 };
 
 struct OutputInput {

@@ -33,7 +33,7 @@
 namespace ibond {
 
 struct ExplicitOptions {
-  double safety_factor = 0.2;  ///< S of the step h = S sqrt(m_min / K_max)
+  double safety_factor = 0.1;  ///< S of the step h = S sqrt(m_min / K_max) (solver.explicit_safety_factor)
 };
 
 /// Step statistics of an explicit run (solver_stats.json "explicit").

@@ -69,14 +69,15 @@ class Runner {
       o.error_controlled = sys.slavedCoordinatesMask();
     }
     o.klu_ordering = s.solver.klu_ordering;
-    o.krylov = useKrylov(s.solver.linear_solver, kind, sys.size());
-    if (o.krylov && (kind != IntegratorKind::Ida || s.solver.integrator == IntegratorChoice::Explicit))
+    const bool expl = s.solver.integrator == IntegratorChoice::Explicit;  // no linear solver
+    o.krylov = !expl && useKrylov(s.solver.linear_solver, kind, sys.size());
+    if (o.krylov && kind != IntegratorKind::Ida)
       throw InputError("solver.linear_solver = \"gmres\" needs the IDAS integrator (solver.integrator = \"ida\", or "
                        "\"auto\" in the quasi-static mode)");
     o.num_roots = sys.numRoots();
     o.root_directions = sys.rootDirections();
     o.num_quadratures = kNumQuadratures;
-    explicit_ = s.solver.integrator == IntegratorChoice::Explicit;
+    explicit_ = expl;
     if (explicit_) {
       integ_ = makeExplicitIntegrator(sys, o, {s.solver.explicit_safety_factor}, segs[0].t_start, y_.data());
       R_.integrator = "explicit";

@@ -1,6 +1,7 @@
 # One bad-input test (registered by tests/bad_input.cmake):
 #   cmake -DIBOND=<ibond> -DCASE=<case.toml> -DEXPECT=<regex> -DOUT=<dir> -P check_bad_input.cmake
-# Runs `ibond run CASE --out OUT` and passes only if ibond rejects the input cleanly: exit status exactly 2
+#   (-DOPTIONS=a|b: extra command-line options)
+# Runs `ibond run CASE --out OUT [options]` and passes only if ibond rejects the input cleanly: exit status exactly 2
 # (not 0, not 1, not a crash or signal), an "error: " message on stderr matching EXPECT, and no OUT directory.
 foreach(var IBOND CASE EXPECT OUT)
   if(NOT DEFINED ${var})
@@ -9,8 +10,9 @@ foreach(var IBOND CASE EXPECT OUT)
 endforeach()
 
 file(REMOVE_RECURSE "${OUT}")
+string(REPLACE "|" ";" options "${OPTIONS}")  # extra command-line options (bad_input.cmake joins them with |)
 execute_process(
-  COMMAND "${IBOND}" run "${CASE}" --out "${OUT}"
+  COMMAND "${IBOND}" run "${CASE}" --out "${OUT}" ${options}
   RESULT_VARIABLE rc
   OUTPUT_VARIABLE out
   ERROR_VARIABLE err
