@@ -1,7 +1,10 @@
 """Tabulates runs of one case (solver_stats.json + force_displacement.csv + events.csv), one per solver variant,
 the last being the default (the reference of the ratios).
 
-Usage: bench_report.py CASE OUTDIR NAME=RUNDIR [NAME=RUNDIR ...]
+Usage: bench_report.py CASE OUTDIR [--explicit COMPAREDIR] NAME=RUNDIR [NAME=RUNDIR ...]
+--explicit: an `ibond compare --explicit-until-s` directory; its explicit steps, step size, wall time per step,
+extrapolated cost of the whole protocol and the ratio to the implicit run of that compare (measured in one run)
+become the "explicit" section.
 Rows: wall time [s], steps, Newton convergence failures, error-test failures, KLU factorisations (integrator +
 event relaxations), median step [s] and its ratio to the explicit critical step, steps and wall time per
 breakage event (median), bonds broken, peak force [N], energy balance error (fraction of the plate work), and the
@@ -58,9 +61,29 @@ def fmt(v):
     return f"{v:.4g}" if isinstance(v, float) else str(v)
 
 
+def explicit_section(d):
+    with open(os.path.join(d, "compare.json")) as f:
+        c = json.load(f)
+    keys = {"implicit": ["integrator", "mode", "wall_s"],
+            "explicit": ["steps", "simulated_until_s", "wall_s", "protocol_end_s", "steps_whole_protocol",
+                         "wall_s_whole_protocol", "wall_s_whole_protocol_extrapolated"]}
+    out = {f"{side}_{k}": c[side][k] for side, ks in keys.items() for k in ks}
+    out.update({f"explicit_{k}": v for k, v in c["explicit"]["explicit"].items() if k != "scheme"})
+    out["real_speed_ratio_explicit_over_implicit"] = c["wall_time_ratio_explicit_over_implicit"]
+    out["extrapolated"] = c["wall_time_ratio_extrapolated"]
+    return out
+
+
 def main():
     case_file, out = sys.argv[1:3]
-    runs = [arg.split("=", 1) for arg in sys.argv[3:]]
+    args = sys.argv[3:]
+    explicit = None
+    if args[:1] == ["--explicit"]:
+        explicit = explicit_section(args[1])
+        args = args[2:]
+    runs = [arg.split("=", 1) for arg in args]
+    if not runs:  # the explicit section only: the compare's implicit run is the reference
+        runs = [["implicit", os.path.join(sys.argv[4], "implicit")]]
     loaded = {name: load(d) for name, d in runs}
     names = [name for name, _ in runs]
     ref = names[-1]
@@ -72,6 +95,8 @@ def main():
         rms = rms_before_break(loaded[n], loaded[ref])
         rows[n]["pre_breakage_rms_force_difference_over_peak"] = rms / max(R["peak_force_N"], 1e-300)
     res = {"case": case_file, "default": ref, "runs": rows}
+    if explicit:
+        res["explicit"] = explicit
     keys = list(R.keys())
     md = [f"# Quasi-static solver benchmark: {case_file}", "",
           "Variants (scripts/bench): cvode = CVODES, all components under the error test; ida-no-chord = IDAS with "
@@ -81,6 +106,13 @@ def main():
           "| quantity | " + " | ".join(names) + " |", "|---" * (len(names) + 1) + "|"]
     md += [f"| {k} | " + " | ".join(fmt(rows[n][k]) for n in names) + " |" for k in keys]
     md.append("")
+    if explicit:
+        md += ["## Explicit integrator at the real speed (`ibond compare --explicit-until-s`)", "",
+               "Measured in one run with the case's implicit integrator; the explicit cost of the whole protocol is "
+               + ("**extrapolated** from the capped run." if explicit["extrapolated"] else "measured."), "",
+               "| quantity | value |", "|---|---|"]
+        md += [f"| {k} | {fmt(v)} |" for k, v in explicit.items()]
+        md.append("")
     for name, text in (("results.json", json.dumps(res, indent=2) + "\n"), ("results.md", "\n".join(md))):
         tmp = os.path.join(out, name + ".tmp")
         with open(tmp, "w") as f:

@@ -7,6 +7,8 @@
 #include <cmath>
 #include <set>
 
+#include "io/outputs.hpp"
+
 namespace ibond {
 namespace {
 
@@ -47,16 +49,7 @@ nlohmann::json runJson(const CaseRun& run, const CurveSummary& cs, int first_k) 
                       {"initial_stiffness_N_per_m", cs.initial_stiffness_N_per_m},
                       {"bonds_broken", long(order.size())},
                       {"first_broken_bonds", std::vector<long>(order.begin(), order.begin() + std::min<std::size_t>(first_k, order.size()))}};
-  if (r.explicit_stats) {
-    const ExplicitStats& e = *r.explicit_stats;
-    j["explicit"] = {{"safety_factor", e.safety_factor},
-                     {"step_min_s", e.step_min_s},
-                     {"step_max_s", e.step_max_s},
-                     {"critical_step_bonds_s", e.critical_step_bonds_s},
-                     {"critical_step_min_s", e.critical_step_min_s},
-                     {"contact_limited_steps", e.contact_limited_steps},
-                     {"wall_s_per_step", r.stats.steps > 0 ? r.wall_s / r.stats.steps : 0.0}};
-  }
+  if (r.explicit_stats) j["explicit"] = explicitSummary(r);
   return j;
 }
 

@@ -76,6 +76,21 @@ std::string stepsCsv(const RunResult& r) {
 
 }  // namespace
 
+nlohmann::json explicitSummary(const RunResult& r) {
+  if (!r.explicit_stats) return nullptr;
+  const ExplicitStats& e = *r.explicit_stats;
+  return {{"scheme", "velocity Verlet; rotation by the composed rotation vector; internal variables by forward Euler; "
+                     "events at step granularity (roots after every step)"},
+          {"safety_factor", e.safety_factor},
+          {"damping_factor", e.damping_factor},
+          {"step_min_s", e.step_min_s},
+          {"step_max_s", e.step_max_s},
+          {"critical_step_bonds_s", e.critical_step_bonds_s},
+          {"critical_step_min_s", e.critical_step_min_s},
+          {"contact_limited_steps", e.contact_limited_steps},
+          {"wall_s_per_step", r.stats.steps > 0 ? r.wall_s / r.stats.steps : 0.0}};
+}
+
 nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Segment>& segs, const RunResult& r) {
   using nlohmann::json;
   json j;
@@ -141,19 +156,7 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
   }
   j["case_overrides"] = effects;
   j["non_physical"] = nonPhysicalOverrides(c);
-  if (r.explicit_stats) {
-    const ExplicitStats& e = *r.explicit_stats;
-    j["explicit"] = {{"scheme", "velocity Verlet; rotation by the composed rotation vector; internal variables by "
-                                "forward Euler; events at step granularity (roots after every step)"},
-                     {"safety_factor", e.safety_factor},
-                     {"damping_factor", e.damping_factor},
-                     {"step_min_s", e.step_min_s},
-                     {"step_max_s", e.step_max_s},
-                     {"critical_step_bonds_s", e.critical_step_bonds_s},
-                     {"critical_step_min_s", e.critical_step_min_s},
-                     {"contact_limited_steps", e.contact_limited_steps},
-                     {"wall_s_per_step", s.steps > 0 ? r.wall_s / s.steps : 0.0}};
-  }
+  if (r.explicit_stats) j["explicit"] = explicitSummary(r);
   j["rig"] = {{"compliance_m_per_N", c.rig.compliance_m_per_N},
               {"force_offset_N", c.rig.force_offset_N},
               {"force_drift_N_per_s", c.rig.force_drift_N_per_s},

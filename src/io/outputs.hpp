@@ -10,7 +10,10 @@
 //                           tensile_stress_Pa, shear_stress_Pa, cascade_generation
 //   solver_stats.json       CVODE counters (summed over re-initialisations), step sizes vs the explicit critical
 //                           step, event costs, time split, energy balance, key results, and which state
-//                           components limited the step size (largest weighted local error per step)
+//                           components limited the step size (largest weighted local error per step); with the
+//                           explicit integrator an "explicit" block (steps, critical steps, wall time per step);
+//                           "non_physical": overrides such as --mass-scaling (also a "# non-physical:" first line
+//                           of force_displacement.csv)
 //   final_particles.csv     id, x_m, y_m, z_m, radius_m (readable as particles.csv)
 //   final_bonds.csv         i, j, radius_m, broken, break_time_s, break_mode
 #pragma once
@@ -26,6 +29,9 @@ namespace ibond {
 
 /// The statistics and key results of a run (the content of solver_stats.json).
 nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Segment>& segs, const RunResult& r);
+
+/// The "explicit" block of solver_stats.json (step statistics of the explicit integrator; null for the others).
+nlohmann::json explicitSummary(const RunResult& r);
 
 /// Writes all output files into dir (created if missing); each file atomically.
 void writeOutputs(const std::filesystem::path& dir, const Case& c, const Agglomerate& a, const System& sys,

@@ -1,6 +1,7 @@
 // Normal-law model of the System's contacts and its discrete contact states (normal_contact.hpp): construction
 // from [contact], the switch and bridge root functions, the toggles at their events and the synchronisation of the
-// flags with the state.
+// flags with the state; and the largest contact stiffness k = dF/d(delta) ~ (F(delta + e) - F(delta - e)) / (2e) at
+// the current overlaps (the explicit integrator's step bound).
 //
 // Root functions (one per contact and kind; L = r_i + r_j for a pair, r for a wall; eps = 1e-9 as the contact roots):
 //   jkr        detached: g = eps - delta / L        (attach on approach at delta = 0)
