@@ -55,6 +55,7 @@ System::System(const Agglomerate& a, const SystemConfig& cfg)
   // Bonds: reference vectors at creation (t0 is any normal of the bond axis), law constants, w offsets.
   ModelParams bondParams = cfg.bond;
   if (!inertial) bondParams.values["damping_ratio"] = 0.0;  // quasi-static: the drag dissipates
+  bond_zeta_ = bondParams.has("damping_ratio") ? bondParams["damping_ratio"] : 0.0;
   for (const BondSpec& b : a.bonds) {
     const Vec3 d = a.particles[b.j].x - a.particles[b.i].x;
     BondReference ref;
@@ -283,6 +284,13 @@ double System::explicitCriticalStep() const {
     for (const HertzLaw& h : plate_law_)  // R* = the sphere's (member's) radius
       kmax = std::max(kmax, 2 * h.Estar * std::sqrt(h.Rstar * 0.01 * h.Rstar));
   return std::sqrt(mmin / kmax);
+}
+
+double System::maxDampingRatio() const {
+  double z = std::max(bond_zeta_, ncm_.zeta_lsd);
+  for (const auto* laws : {&pin_law_, &plate_law_, &pair_law_})
+    for (const HertzLaw& h : *laws) z = std::max(z, h.zeta);
+  return z;
 }
 
 std::vector<int> System::rootDirections() const {
