@@ -304,7 +304,7 @@ TEST(AgglomerateCsv, RoundTripThroughAtomicWriter) {
     EXPECT_EQ(bonds[k].j, a.bonds[k].j);
     EXPECT_EQ(bonds[k].radius, a.bonds[k].radius);
   }
-  EXPECT_NO_THROW(validateAgglomerate({particles, bonds}, 0.0, "x"));
+  EXPECT_NO_THROW(validateAgglomerate({particles, bonds, {}}, 0.0, "x"));
 
   writeCsvAtomic(dir.path() / "t.csv", "a,b", {{1.0 / 3.0, 2}, {-0.0, 1e300}});
   std::ifstream in(dir.path() / "t.csv");
@@ -350,7 +350,7 @@ TEST(AgglomerateCsv, ErrorsNameFileLineAndColumn) {
             b + ":2: radius_m: 0.6 is larger than min(r_i, r_j) for the bond of particles 1 and 2 "
                 "(allowed: (0, 0.5] m, i.e. up to min(r_i, r_j))");
 
-  Agglomerate overlap{{{7, Vec3(0, 0, 0), 1.0}, {8, Vec3(1.9, 0, 0), 1.0}, {9, Vec3(4, 0, 0), 1.0}}, {}};
+  Agglomerate overlap{{{7, Vec3(0, 0, 0), 1.0}, {8, Vec3(1.9, 0, 0), 1.0}, {9, Vec3(4, 0, 0), 1.0}}, {}, {}};
   EXPECT_EQ(inputError([&] { validateAgglomerate(overlap, 0.2, "w"); }), "");
   EXPECT_EQ(inputError([&] { validateAgglomerate(overlap, 0.05, "w"); }),
             "w: particles 7 and 8 overlap by 0.1 m = 0.1 min(r_i, r_j) (allowed: agglomerate.overlap_tolerance = "
