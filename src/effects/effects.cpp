@@ -88,6 +88,12 @@ constexpr double kYieldPressureDecades = 2.0;
 /// adhesion: JKR work of adhesion W = kWorkOfAdhesionMax s (2 x a surface energy of ~0.1 J/m^2 of a hydrated oxide).
 constexpr double kWorkOfAdhesionMax = 0.2;
 
+/// liquid-bridge: bridge volume V = kBridgeVolumeMax s r_mean^3. At s = 1, V* = V / (2 R*)^3 = 0.05 for two equal
+/// spheres (R* = r/2) and 0.006 particle–wall: pendular bridges inside the range of Willett's fit (V* <= 0.1). For
+/// scale: 0.05 r^3 per bridge at ~6 bridges per particle is ~3.6 % of the solid volume, about 1 % water by mass on
+/// titania (the seed's 18 % water is mostly bound in the hydrated oxide, not in bridges).
+constexpr double kBridgeVolumeMax = 0.05;
+
 /// Effects that select a contact model: s = 0 is the frictionless hertz model.
 std::vector<CaseOverride> contactModel(const char* effect, const char* model, const char* key, double value, double s,
                                        EffectContext& ctx) {
@@ -107,6 +113,11 @@ std::vector<CaseOverride> adhesion(double s, EffectContext& ctx) {
   return contactModel("adhesion", "jkr", "work_of_adhesion_J_per_m2", kWorkOfAdhesionMax * s, s, ctx);
 }
 
+std::vector<CaseOverride> liquidBridge(double s, EffectContext& ctx) {
+  const double r = ctx.meanRadius();
+  return {{"contact.liquid_bridge_volume_m3", kBridgeVolumeMax * s * r * r * r, origin("liquid-bridge", s)}};
+}
+
 std::vector<CaseOverride> sensor(double s, EffectContext& ctx) {
   const std::string o = origin("sensor", s);
   if (s == 0) return {{"rig.force_offset_N", 0.0, o}, {"rig.force_drift_N_per_s", 0.0, o}};
@@ -120,6 +131,11 @@ std::vector<CaseOverride> sensor(double s, EffectContext& ctx) {
 const ReferenceLoad& EffectContext::reference() {
   if (!have_ref_) ref_ = computeReferenceLoad(case_), have_ref_ = true;
   return ref_;
+}
+
+double EffectContext::meanRadius() {
+  if (mean_radius_ <= 0) mean_radius_ = meanParticleRadius(case_);
+  return mean_radius_;
 }
 
 double EffectContext::duration() {
@@ -158,6 +174,11 @@ const std::vector<EffectSpec>& effectRegistry() {
       {"adhesion", "contact.model = jkr, contact.work_of_adhesion_J_per_m2",
        "W = 0.2 s J/m^2 (JKR; twice a surface energy of 0.1 J/m^2 at s = 1); s = 0: the frictionless hertz model",
        adhesion},
+      {"liquid-bridge", "contact.liquid_bridge_volume_m3",
+       "V = 0.05 s r_mean^3 per bridge (r_mean the mean primary radius; Willett et al. 2000 capillary force with the "
+       "case's surface tension and contact angle, water 0.072 N/m, 0 rad by default; at s = 1 V/(2R*)^3 = 0.05 "
+       "between equal spheres); s = 0: dry",
+       liquidBridge},
       {"sensor", "rig.force_offset_N, rig.force_drift_N_per_s",
        "offset = 0.02 s F_ref, drift = 0.02 s F_ref / T (at s = 1 the load cell is off by 2 % of the reference load "
        "at the start and by 4 % at the end of the protocol); s = 0: exact load cell",
@@ -182,8 +203,7 @@ std::string formatEffectTable() {
   std::string out = "Effects: ibond run CASE --effect name=s (repeatable), strength s in [0, 1], 0 = off.\n\n";
   for (const EffectSpec& e : effectRegistry())
     out += fmt::format("effect \"{}\"\n  sets     {}\n  mapping  {}\n\n", e.name, e.keys, e.mapping);
-  out += "Not registered yet: liquid-bridge (its volume needs a particle-size reference), placement (no placement "
-         "model yet).\n";
+  out += "Not registered yet: placement (no placement model in the solver yet).\n";
   return out;
 }
 

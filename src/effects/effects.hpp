@@ -4,8 +4,7 @@
 // and the tests. An effect is applied to a parsed case as overrides of case keys (CaseOverride), which then go
 // through the normal case checks (case.cpp); each override names its effect in messages.
 //
-// Not registered yet (their models do not run in the System yet): contact-plasticity, adhesion, liquid-bridge,
-// placement.
+// Not registered yet: placement (no placement model in the solver yet).
 #pragma once
 #include <functional>
 #include <string>
@@ -25,6 +24,8 @@ class EffectContext {
   const ReferenceLoad& reference();
   /// The protocol duration T [s] (the reference's, or from the protocol alone).
   double duration();
+  /// The mean primary-particle radius r_mean [m] of the case's agglomerate (loaded on first use).
+  double meanRadius();
   void setReference(const ReferenceLoad& r) { ref_ = r, have_ref_ = true; }  ///< tests: a given reference
 
  private:
@@ -32,6 +33,7 @@ class EffectContext {
   ReferenceLoad ref_;
   bool have_ref_ = false;
   double duration_ = 0;
+  double mean_radius_ = 0;
 };
 
 struct EffectSpec {

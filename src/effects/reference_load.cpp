@@ -17,6 +17,13 @@ double protocolDuration(const Case& c) {
   return setup.segments.back().t_end - setup.segments.front().t_start;
 }
 
+double meanParticleRadius(const Case& c) {
+  const Agglomerate a = loadAgglomerate(c);
+  double sum = 0;
+  for (const Particle& p : a.particles) sum += p.radius;
+  return sum / double(a.particles.size());
+}
+
 ReferenceLoad computeReferenceLoad(const Case& c) {
   ReferenceLoad ref;
   const Agglomerate a = loadAgglomerate(c);

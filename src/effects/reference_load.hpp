@@ -28,5 +28,8 @@ struct ReferenceLoad {
 ReferenceLoad computeReferenceLoad(const Case& c);
 /// The duration T of the protocol of case c [s] (loads its agglomerate for height fractions).
 double protocolDuration(const Case& c);
+/// The mean primary-particle radius r_mean of case c's agglomerate [m] (loads it): the size reference of the
+/// liquid-bridge effect.
+double meanParticleRadius(const Case& c);
 
 }  // namespace ibond

@@ -50,9 +50,9 @@ TEST(Effects, RegistryHoldsTheImplementedEffectsOnly) {
   std::vector<std::string> names;
   for (const EffectSpec& e : effectRegistry()) names.push_back(e.name);
   EXPECT_EQ(names, (std::vector<std::string>{"compliance", "viscosity", "bond-plasticity", "strength-scatter",
-                                             "friction", "contact-plasticity", "adhesion", "sensor"}));
-  for (const char* pending : {"liquid-bridge", "placement"})
-    EXPECT_EQ(findEffect(pending), nullptr) << pending;
+                                             "friction", "contact-plasticity", "adhesion", "liquid-bridge",
+                                             "sensor"}));
+  EXPECT_EQ(findEffect("placement"), nullptr);
   const std::string table = formatEffectTable();
   for (const std::string& n : names) EXPECT_NE(table.find("effect \"" + n + "\""), std::string::npos);
 }
@@ -109,6 +109,13 @@ TEST(Effects, EachEffectSetsItsKeysToTheDocumentedValues) {
     EXPECT_EQ(c.contact.model, "jkr");
     EXPECT_DOUBLE_EQ(c.contact["work_of_adhesion_J_per_m2"], 0.2 * s);
     EXPECT_EQ(withEffect("adhesion", 0, base).contact.model, "hertz");
+  }
+  {
+    // valid_small: four particles of r = 2.5 um (tests/input/small_particles.csv)
+    const Case c = withEffect("liquid-bridge", s, base);
+    EXPECT_EQ(c.contact.model, "hertz");
+    EXPECT_NEAR(c.contact["liquid_bridge_volume_m3"], 0.05 * s * std::pow(2.5e-6, 3), 1e-12 * std::pow(2.5e-6, 3));
+    EXPECT_EQ(withEffect("liquid-bridge", 0, base).contact["liquid_bridge_volume_m3"], 0.0);
   }
   {
     const Case c = withEffect("sensor", s, base);
