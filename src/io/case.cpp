@@ -114,7 +114,7 @@ std::vector<Field> solverFields(SolverInput& s) {
       choice<std::string>("klu_ordering", {{"amd", "amd"}, {"colamd", "colamd"}, {"natural", "natural"}},
                           s.klu_ordering),
       choice<std::string>("linear_solver", {{"auto", "auto"}, {"klu", "klu"}, {"gmres", "gmres"}}, s.linear_solver),
-      real("contact_search_gap_ratio", "1", closed(0, 10), s.contact_search_gap_ratio),
+      real("neighbour_skin_ratio", "1", leftOpen(0, 100), s.neighbour_skin_ratio),
       integer("max_steps", closed(1, 1e12), s.max_steps),
   };
 }

@@ -99,7 +99,9 @@ struct SolverInput {
   /// klu (direct) | gmres (KLU-preconditioned GMRES with the factorisation kept; IDAS only) | auto (gmres from
   /// kGmresAutoEquations equations on under IDAS, klu otherwise)
   std::string linear_solver = "auto";
-  double contact_search_gap_ratio = 0.0;   ///< sphere–sphere contact candidates besides bonded pairs: gap < ratio (r_i + r_j)
+  /// sphere–sphere contact candidates besides bonded pairs: the neighbour list of pairs with surface gap below the
+  /// skin = ratio x mean particle radius, rebuilt when a particle has moved half the skin (system_neighbours.cpp)
+  double neighbour_skin_ratio = 0.5;
   long max_steps = 2000000;
 };
 

@@ -106,6 +106,11 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
                  {"relaxation_failures", r.relax_failures},
                  {"slow_manifold_starts", r.slow_manifold_starts},
                  {"integrator_recoveries", r.recoveries}};
+  j["neighbour_list"] = {{"skin_m", sys.neighbourSkin()},
+                         {"rebuilds", r.neighbour_rebuilds},
+                         {"pair_candidates_initial", r.pair_candidates_initial},
+                         {"pair_candidates_final", r.pair_candidates_final},
+                         {"pair_candidates_max", r.pair_candidates_max}};
   {  // which components limited the step size (largest weighted local error per step)
     const StepLimiters& L = r.limiters;
     std::vector<std::pair<long, int>> top;

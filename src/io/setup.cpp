@@ -3,6 +3,8 @@
 
 #include <cmath>
 
+#include <fmt/format.h>
+
 #include "core/errors.hpp"
 #include "io/agglomerate_input.hpp"
 
@@ -22,7 +24,21 @@ Setup makeSetup(const Case& c, const Agglomerate& a) {
   if (!cfg.pin.top_z_m) cfg.pin.top_z_m = z.bottom;
   cfg.plate = c.plate;
   cfg.plate_z0_m = z.top + c.plate.initial_gap_m;
-  cfg.contact_search_gap_ratio = c.solver.contact_search_gap_ratio;
+  cfg.neighbour_skin_ratio = c.solver.neighbour_skin_ratio;
+  {  // a new pair interacts from the dmt tail range on: the skin must reach beyond it (system_neighbours.cpp)
+    const ModelParams& m = c.contact;
+    const double range = m.model == "dmt" && m["vdw_cutoff_distance_m"] > 0 && std::isfinite(m["vdw_range_m"])
+                             ? m["vdw_range_m"]
+                             : 0.0;
+    double rmean = 0;
+    for (const Particle& p : a.particles) rmean += p.radius / double(a.particles.size());
+    if (range > 0 && !(c.solver.neighbour_skin_ratio * rmean > range))
+      throw InputError(c.file.string() + ": solver.neighbour_skin_ratio: " + fmt::format("{:g}", c.solver.neighbour_skin_ratio) +
+                       " gives a skin of " + fmt::format("{:g}", c.solver.neighbour_skin_ratio * rmean) +
+                       " m, not beyond the dmt tail range contact.vdw_range_m = " + fmt::format("{:g}", range) +
+                       " m (allowed: (vdw_range_m / mean radius, 100] = (" + fmt::format("{:g}", range / rmean) +
+                       ", 100])");
+  }
   cfg.rig_compliance_m_per_N = c.rig.compliance_m_per_N;
 
   double t = 0, d = c.plate.preload_displacement_m;

@@ -42,11 +42,16 @@ const std::vector<double>& Integrator::weightedErrorsWith(VectorGetFn errors, Ve
   return weighted_;
 }
 
-IntegratorStats Integrator::stats() const {
-  IntegratorStats c = current(), s = done_;
+IntegratorStats& operator+=(IntegratorStats& s, const IntegratorStats& c) {
   s.steps += c.steps, s.rhs_evals += c.rhs_evals, s.jac_evals += c.jac_evals, s.lin_setups += c.lin_setups;
   s.newton_iters += c.newton_iters, s.newton_conv_fails += c.newton_conv_fails, s.linear_iters += c.linear_iters;
-  s.err_test_fails += c.err_test_fails, s.root_evals += c.root_evals;
+  s.err_test_fails += c.err_test_fails, s.root_evals += c.root_evals, s.reinits += c.reinits;
+  return s;
+}
+
+IntegratorStats Integrator::stats() const {
+  IntegratorStats s = done_;
+  s += current();  // current() counts no re-initialisations
   return s;
 }
 

@@ -26,6 +26,9 @@ struct IntegratorStats {
        err_test_fails = 0, root_evals = 0, reinits = 0, linear_iters = 0;
 };
 
+/// Sums counters (a run that re-creates its integrator at a neighbour-list rebuild adds them up).
+IntegratorStats& operator+=(IntegratorStats& a, const IntegratorStats& b);
+
 enum class IntegratorKind { Cvode, Ida };
 
 class Integrator {

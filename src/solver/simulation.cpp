@@ -34,7 +34,6 @@ class Runner {
   Runner(System& sys, const std::vector<Segment>& segs, const RunSettings& s)
       : sys_(sys), segs_(segs), s_(s), n_(sys.size()), y_(n_), ys_(n_), q_(kNumQuadratures, 0.0),
         qs_(kNumQuadratures, 0.0) {
-    std::vector<double> atol(n_);
     sys.initialState(y_.data());
     if (!s.start_state.empty()) {
       if (Index(s.start_state.size()) != n_)
@@ -44,45 +43,24 @@ class Runner {
     } else if (sys.mode() == SolverMode::Inertial && segs[0].d_start > 0) {
       throw SolverError("an inertial run under a preload needs its settled start state (settledInertialStart)");
     }
-    sys.absoluteTolerances(s.solver, atol.data());
     setSegment(0);
     sys.syncContacts(segs[0].t_start, y_.data());  // touching flags of the start state (not events)
-    Integrator::Callbacks cb;
-    cb.rhs = [&sys](double t, const double* y, double* f) { sys.rhs(t, y, f); };
-    cb.jacobian = [&sys](double t, const double* y, double* v) { sys.jacobian(t, y, v); };
-    cb.roots = [&sys](double t, const double* y, double* g) { sys.roots(t, y, g); };
-    cb.quadratures = [&sys](double t, const double* y, double* q) { sys.quadratureRates(t, y, q); };
-    Integrator::Options o;
-    o.rtol = s.solver.rtol;
-    o.atol = atol;
-    o.max_step = s.solver.max_step_s;
-    o.max_order = s.solver.max_order;
-    o.max_newton_iterations = s.solver.max_newton_iterations;
-    const IntegratorKind kind = integratorKind(sys.mode(), s.solver.integrator);
-    if (kind == IntegratorKind::Ida && sys.mode() == SolverMode::QuasiStatic) {
-      // The overdamped particle coordinates are slaved to the Maxwell variables and the plate (they relax in
-      // t_relax << h): out of the local error test, converged by Newton at every step (see simulation.hpp).
-      o.error_controlled = sys.slavedCoordinatesMask();
-    }
-    o.klu_ordering = s.solver.klu_ordering;
-    o.krylov = useKrylov(s.solver.linear_solver, kind, sys.size());
-    if (o.krylov && kind != IntegratorKind::Ida)
+    cb_.rhs = [&sys](double t, const double* y, double* f) { sys.rhs(t, y, f); };
+    cb_.jacobian = [&sys](double t, const double* y, double* v) { sys.jacobian(t, y, v); };
+    cb_.roots = [&sys](double t, const double* y, double* g) { sys.roots(t, y, g); };
+    cb_.quadratures = [&sys](double t, const double* y, double* q) { sys.quadratureRates(t, y, q); };
+    kind_ = integratorKind(sys.mode(), s.solver.integrator);
+    if (useKrylov(s.solver.linear_solver, kind_, sys.size()) && kind_ != IntegratorKind::Ida)
       throw InputError("solver.linear_solver = \"gmres\" needs the IDAS integrator (solver.integrator = \"ida\", or "
                        "\"auto\" in the quasi-static mode)");
-    o.num_roots = sys.numRoots();
-    o.root_directions = sys.rootDirections();
-    o.num_quadratures = kNumQuadratures;
-    integ_ = makeIntegrator(kind, sys.pattern(), cb, o, segs[0].t_start, y_.data());
-    R_.integrator = kind == IntegratorKind::Ida ? "idas" : "cvodes";
-    // Quasi-static mode: the relaxer settles the preloaded start and (relax_at_events) relaxes breakage events.
-    // The inertial mode starts from s.start_state, settled on a quasi-static twin (settle.hpp).
-    if (sys.mode() == SolverMode::QuasiStatic)
-      relaxer_.emplace(sys, s.solver.rtol, atol, s.solver.klu_ordering, s.solver.relaxation_chord_steps, o.krylov);
+    createSolvers(segs[0].t_start);
+    R_.integrator = kind_ == IntegratorKind::Ida ? "idas" : "cvodes";
     relax_at_events_ = relaxer_ && s.solver.relax_at_events;
     R_.bond_break_time.assign(sys.numBonds(), std::numeric_limits<double>::quiet_NaN());
     R_.bond_break_mode.assign(sys.numBonds(), "");
     R_.explicit_step_s = sys.explicitCriticalStep();
     R_.limiters.per_particle.assign(sys.numParticles(), 0);
+    R_.pair_candidates_initial = R_.pair_candidates_max = sys.numPairCandidates();
   }
 
   RunResult run() {
@@ -101,9 +79,11 @@ class Runner {
     }
     closePending();
     R_.final_state = y_;
-    R_.stats = integ_->stats();
-    R_.timers = integ_->timers();
+    R_.stats = totalStats();
+    R_.timers = carried_timers_;
+    R_.timers += integ_->timers();
     R_.timers.events += event_wall_;
+    R_.pair_candidates_final = sys_.numPairCandidates();
     R_.wall_s = wallClock() - w0;
     return std::move(R_);
   }
@@ -125,7 +105,63 @@ class Runner {
     return sys_.mode() == SolverMode::Inertial ? std::min(h_before, 0.1 * R_.explicit_step_s) : h_before;
   }
 
-  void setSegment(std::size_t k) { sys_.plate() = {segs_[k].t_start, segs_[k].d_start, segs_[k].v}; }
+  void setSegment(std::size_t k) {
+    seg_ = k;
+    sys_.plate() = {segs_[k].t_start, segs_[k].d_start, segs_[k].v};
+  }
+
+  /// (Re-)creates the integrator at (t, y_) for the current layout of the System (at the start and after a
+  /// neighbour-list rebuild, whose pattern, size and roots differ), and the quasi-static event relaxer.
+  void createSolvers(double t) {
+    std::vector<double> atol(n_);
+    sys_.absoluteTolerances(s_.solver, atol.data());
+    Integrator::Options o;
+    o.rtol = s_.solver.rtol;
+    o.atol = atol;
+    o.max_step = s_.solver.max_step_s;
+    o.max_order = s_.solver.max_order;
+    o.max_newton_iterations = s_.solver.max_newton_iterations;
+    if (kind_ == IntegratorKind::Ida && sys_.mode() == SolverMode::QuasiStatic) {
+      // The overdamped particle coordinates are slaved to the Maxwell variables and the plate (they relax in
+      // t_relax << h): out of the local error test, converged by Newton at every step (see simulation.hpp).
+      o.error_controlled = sys_.slavedCoordinatesMask();
+    }
+    o.klu_ordering = s_.solver.klu_ordering;
+    // decided once (on the start size) so that a rebuild does not switch the linear solver
+    if (!integ_) krylov_ = useKrylov(s_.solver.linear_solver, kind_, sys_.size());
+    o.krylov = krylov_;
+    o.num_roots = sys_.numRoots();
+    o.root_directions = sys_.rootDirections();
+    o.num_quadratures = kNumQuadratures;
+    if (integ_) carried_stats_ += integ_->stats(), carried_timers_ += integ_->timers();
+    integ_ = makeIntegrator(kind_, sys_.pattern(), cb_, o, t, y_.data());
+    integ_->setStopTime(segs_[seg_].t_end);
+    // Quasi-static mode: the relaxer settles the preloaded start and (relax_at_events) relaxes breakage events.
+    // The inertial mode starts from s.start_state, settled on a quasi-static twin (settle.hpp).
+    if (sys_.mode() == SolverMode::QuasiStatic)
+      relaxer_.emplace(sys_, s_.solver.rtol, atol, s_.solver.klu_ordering, s_.solver.relaxation_chord_steps, krylov_);
+  }
+
+  /// Counters of every integrator of the run (one per neighbour-list layout).
+  IntegratorStats totalStats() const {
+    IntegratorStats st = carried_stats_;
+    st += integ_->stats();
+    return st;
+  }
+
+  /// Neighbour-list rebuild at t (root NeighbourRebuild, or a particle moved half the skin within an event
+  /// relaxation): new candidates, the state mapped into the new layout, new integrator and relaxer.
+  void rebuildNeighbours(double t) {
+    rebuild_requested_ = false;
+    y_ = sys_.rebuildNeighbours(y_.data());
+    n_ = sys_.size();
+    ys_.assign(n_, 0.0);
+    ++R_.neighbour_rebuilds;
+    R_.pair_candidates_max = std::max<long>(R_.pair_candidates_max, sys_.numPairCandidates());
+    R_.events.push_back({t, sys_.plate().displacement(t), "neighbour_rebuild", sys_.numPairCandidates(), -1,
+                         "pairs", 0, 0, 0});
+    createSolvers(t);
+  }
 
   void runSegment(std::size_t k, double& t) {
     const Segment& seg = segs_[k];
@@ -153,7 +189,7 @@ class Runner {
   }
 
   void noteStep(double t) {
-    const IntegratorStats st = integ_->stats();
+    const IntegratorStats st = totalStats();
     const long nst = st.steps;
     if (nst == last_nst_) return;
     last_nst_ = nst;
@@ -273,6 +309,9 @@ class Runner {
         case RootKind::Rebase:
           rebase = true;
           break;
+        case RootKind::NeighbourRebuild:  // a re-initialisation that keeps the step, like a rebase
+          rebuild_requested_ = true;
+          break;
         case RootKind::PairFriction:
         case RootKind::PinFriction:
         case RootKind::PlateFriction:
@@ -295,7 +334,8 @@ class Runner {
     // of a thornton_ning loading, bridge formation): booked as an event loss.
     if (e_before) event_loss_ += *e_before - storedEnergy(t, y_.data());
     if (broke.empty()) {
-      if (jump || rebase) {  // a force jump restarts like a forcing change; a rebase keeps the step
+      if (jump || rebase || rebuild_requested_) {  // a force jump restarts like a forcing change; a rebase or a
+                                                    // neighbour-list rebuild keeps the step (the rhs is continuous)
         reinit(t, jump ? restartStep(integ_->lastStep()) : integ_->lastStep());
         if (rebase) R_.events.push_back({t, sys_.plate().displacement(t), "rebase", -1, -1, "", 0, 0, 0});
       }
@@ -377,10 +417,12 @@ class Runner {
                    inertial ? 0.1 * R_.explicit_step_s : 0.0);
   }
 
-  /// Every re-initialisation: rebase the orientations (and re-anchor the friction measures), bring the stick/slip
+  /// Every re-initialisation: rebase the orientations (and re-anchor the friction measures), rebuild the neighbour
+  /// list when its root fired or a relaxation moved a particle half the skin, bring the stick/slip
   /// flags in line with the (possibly relaxed) state, logging each change as an event, restart the integrator.
   void reinit(double t, double h0) {
     sys_.rebase(y_.data());
+    if (rebuild_requested_ || sys_.neighbourRoot(y_.data()) <= 0) rebuildNeighbours(t);
     for (const auto& [r, touching] : sys_.syncContacts(t, y_.data())) logContact(t, r, touching);
     const double e_before = storedEnergy(t, y_.data());
     const auto switched = sys_.syncContactStates(t, y_.data());
@@ -444,7 +486,7 @@ class Runner {
     const double t0 = segs_.front().t_start, t1 = segs_.back().t_end;
     long broken = 0;
     for (double bt : R_.bond_break_time) broken += !std::isnan(bt);
-    const IntegratorStats st = integ_->stats();
+    const IntegratorStats st = totalStats();
     std::fprintf(stderr, "[%5.1f%%] t = %.4g s, d = %.4g m, bonds broken %ld, steps %zu (h = %.2g s, Newton "
                  "failures %ld), events %zu, elapsed %.1f s\n", 100 * (t - t0) / (t1 - t0), t,
                  sys_.plate().displacement(t), broken, R_.step_log.size(), integ_->lastStep(), st.newton_conv_fails,
@@ -457,6 +499,13 @@ class Runner {
   Index n_;
   std::vector<double> y_, ys_, q_, qs_;
   std::unique_ptr<Integrator> integ_;
+  Integrator::Callbacks cb_;
+  IntegratorKind kind_ = IntegratorKind::Ida;
+  bool krylov_ = false;
+  std::size_t seg_ = 0;                 // current protocol segment
+  bool rebuild_requested_ = false;      // the NeighbourRebuild root fired
+  IntegratorStats carried_stats_;       // of the integrators replaced at rebuilds
+  Timers carried_timers_;
   std::optional<Relaxer> relaxer_;
   bool relax_at_events_ = false;
   static constexpr int kMaxRecoveriesInARow = 3;

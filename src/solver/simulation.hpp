@@ -17,8 +17,11 @@
 //    resolved before integration resumes), the dissipated energy is booked, the state is put on the slow manifold
 //    and the integrator restarts at the step it had before the event. In the inertial mode the ringing is
 //    physical and CVODES restarts from its own initial-step estimate;
-//  - rotation rebase (|g| = 1) and protocol segment ends (plate velocity jumps): re-initialisation.
-// The KLU symbolic analysis is never redone: broken bonds keep their pattern entries as explicit zeros.
+//  - rotation rebase (|g| = 1) and protocol segment ends (plate velocity jumps): re-initialisation;
+//  - neighbour-list rebuild (a particle moved half the skin, system_neighbours.cpp): new sphere–sphere candidates,
+//    the state mapped into the new layout, the integrator and relaxer re-created on the new pattern (a new KLU
+//    symbolic analysis), first step = the step before, as at a rebase.
+// Between rebuilds the KLU symbolic analysis is kept: broken bonds keep their pattern entries as explicit zeros.
 #pragma once
 #include <functional>
 #include <limits>
@@ -60,7 +63,8 @@ struct EventRecord {
   std::string kind;  ///< bond_tensile, bond_shear, bond_plastic, yield_on, yield_off, contact_on, contact_off,
                      ///< stick, slip, rebase, integrator_recovery (yield: id_a = bond, target = mode group),
                      ///< attach, detach (jkr), unload, reload (thornton_ning), tail_on, tail_off (dmt),
-                     ///< bridge_on, bridge_off (liquid bridge)
+                     ///< bridge_on, bridge_off (liquid bridge), neighbour_rebuild (id_a = number of
+                     ///< pair candidates after it, target = pairs)
   long id_a = -1, id_b = -1;  ///< bond: bond index and -1; contact: particle ids (b = -1 for pin/plate)
   std::string target;         ///< pin, plate, particle, bond
   double sigma = 0, tau = 0;  ///< stresses at breakage [Pa]
@@ -106,6 +110,8 @@ struct RunResult {
   long slow_manifold_starts = 0;  ///< breakage events restarted on the slow manifold (relaxation.hpp)
   double first_break_plate_force = std::numeric_limits<double>::quiet_NaN();  ///< at the first breakage [N]
   long recoveries = 0;  ///< integrator convergence failures recovered by a relaxation (simulation.cpp)
+  long neighbour_rebuilds = 0;  ///< neighbour-list rebuilds (system_neighbours.cpp)
+  long pair_candidates_initial = 0, pair_candidates_final = 0, pair_candidates_max = 0;  ///< sphere–sphere candidates
   StepLimiters limiters;
 };
 

@@ -47,6 +47,11 @@ double wallClock();
 struct Timers {
   double rhs = 0, jacobian = 0, klu_setup = 0, klu_solve = 0, roots = 0, events = 0;
   long klu_factorizations = 0;
+  Timers& operator+=(const Timers& o) {
+    rhs += o.rhs, jacobian += o.jacobian, klu_setup += o.klu_setup, klu_solve += o.klu_solve, roots += o.roots;
+    events += o.events, klu_factorizations += o.klu_factorizations;
+    return *this;
+  }
 };
 
 /// A linear solver that forwards to `inner` and books wall time of setup (factorisation) and solve in `t`.

@@ -50,7 +50,10 @@ struct SystemConfig {
   PinInput pin;         ///< top_z_m resolved (set)
   PlateInput plate;
   double plate_z0_m = 0;               ///< plate face at t = 0
-  double contact_search_gap_ratio = 0.0;
+  /// Sphere–sphere contact candidates besides the bonded pairs: the neighbour list of every pair whose surface gap
+  /// is below the skin = neighbour_skin_ratio x mean particle radius, rebuilt at the NeighbourRebuild root
+  /// (system_neighbours.cpp). > 0 and finite (the constructor throws std::invalid_argument otherwise).
+  double neighbour_skin_ratio = 0.5;
   bool walls = true;                   ///< pin and plate present
   /// Machine compliance C_m [m/N] of the pin / load-cell stack ([rig] compliance_m_per_N); 0: rigid (no rig state).
   /// Quasi-static mode, hertz contacts only (the constructor throws std::invalid_argument otherwise).
@@ -71,7 +74,7 @@ struct PlateMotion {
 
 /// What a root function stands for.
 /// Roots in this order: tensile and shear of every bond, pin and plate contact of every particle, pair candidates,
-/// rebase of every particle, per elastic_plastic bond its 4 yield roots and its plastic-failure root, then (contact
+/// rebase of every particle, the neighbour-list rebuild (one root), per elastic_plastic bond its 4 yield roots and its plastic-failure root, then (contact
 /// model hertz_mindlin) the stick/slip of every pair candidate, pin and plate contact, then (jkr, thornton_ning, dmt
 /// with a cut tail) the normal-law switch and (liquid bridges) the bridge root of every pair candidate, pin and plate
 /// contact.
@@ -80,7 +83,8 @@ enum class RootKind {
   PairFriction, PinFriction, PlateFriction,  ///< stick <-> slip of a Hertz–Mindlin contact (hysteresis, see roots())
   PairSwitch, PinSwitch, PlateSwitch,        ///< normal-law state: jkr attach/detach, thornton_ning load/unload,
                                              ///< dmt tail cut (system_contacts.cpp)
-  PairBridge, PinBridge, PlateBridge         ///< liquid bridge formation / rupture
+  PairBridge, PinBridge, PlateBridge,        ///< liquid bridge formation / rupture
+  NeighbourRebuild  ///< a particle has moved half the skin since the last neighbour-list build (index 0)
 };
 struct RootId {
   RootKind kind;
@@ -201,6 +205,19 @@ class System {
   int numPairCandidates() const { return static_cast<int>(ci_.size()); }
   double radius(int p) const { return r_[p]; }
 
+  // --- neighbour list of the sphere–sphere candidates (system_neighbours.cpp)
+  /// Skin s [m]: unbonded pairs with surface gap < s are candidates at a build.
+  double neighbourSkin() const { return skin_; }
+  /// Largest displacement |x_p - x_p(last build)| of any particle at state y [m].
+  double maxDisplacementSinceBuild(const double* y) const;
+  /// Root value of the rebuild, 1 - (max_p |x_p - x_p(build)| / h)^2 with h = (s - range) / 2 (range: distance at
+  /// which a new pair starts to interact, newContactRange()); <= 0: the list may miss a contact, rebuild.
+  double neighbourRoot(const double* y) const;
+  /// Rebuilds the candidates at state y (bonded pairs + pairs with gap < s + pairs whose contact state must be
+  /// kept); candidates present before keep their flags and states. Returns y in the new layout (its size changes
+  /// with hertz_mindlin); the pattern, slots and root table are rebuilt.
+  std::vector<double> rebuildNeighbours(const double* y);
+
  private:
   struct Slots;  // CSC slots of one two-particle interaction
   struct FrictionTally {
@@ -208,7 +225,22 @@ class System {
     double pin_fz = 0, plate_fz = 0;  // z force of the pin on the particles, of the particles on the plate [N]
   };
   void buildPattern();
+  /// State offsets from the current candidates: pair slip states, wall slip states, rig, bond w; sets n_, fast_.
+  void buildLayout();
+  /// The root table from the current candidates (order in the RootKind comment).
+  void buildRoots();
+  /// Normal law of a candidate pair (i, j).
+  HertzLaw pairLaw(int i, int j) const;
+  /// Distance beyond contact at which a new pair starts to interact (the dmt tail range; 0 for the other laws).
+  double newContactRange() const;
+  /// True when a dropped candidate would lose state: touching, jkr attached, bridged, thornton_ning history.
+  bool candidateHasState(int k) const;
+  /// Tangential reference of a new friction candidate (i, j) at state y: t normal to the current centre line,
+  /// body-fixed vectors rotated back by each particle's g, offset a so that u = 0.
+  TangentialReference freshPairReference(int i, int j, const double* y) const;
   void buildFriction(const SystemConfig& cfg);
+  /// Friction law of a candidate with normal law h (mindlin_proto_ plus the Hertz data).
+  MindlinLaw pairMindlin(const HertzLaw& h) const;
   void buildFrictionSlots();
   /// Friction loads into F_, T_, slip rates into ydot (if given); tallies (if given). system_friction.cpp
   void frictionLoads(double t, const double* y, double* ydot, FrictionTally* tally);
@@ -252,6 +284,11 @@ class System {
   // sphere–sphere contact candidates (bonded pairs are candidates once their bond is broken)
   std::vector<int> ci_, cj_, cbond_;
   std::vector<HertzLaw> pair_law_;
+  std::vector<std::pair<int, int>> bonded_pairs_;  // (min, max) of every bond, sorted
+  double estar_pp_ = 0, zeta_pp_ = 0;              // pair normal law constants (pairLaw)
+  double skin_ = 0;                                // neighbour-list skin [m]
+  std::vector<Vec3> x_built_;                      // positions at the last build
+  MindlinLaw mindlin_proto_;                       // G*, mu, 1/tau_s of the pair friction (pairs copy Hertz data)
   // normal law of every contact and the discrete contact states (normal_contact.hpp)
   NormalContactModel ncm_;
   std::vector<ContactState> pin_cs_, plate_cs_, pair_cs_;

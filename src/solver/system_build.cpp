@@ -4,7 +4,7 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "core/packing.hpp"
+#include "core/neighbour_list.hpp"
 #include "models/model_specs.hpp"
 #include "models/rotation.hpp"
 #include "models/strength_scatter.hpp"
@@ -70,33 +70,33 @@ System::System(const Agglomerate& a, const SystemConfig& cfg)
   const double td = explicitCriticalStep() * explicitCriticalStep() / cfg.relaxation_time_s;
   for (int p = 0; p < np; ++p) c_.push_back(m_[p] / td), cr_.push_back(inertia_[p] / td);
 
-  // Sphere–sphere contact candidates: every bonded pair (active once broken) and close unbonded pairs.
-  for (int b = 0; b < numBonds(); ++b) ci_.push_back(bi_[b]), cj_.push_back(bj_[b]), cbond_.push_back(b);
-  {
-    std::vector<std::pair<int, int>> bonded;
-    for (int b = 0; b < numBonds(); ++b) bonded.emplace_back(std::min(bi_[b], bj_[b]), std::max(bi_[b], bj_[b]));
-    std::sort(bonded.begin(), bonded.end());
-    for (const auto& [i, j] : pairsWithGapBelow(a.particles, cfg.contact_search_gap_ratio))
-      if (!std::binary_search(bonded.begin(), bonded.end(), std::make_pair(i, j)))
-        ci_.push_back(i), cj_.push_back(j), cbond_.push_back(-1);
+  // Sphere–sphere contact candidates: every bonded pair (active once broken), then the neighbour list of the
+  // unbonded pairs with surface gap < skin (system_neighbours.cpp; rebuilt at the NeighbourRebuild root).
+  if (!(cfg.neighbour_skin_ratio > 0) || !std::isfinite(cfg.neighbour_skin_ratio))
+    throw std::invalid_argument("SystemConfig::neighbour_skin_ratio: must be > 0 and finite");
+  double rsum = 0;
+  for (double r : r_) rsum += r;
+  skin_ = np > 0 ? cfg.neighbour_skin_ratio * rsum / np : 0.0;
+  estar_pp_ = Estar_pp, zeta_pp_ = zeta_c;
+  for (int b = 0; b < numBonds(); ++b) {
+    ci_.push_back(bi_[b]), cj_.push_back(bj_[b]), cbond_.push_back(b);
+    bonded_pairs_.emplace_back(std::min(bi_[b], bj_[b]), std::max(bi_[b], bj_[b]));
   }
-  for (std::size_t k = 0; k < ci_.size(); ++k) {
-    const double ri = r_[ci_[k]], rj = r_[cj_[k]], mi = m_[ci_[k]], mj = m_[cj_[k]];
-    pair_law_.push_back({Estar_pp, ri * rj / (ri + rj), mi * mj / (mi + mj), zeta_c});
-  }
+  std::sort(bonded_pairs_.begin(), bonded_pairs_.end());
+  x_built_ = x0_;
+  for (const auto& [i, j] : pairsWithGapBelowDistance(x0_, r_, skin_))
+    if (!std::binary_search(bonded_pairs_.begin(), bonded_pairs_.end(), std::make_pair(i, j)))
+      ci_.push_back(i), cj_.push_back(j), cbond_.push_back(-1);
+  for (std::size_t k = 0; k < ci_.size(); ++k) pair_law_.push_back(pairLaw(ci_[k], cj_[k]));
   buildNormalModel(cfg);
+  if (newContactRange() >= skin_)
+    throw std::invalid_argument("SystemConfig::neighbour_skin_ratio: the skin " + std::to_string(skin_) +
+                                " m must exceed the range of the dmt tail, contact.vdw_range_m = " +
+                                std::to_string(newContactRange()) + " m");
 
-  // State layout: particles, contact slip states (friction), bond internal variables (law.nw per bond: 0 elastic,
-  // 12 burgers, 6 the other models), offsets computed here once.
-  Index next = static_cast<Index>(np) * D_;
+  // State layout (buildLayout): particles, contact slip states (friction), rig, bond internal variables.
   friction_ = cfg.contact.model == "hertz_mindlin";
-  if (friction_) {
-    pair_soff_ = next;
-    next += 2 * Index(ci_.size());
-    wall_soff_ = next;
-    if (cfg.walls) next += 4 * Index(np);
-    buildFriction(cfg);
-  }
+  if (friction_) buildFriction(cfg);
   if (cfg.rig_compliance_m_per_N > 0) {  // machine compliance: the pin face displacement z_r (fast, slaved)
     if (inertial)
       throw std::invalid_argument("SystemConfig::rig_compliance_m_per_N: the inertial mode keeps the rig rigid");
@@ -105,52 +105,78 @@ System::System(const Agglomerate& a, const SystemConfig& cfg)
     if (!cfg.walls) throw std::invalid_argument("SystemConfig::rig_compliance_m_per_N: needs the pin (walls)");
     if (!std::isfinite(cfg.rig_compliance_m_per_N))
       throw std::invalid_argument("SystemConfig::rig_compliance_m_per_N: must be finite");
-    rig_ = next++;
+    rig_ = 0;  // placed by buildLayout
     rig_law_ = {cfg.rig_compliance_m_per_N, cfg.relaxation_time_s};
   }
+  buildLayout();
+  buildPattern();
+  buildRoots();
+  touching_.assign((cfg.walls ? 2 * Index(np) : 0) + Index(ci_.size()), 0);  // set from the state by syncContacts
+  F_.resize(np);
+  T_.resize(np);
+  std::vector<double> y0(n_);
+  initialState(y0.data());
+  syncContactStates(0.0, y0.data(), false);  // contacts in overlap at t = 0 are attached / bridged
+}
+
+HertzLaw System::pairLaw(int i, int j) const {
+  const double ri = r_[i], rj = r_[j], mi = m_[i], mj = m_[j];
+  return {estar_pp_, ri * rj / (ri + rj), mi * mj / (mi + mj), zeta_pp_};
+}
+
+void System::buildLayout() {
+  // particles, contact slip states (friction: 2 per pair candidate, then 4 per particle for pin and plate),
+  // rig state, bond internal variables (law.nw per bond: 0 elastic, 12 burgers, 6 the other models)
+  Index next = Index(numParticles()) * D_;
+  if (friction_) {
+    pair_soff_ = next;
+    next += 2 * Index(ci_.size());
+    wall_soff_ = next;
+    if (!pin_law_.empty()) next += 4 * Index(numParticles());
+  }
+  if (rig_ >= 0) rig_ = next++;
   fast_ = next;
+  woff_.clear();
   for (int b = 0; b < numBonds(); ++b) {
     const int nw = law_[b].nw;
     woff_.push_back(nw > 0 ? next : -1);
     next += nw;
   }
   n_ = next;
+}
 
-  buildPattern();
-
+void System::buildRoots() {
+  const int np = numParticles(), nc = numPairCandidates();
+  const bool walls = !pin_law_.empty();
+  roots_.clear();
   for (int b = 0; b < numBonds(); ++b) roots_.push_back({RootKind::BondTensile, b});
   for (int b = 0; b < numBonds(); ++b) roots_.push_back({RootKind::BondShear, b});
-  if (cfg.walls) {
+  if (walls) {
     for (int p = 0; p < np; ++p) roots_.push_back({RootKind::PinContact, p});
     for (int p = 0; p < np; ++p) roots_.push_back({RootKind::PlateContact, p});
   }
-  for (int k = 0; k < static_cast<int>(ci_.size()); ++k) roots_.push_back({RootKind::PairContact, k});
-  touching_.assign((cfg.walls ? 2 * Index(np) : 0) + Index(ci_.size()), 0);  // set from the state by syncContacts
+  for (int k = 0; k < nc; ++k) roots_.push_back({RootKind::PairContact, k});
   for (int p = 0; p < np; ++p) roots_.push_back({RootKind::Rebase, p});
+  roots_.push_back({RootKind::NeighbourRebuild, 0});
   for (int b : plastic_) {
     for (int g = 0; g < 4; ++g) roots_.push_back({RootKind::BondYield, 4 * b + g});
     roots_.push_back({RootKind::BondPlasticFailure, b});
   }
   if (friction_) {
-    for (int k = 0; k < static_cast<int>(ci_.size()); ++k) roots_.push_back({RootKind::PairFriction, k});
-    if (cfg.walls) {
+    for (int k = 0; k < nc; ++k) roots_.push_back({RootKind::PairFriction, k});
+    if (walls) {
       for (int p = 0; p < np; ++p) roots_.push_back({RootKind::PinFriction, p});
       for (int p = 0; p < np; ++p) roots_.push_back({RootKind::PlateFriction, p});
     }
   }
   auto contactRootSet = [&](RootKind pair, RootKind pin, RootKind plate) {
-    for (int k = 0; k < static_cast<int>(ci_.size()); ++k) roots_.push_back({pair, k});
-    if (!cfg.walls) return;
+    for (int k = 0; k < nc; ++k) roots_.push_back({pair, k});
+    if (!walls) return;
     for (int p = 0; p < np; ++p) roots_.push_back({pin, p});
     for (int p = 0; p < np; ++p) roots_.push_back({plate, p});
   };
   if (ncm_.hasSwitch()) contactRootSet(RootKind::PairSwitch, RootKind::PinSwitch, RootKind::PlateSwitch);
   if (ncm_.bridge) contactRootSet(RootKind::PairBridge, RootKind::PinBridge, RootKind::PlateBridge);
-  F_.resize(np);
-  T_.resize(np);
-  std::vector<double> y0(n_);
-  initialState(y0.data());
-  syncContactStates(0.0, y0.data(), false);  // contacts in overlap at t = 0 are attached / bridged
 }
 
 void System::buildPattern() {
@@ -283,7 +309,7 @@ std::vector<int> System::rootDirections() const {
   std::vector<int> dir;
   for (const RootId& r : roots_)
     dir.push_back(r.kind == RootKind::BondTensile || r.kind == RootKind::BondShear || r.kind == RootKind::Rebase ||
-                          r.kind == RootKind::BondPlasticFailure
+                          r.kind == RootKind::BondPlasticFailure || r.kind == RootKind::NeighbourRebuild
                       ? -1
                       : 0);
   return dir;

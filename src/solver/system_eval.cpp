@@ -374,6 +374,7 @@ void System::roots(double t, const double* y, double* g) const {
     g[k] = contactRoot(pair0 + int(c), (r_[i] + r_[j] - L) / (r_[i] + r_[j]));
   }
   for (int p = 0; p < np; ++p, ++k) g[k] = 1.0 - Map3(y + Index(p) * D_ + 3).squaredNorm() / rebase_g2_;
+  g[k++] = neighbourRoot(y);
   // elastic_plastic bonds: yield onset / end per mode group (kinks of the rhs) and the plastic failure strain.
   for (int b : plastic_) {
     if (!alive_[b]) {

@@ -49,14 +49,12 @@ void System::buildFriction(const SystemConfig& cfg) {
   const double Gpp = effectiveShearModulus(Ep, nup, Ep, nup);
   const double Gpin = effectiveShearModulus(Ep, nup, cfg.pin.youngs_modulus_Pa, cfg.pin.poisson_ratio);
   const double Gplate = effectiveShearModulus(Ep, nup, cfg.plate.youngs_modulus_Pa, cfg.plate.poisson_ratio);
+  mindlin_proto_ = {Gpp, mu, inv_tau, 0, 0, 0, 0};
+  std::vector<double> y0(Index(numParticles()) * D_, 0.0);
+  for (int p = 0; p < numParticles(); ++p) std::copy(x0_[p].data(), x0_[p].data() + 3, y0.data() + Index(p) * D_);
   for (std::size_t k = 0; k < ci_.size(); ++k) {
-    const HertzLaw& h = pair_law_[k];
-    pair_mindlin_.push_back({Gpp, mu, inv_tau, h.Estar, h.Rstar, h.mstar, h.zeta});
-    TangentialReference ref;
-    const Vec3 n = (x0_[cj_[k]] - x0_[ci_[k]]).normalized();
-    ref.ct_i = ref.ct_j = anyNormal(n);
-    ref.cs_i = ref.cs_j = n.cross(ref.ct_i);
-    pair_tref_.push_back(ref);
+    pair_mindlin_.push_back(pairMindlin(pair_law_[k]));
+    pair_tref_.push_back(freshPairReference(ci_[k], cj_[k], y0.data()));
   }
   for (std::size_t p = 0; p < pin_law_.size(); ++p) {
     const HertzLaw &hp = pin_law_[p], &hl = plate_law_[p];
@@ -71,6 +69,23 @@ void System::buildFriction(const SystemConfig& cfg) {
   pin_stick_.assign(pin_law_.size(), 0);
   plate_stick_.assign(pin_law_.size(), 0);
   rebase_g2_ = std::pow(std::tan(0.5 * kFrictionRebaseAngle), 2);
+}
+
+MindlinLaw System::pairMindlin(const HertzLaw& h) const {
+  MindlinLaw m = mindlin_proto_;
+  m.Estar = h.Estar, m.Rstar = h.Rstar, m.mstar = h.mstar, m.zeta = h.zeta;
+  return m;
+}
+
+TangentialReference System::freshPairReference(int i, int j, const double* y) const {
+  const Vec3 xi = Map3(y + Index(i) * D_), xj = Map3(y + Index(j) * D_);
+  const Vec3 gi = Map3(y + Index(i) * D_ + 3), gj = Map3(y + Index(j) * D_ + 3);
+  const Vec3 n = (xj - xi).normalized(), t0 = anyNormal(n), s0 = n.cross(t0);
+  TangentialReference ref;  // body-fixed: R(g) c = current vector, R(g)^T = R(-g)
+  ref.ct_i = rotateByGibbs<double>(Vec3(-gi), t0), ref.cs_i = rotateByGibbs<double>(Vec3(-gi), s0);
+  ref.ct_j = rotateByGibbs<double>(Vec3(-gj), t0), ref.cs_j = rotateByGibbs<double>(Vec3(-gj), s0);
+  ref.a = pairTangential<double>(ref, r_[i], r_[j], xi, gi, xj, gj).u;  // u = 0 now
+  return ref;
 }
 
 std::vector<double> System::fastTimeScales() const {

@@ -677,6 +677,10 @@ struct RigOptions {
   /// Sets contact states (attached, bridged, unloading) at the random state y before the comparison; false rejects
   /// the state (a switching point too close).
   std::function<bool(System&, std::vector<double>&, std::mt19937_64&)> prepare;
+  /// Evaluate on a rebuilt neighbour list (system_neighbours.cpp): the list is rebuilt at the random state with the
+  /// lattice compressed x0.6 about particle 0 (every diagonal pair a new candidate, inserted among the old ones; with
+  /// hertz_mindlin the slip states move in the new layout), then the state goes back to the random positions.
+  bool rebuild = false;
 };
 
 struct Rig {
@@ -739,6 +743,7 @@ Rig makeRig(std::mt19937_64& rng, const RigOptions& o) {
                          : hertzParams(0.3);
   if (!o.contact.empty()) c.contact = resolveModelParams(*findModel("contact", o.contact), o.contact_params, "test");
   if (o.material_E_Pa > 0) c.material.youngs_modulus_Pa = o.material_E_Pa;
+  if (o.contact == "dmt") c.neighbour_skin_ratio = 1.0;  // the skin must exceed the tail range (0.5 r)
   c.pin.radius_m = 1.9 * kR;
   c.pin.center_x_m = 0, c.pin.center_y_m = 0;
   c.pin.top_z_m = -0.94 * kR;
@@ -946,6 +951,7 @@ struct AssembledResult {
   double worst = 0, worst_rel = 0, worst_outside = 0, noise = 0;
   long checked = 0, above_floor = 0, outside = 0;
   int rigs = 0, face = 0, rim = 0, plate = 0, pair = 0, stick = 0, slip = 0, flowing = 0, elastic = 0, engaged = 0;
+  int rebuilt_candidates = 0;  ///< candidates added by the rebuild (o.rebuild)
   void add(const Comparison& c, const ContactCensus& k) {
     stick += k.stick, slip += k.slip;
     worst = std::max(worst, c.worst), worst_rel = std::max(worst_rel, c.worst_rel);
@@ -970,6 +976,17 @@ void checkAssembled(std::uint64_t seed, const RigOptions& o, bool freeze, const 
       EXPECT_EQ(sys.normalModel().model == NormalModel::Hertz, o.contact == "hertz") << what;
     }
     if (o.prepare && !o.prepare(sys, y, rng)) continue;
+    if (o.rebuild) {
+      const int nc = sys.numPairCandidates(), D0 = sys.dofs();
+      std::vector<double> yc = y;
+      for (int p = 0; p < sys.numParticles(); ++p)
+        for (int c = 0; c < 3; ++c) yc[p * D0 + c] = y[c] + 0.6 * (y[p * D0 + c] - y[c]) + uni(rng, -0.05, 0.05) * kR;
+      std::vector<double> yn = sys.rebuildNeighbours(yc.data());
+      std::copy(y.begin(), y.begin() + Index(sys.numParticles()) * D0, yn.begin());
+      y = yn;
+      EXPECT_GT(sys.numPairCandidates(), nc) << what << ": the rebuild added no candidate";
+      res.rebuilt_candidates += sys.numPairCandidates() - nc;
+    }
     const ContactCensus k = census(sys, rig.cfg, y, sys.plateZ(t), kSwitchMargin * kR);
     if (!k.ok || k.face == 0 || k.rim == 0 || k.plate == 0 || k.pair == 0) continue;
     if (o.prepare && k.engaged == 0) continue;
@@ -1065,6 +1082,7 @@ struct AssembledCase {
   bool friction = false;
   double compliance = 0;
   RigOptions contact = {};  ///< contact, contact_params, material_E_Pa, prepare (other fields ignored)
+  bool rebuild = false;     ///< on a rebuilt neighbour list (RigOptions::rebuild)
 };
 
 void runAssembled(const AssembledCase& ac) {
@@ -1078,6 +1096,7 @@ void runAssembled(const AssembledCase& ac) {
     o.compliance = ac.compliance;
     o.contact = ac.contact.contact, o.contact_params = ac.contact.contact_params;
     o.material_E_Pa = ac.contact.material_E_Pa, o.prepare = ac.contact.prepare;
+    o.rebuild = ac.rebuild;
     o.nx = lattices[s % 3][0], o.ny = lattices[s % 3][1], o.nz = lattices[s % 3][2];
     checkAssembled(1000 + 17 * s, o, ac.freeze,
                    std::string(ac.name) + " lattice " + std::to_string(o.nx) + "x" + std::to_string(o.ny) + "x" +
@@ -1091,6 +1110,7 @@ void runAssembled(const AssembledCase& ac) {
             << res.worst_rel << ", max error measure " << res.worst << ", max outside-pattern |FD|/floor "
             << res.worst_outside << ", noise " << res.noise;
   if (res.engaged) std::cout << "; engaged contact states " << res.engaged;
+  if (res.rebuilt_candidates) std::cout << "; candidates added by rebuilds " << res.rebuilt_candidates;
   if (res.flowing + res.elastic) std::cout << "; plastic groups flowing " << res.flowing << ", elastic " << res.elastic;
   std::cout << "\n";
 }
@@ -1134,6 +1154,16 @@ TEST(JacobianAssembled, QuasiStaticCompliantRigFrozenPrescribed) {
 }
 TEST(JacobianAssembled, QuasiStaticFrictionFrozenInternal) {
   runAssembled({"QS friction frozen", SolverMode::QuasiStatic, "maxwell", true, false, false, false, true});
+}
+// On a rebuilt neighbour list (new candidates inserted, state mapped into the new layout).
+TEST(JacobianAssembled, QuasiStaticMaxwellRebuiltNeighbourList) {
+  runAssembled({"QS maxwell rebuilt", SolverMode::QuasiStatic, "maxwell", false, false, false, false, false, 0, {}, true});
+}
+TEST(JacobianAssembled, QuasiStaticFrictionRebuiltNeighbourList) {
+  runAssembled({"QS friction rebuilt", SolverMode::QuasiStatic, "maxwell", false, false, false, false, true, 0, {}, true});
+}
+TEST(JacobianAssembled, InertialFrictionRebuiltNeighbourList) {
+  runAssembled({"inertial friction rebuilt", SolverMode::Inertial, "maxwell", false, false, false, false, true, 0, {}, true});
 }
 
 // ------------------------------------------------------------------------------------------------ normal laws

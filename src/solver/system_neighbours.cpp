@@ -1,0 +1,127 @@
+// Neighbour list of the sphere–sphere contact candidates and its rebuild (a root-found event).
+//
+// Candidates = every bonded pair (candidate index k = bond index; a contact once the bond breaks)
+//            + every unbonded pair with surface gap |x_j - x_i| - r_i - r_j < s at the last build (cell list,
+//              core/neighbour_list.hpp), s = neighbour_skin_ratio x mean particle radius
+//            + every earlier candidate whose contact state would be lost (touching, jkr attached, bridged,
+//              thornton_ning plastic history).
+// Verlet's criterion: a pair's gap shrinks by at most |dx_i| + |dx_j| since the build, so no pair outside the
+// list can come within the range rho of a new contact (0; the dmt tail: vdw_range_m) while every particle has
+// moved less than h = (s - rho) / 2. The root
+//     g = 1 - (max_p |x_p - x_p(build)| / h)^2
+// (one root, decreasing) stops the integrator there and the run rebuilds: pairs that stay candidates keep their
+// touching flags, ContactState, and with hertz_mindlin their slip states, stick flags and tangential references; a
+// new candidate starts untouched with u = w = 0. The state layout changes with hertz_mindlin (2 slip states per
+// candidate): the old state is mapped into the new one; pattern, slots and roots are rebuilt, and the run
+// re-creates the integrator (simulation.cpp).
+#include <algorithm>
+#include <cmath>
+
+#include "core/neighbour_list.hpp"
+#include "solver/system.hpp"
+
+namespace ibond {
+namespace {
+
+using Map3 = Eigen::Map<const Vec3>;
+using Key = std::pair<int, int>;
+
+Key key(int i, int j) { return {std::min(i, j), std::max(i, j)}; }
+
+/// new[k] for k in [0, from.size()) from old[from[k]], or fresh(k) when from[k] < 0.
+template <class V, class F>
+void remap(V& v, const std::vector<int>& from, F&& fresh) {
+  V out;
+  out.reserve(from.size());
+  for (std::size_t k = 0; k < from.size(); ++k) out.push_back(from[k] >= 0 ? v[from[k]] : fresh(int(k)));
+  v.swap(out);
+}
+
+}  // namespace
+
+double System::maxDisplacementSinceBuild(const double* y) const {
+  double m2 = 0;
+  for (int p = 0; p < numParticles(); ++p) m2 = std::max(m2, (Map3(y + Index(p) * D_) - x_built_[p]).squaredNorm());
+  return std::sqrt(m2);
+}
+
+double System::newContactRange() const {
+  return ncm_.model == NormalModel::Dmt && ncm_.D0 > 0 && std::isfinite(ncm_.Dmax) ? ncm_.Dmax : 0.0;
+}
+
+double System::neighbourRoot(const double* y) const {
+  const double h = 0.5 * (skin_ - newContactRange());
+  double m2 = 0;
+  for (int p = 0; p < numParticles(); ++p) m2 = std::max(m2, (Map3(y + Index(p) * D_) - x_built_[p]).squaredNorm());
+  return 1.0 - m2 / (h * h);
+}
+
+bool System::candidateHasState(int k) const {
+  const ContactState& s = pair_cs_[k];
+  return touching_[(pin_law_.empty() ? 0 : 2 * numParticles()) + k] || s.attached || s.bridged || s.unloading ||
+         s.delta_max > 0;
+}
+
+std::vector<double> System::rebuildNeighbours(const double* y) {
+  const int np = numParticles(), nb = numBonds(), nc = numPairCandidates();
+  std::vector<Vec3> x(np);
+  for (int p = 0; p < np; ++p) x[p] = Map3(y + Index(p) * D_);
+
+  // The new unbonded candidates: the fresh list and the old candidates with state, sorted, unique.
+  std::vector<Key> want;
+  for (const Key& ij : pairsWithGapBelowDistance(x, r_, skin_))
+    if (!std::binary_search(bonded_pairs_.begin(), bonded_pairs_.end(), ij)) want.push_back(ij);
+  std::vector<std::pair<Key, int>> old;  // unbonded old candidates by key
+  for (int k = nb; k < nc; ++k) {
+    old.emplace_back(key(ci_[k], cj_[k]), k);
+    if (candidateHasState(k)) want.push_back(old.back().first);
+  }
+  std::sort(want.begin(), want.end());
+  want.erase(std::unique(want.begin(), want.end()), want.end());
+  std::sort(old.begin(), old.end());
+  std::vector<int> from(nb);  // old index of every new candidate, -1: new
+  for (int b = 0; b < nb; ++b) from[b] = b;
+  for (const Key& ij : want) {
+    const auto it = std::lower_bound(old.begin(), old.end(), std::make_pair(ij, -1));
+    from.push_back(it != old.end() && it->first == ij ? it->second : -1);
+  }
+
+  // Per-candidate data; the friction references of new candidates from the current state.
+  const int pair0 = pin_law_.empty() ? 0 : 2 * np;
+  std::vector<char> touching(touching_.begin(), touching_.begin() + pair0);
+  for (std::size_t k = 0; k < from.size(); ++k) touching.push_back(from[k] >= 0 ? touching_[pair0 + from[k]] : 0);
+  touching_.swap(touching);
+  remap(ci_, from, [&](int k) { return want[k - nb].first; });
+  remap(cj_, from, [&](int k) { return want[k - nb].second; });
+  remap(cbond_, from, [](int) { return -1; });
+  remap(pair_law_, from, [&](int k) { return pairLaw(ci_[k], cj_[k]); });
+  remap(pair_cs_, from, [](int) { return ContactState{}; });
+  if (friction_) {
+    remap(pair_mindlin_, from, [&](int k) { return pairMindlin(pair_law_[k]); });
+    remap(pair_tref_, from, [&](int k) { return freshPairReference(ci_[k], cj_[k], y); });
+    remap(pair_stick_, from, [](int) { return char(0); });
+  }
+
+  // The state in the new layout.
+  const Index old_pair_soff = pair_soff_, old_wall_soff = wall_soff_, old_rig = rig_;
+  const std::vector<Index> old_woff = woff_;
+  buildLayout();
+  std::vector<double> yn(n_, 0.0);
+  std::copy(y, y + Index(np) * D_, yn.begin());
+  if (friction_) {
+    for (std::size_t k = 0; k < from.size(); ++k)
+      if (from[k] >= 0)
+        for (int l = 0; l < 2; ++l) yn[pair_soff_ + 2 * Index(k) + l] = y[old_pair_soff + 2 * Index(from[k]) + l];
+    if (!pin_law_.empty()) std::copy(y + old_wall_soff, y + old_wall_soff + 4 * Index(np), yn.begin() + wall_soff_);
+  }
+  if (rig_ >= 0) yn[rig_] = y[old_rig];
+  for (int b = 0; b < nb; ++b)
+    if (woff_[b] >= 0) std::copy(y + old_woff[b], y + old_woff[b] + law_[b].nw, yn.begin() + woff_[b]);
+
+  buildPattern();
+  buildRoots();
+  x_built_ = x;
+  return yn;
+}
+
+}  // namespace ibond

@@ -1,0 +1,169 @@
+// The neighbour-list rebuild as a root-found event (solver/system_neighbours.cpp) in the run loop.
+//
+// 1. Root time. Particle 0 is prescribed at constant velocity v; the others (a bonded pair far away) are at rest.
+//    The rebuild root g = 1 - (max_p |x_p - x_p(build)| / h)^2, h = s / 2 (skin s = ratio x mean radius), fires
+//    when particle 0 has moved h since the last build: at t_k = k h / |v| exactly (each rebuild resets the
+//    reference). Tolerance 1e-9 relative (the root finder locates to ~1e-13 of t).
+// 2. A contact that exists only thanks to rebuilds. Sphere A is prescribed at rest, sphere B (free, overdamped)
+//    sits above it with a surface gap of 0.45 r, the plate 0.05 r above B moves down by 0.51 r. With skin 0.2 r
+//    the pair A-B is no candidate at t = 0; it enters the list at the rebuild after B has moved > 0.25 r (several
+//    rebuilds happen on the way). Reference: an independent run with skin 5 r, in which A-B is a candidate from
+//    the start and no rebuild happens. The plate force histories must agree within the solver tolerance (measured
+//    below; tolerance 1e-6 of the peak force with rtol = 1e-9), and the final force must equal the analytic value
+//    of the two Hertz contacts in series (plate-B, B-A): k1 d1^1.5 = k2 d2^1.5, d1 + d2 = d - 0.5 r (tolerance
+//    1e-3: the drag lag c v / F ~ 1e-5). Without the rebuild B would pass through A and the force would stay ~c v.
+//    Run for the frictionless hertz and for hertz_mindlin (whose state layout changes at a rebuild that changes the
+//    candidates: 2 slip states per candidate are mapped into the new layout; see the test for its set-up).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "models/hertz_contact.hpp"
+#include "models/registry.hpp"
+#include "solver/simulation.hpp"
+#include "solver/system.hpp"
+
+namespace ibond {
+namespace {
+
+constexpr double kR = 2.5e-6;
+constexpr double kEp = 2e9, kNup = 0.25, kEw = 200e9, kNuw = 0.3;
+
+SystemConfig baseConfig(const std::string& contact, double skin_ratio) {
+  SystemConfig c;
+  c.mode = SolverMode::QuasiStatic;
+  c.material.density_kg_m3 = 3000;
+  c.material.youngs_modulus_Pa = kEp;
+  c.material.poisson_ratio = kNup;
+  c.bond = resolveModelParams(*findModel("bond", "elastic"), {}, "test");
+  c.contact = resolveModelParams(*findModel("contact", contact), {}, "test");
+  c.pin.radius_m = 40e-6;
+  c.pin.youngs_modulus_Pa = kEw, c.pin.poisson_ratio = kNuw;
+  c.plate.youngs_modulus_Pa = kEw, c.plate.poisson_ratio = kNuw;
+  c.neighbour_skin_ratio = skin_ratio;
+  return c;
+}
+
+RunSettings tightSettings(double max_step) {
+  RunSettings rs;
+  rs.solver.rtol = 1e-9;
+  rs.solver.atol_position_m = 1e-18;
+  rs.solver.atol_angle_rad = 1e-12;
+  rs.solver.max_step_s = max_step;
+  rs.samples_per_segment = 100;
+  return rs;
+}
+
+std::vector<const EventRecord*> eventsOf(const RunResult& r, const std::string& kind) {
+  std::vector<const EventRecord*> out;
+  for (const EventRecord& e : r.events)
+    if (e.kind == kind) out.push_back(&e);
+  return out;
+}
+
+TEST(NeighbourRebuild, RootFiresWhenAPrescribedParticleHasMovedHalfTheSkin) {
+  Agglomerate a;
+  a.particles = {{0, Vec3(0, 0, 0), kR}, {1, Vec3(20 * kR, 0, 0), kR}, {2, Vec3(22 * kR, 0, 0), kR}};
+  a.bonds = {{1, 2, 0.5 * kR}};
+  SystemConfig c = baseConfig("hertz", 0.2);
+  c.walls = false;
+  c.prescribed = {1, 0, 0};
+  const Vec3 v(3e-7, -4e-7, 0);  // |v| = 5e-7 m/s
+  c.prescribed_velocity = {v, Vec3::Zero(), Vec3::Zero()};
+  System sys(a, c);
+  const double h = 0.5 * sys.neighbourSkin(), tk = h / v.norm();
+  EXPECT_DOUBLE_EQ(sys.neighbourSkin(), 0.2 * kR);
+  const RunResult r = runSimulation(sys, {{"hold", 0.0, 3.5 * tk, 0.0, 0.0}}, tightSettings(0.05 * tk));
+  const auto ev = eventsOf(r, "neighbour_rebuild");
+  ASSERT_EQ(ev.size(), 3u);
+  double worst = 0;
+  for (int k = 0; k < 3; ++k) {
+    worst = std::max(worst, std::abs(ev[k]->t - (k + 1) * tk) / tk);
+    EXPECT_EQ(ev[k]->id_a, 1);  // the bonded pair is the only candidate
+  }
+  std::cout << "[neighbour rebuild] root times vs k h / |v|: max relative error " << worst << "\n";
+  EXPECT_LT(worst, 1e-9);
+  EXPECT_EQ(r.neighbour_rebuilds, 3);
+}
+
+struct Column {
+  RunResult r;
+  int rebuilds_before_contact = 0;
+  double contact_on_t = -1;
+};
+
+/// offset: lateral offset of B [m] (0: the column is aligned and the analytic series solution holds).
+Column crushColumn(const std::string& contact, double skin_ratio, double offset, double& F_analytic) {
+  Agglomerate a;
+  const double gap_ab = 0.45 * kR, gap_plate = 0.05 * kR, d_end = 0.51 * kR, v = 1e-6;
+  a.particles = {{10, Vec3(0, 0, 0), kR}, {11, Vec3(offset, 0, 2 * kR + gap_ab), kR}};
+  SystemConfig c = baseConfig(contact, skin_ratio);
+  c.pin.top_z_m = -10 * kR;  // far below: A is held by its prescription
+  c.plate_z0_m = 3 * kR + gap_ab + gap_plate;
+  c.prescribed = {1, 0};
+  c.prescribed_velocity = {Vec3::Zero(), Vec3::Zero()};
+  System sys(a, c);
+  Column out;
+  out.r = runSimulation(sys, {{"load", 0.0, d_end / v, 0.0, v}}, tightSettings(1e-2));
+  for (const EventRecord& e : out.r.events) {
+    if (e.kind == "contact_on" && e.target == "particle") {
+      out.contact_on_t = e.t;
+      break;
+    }
+    out.rebuilds_before_contact += e.kind == "neighbour_rebuild";
+  }
+  const double Ew = effectiveModulus(kEp, kNup, kEw, kNuw), Epp = effectiveModulus(kEp, kNup, kEp, kNup);
+  const double k1 = 4.0 / 3.0 * Ew * std::sqrt(kR), k2 = 4.0 / 3.0 * Epp * std::sqrt(0.5 * kR);
+  const double s = d_end - gap_ab - gap_plate, d2 = s / (1 + std::pow(k2 / k1, 2.0 / 3.0));
+  F_analytic = k2 * std::pow(d2, 1.5);
+  return out;
+}
+
+/// The column with skin `skin_ratio` r against the reference (skin 5 r); tol: on the force histories (of the peak).
+void compareWithReference(const std::string& contact, double skin_ratio, double offset, double tol) {
+  double F = 0;
+  const Column small = crushColumn(contact, skin_ratio, offset, F), ref = crushColumn(contact, 5.0, offset, F);
+  ASSERT_EQ(small.r.samples.size(), ref.r.samples.size());
+  double peak = 0, diff = 0;
+  for (std::size_t k = 0; k < ref.r.samples.size(); ++k) {
+    EXPECT_EQ(small.r.samples[k].t, ref.r.samples[k].t);
+    peak = std::max(peak, std::abs(ref.r.samples[k].m.plate_force_N));
+    diff = std::max(diff, std::abs(small.r.samples[k].m.plate_force_N - ref.r.samples[k].m.plate_force_N));
+  }
+  const double F_end = small.r.samples.back().m.plate_force_N;
+  std::cout << "[neighbour rebuild] " << contact << ", skin " << skin_ratio << " r: " << small.r.neighbour_rebuilds
+            << " rebuilds (" << small.rebuilds_before_contact << " before the A-B contact; reference "
+            << ref.r.neighbour_rebuilds << "), candidates " << small.r.pair_candidates_initial << " -> "
+            << small.r.pair_candidates_final << "; max plate-force difference from the reference " << diff / peak
+            << " of the peak " << peak << " N; contact onset " << small.contact_on_t << " s vs " << ref.contact_on_t
+            << " s; final force vs analytic (aligned column) " << std::abs(F_end - F) / F << "\n";
+  EXPECT_EQ(small.r.pair_candidates_initial, 0);
+  EXPECT_EQ(ref.r.pair_candidates_initial, 1);
+  EXPECT_EQ(ref.r.neighbour_rebuilds, 0);
+  EXPECT_GE(small.rebuilds_before_contact, 2);
+  EXPECT_EQ(small.r.pair_candidates_final, 1);
+  ASSERT_GT(small.contact_on_t, 0);
+  // The onset time is set by B's position, which IDAS converges by Newton only (out of the error test): measured
+  // 2.1e-6 s apart at 1.25 s (2e-12 m of B's 8e-12 m lag behind the plate), tolerance 1e-5 relative.
+  EXPECT_NEAR(small.contact_on_t, ref.contact_on_t, 1e-5 * ref.contact_on_t);
+  EXPECT_LT(diff, tol * peak);
+  if (offset == 0) EXPECT_NEAR(F_end, F, 1e-3 * F);
+}
+
+TEST(NeighbourRebuild, ContactFoundOnlyByRebuildsEqualsAnIndependentRunHertz) {
+  compareWithReference("hertz", 0.2, 0.0, 1e-6);
+}
+// hertz_mindlin: the slip states are mapped into a new layout at every rebuild that changes the candidates. The
+// column is offset by 0.01 r: on the exactly aligned column (tangential measures exactly 0) the quasi-static
+// hertz_mindlin run stalls at the A-B onset (h -> 1e-16 s) after any BDF restart shortly before it — measured with
+// the reference itself (skin 5 r, no rebuild) when the protocol is split into two segments at 1.2 s: a known
+// fragility of the quasi-static friction onset, not of the rebuild. Skin 0.15 r.
+TEST(NeighbourRebuild, ContactFoundOnlyByRebuildsEqualsAnIndependentRunHertzMindlin) {
+  compareWithReference("hertz_mindlin", 0.15, 0.01 * kR, 1e-5);
+}
+
+}  // namespace
+}  // namespace ibond
