@@ -108,6 +108,7 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
                  {"integrator_recoveries", r.recoveries}};
   j["neighbour_list"] = {{"skin_m", sys.neighbourSkin()},
                          {"rebuilds", r.neighbour_rebuilds},
+                         {"rebuilds_with_new_candidates", r.neighbour_restarts},
                          {"pair_candidates_initial", r.pair_candidates_initial},
                          {"pair_candidates_final", r.pair_candidates_final},
                          {"pair_candidates_max", r.pair_candidates_max}};

@@ -150,17 +150,24 @@ class Runner {
   }
 
   /// Neighbour-list rebuild at t (root NeighbourRebuild, or a particle moved half the skin within an event
-  /// relaxation): new candidates, the state mapped into the new layout, new integrator and relaxer.
-  void rebuildNeighbours(double t) {
+  /// relaxation). Returns true when the candidates changed: the state is then mapped into the new layout and the
+  /// integrator and relaxer are re-created (the caller re-initialises); false: the same candidates, only the root's
+  /// reference positions moved, and integration continues without a restart.
+  bool rebuildNeighbours(double t) {
     rebuild_requested_ = false;
-    y_ = sys_.rebuildNeighbours(y_.data());
-    n_ = sys_.size();
-    ys_.assign(n_, 0.0);
+    std::vector<double> y_new;
+    const bool changed = sys_.rebuildNeighbours(y_.data(), y_new);
     ++R_.neighbour_rebuilds;
-    R_.pair_candidates_max = std::max<long>(R_.pair_candidates_max, sys_.numPairCandidates());
     R_.events.push_back({t, sys_.plate().displacement(t), "neighbour_rebuild", sys_.numPairCandidates(), -1,
                          "pairs", 0, 0, 0});
+    if (!changed) return false;
+    ++R_.neighbour_restarts;
+    y_ = std::move(y_new);
+    n_ = sys_.size();
+    ys_.assign(n_, 0.0);
+    R_.pair_candidates_max = std::max<long>(R_.pair_candidates_max, sys_.numPairCandidates());
     createSolvers(t);
+    return true;
   }
 
   void runSegment(std::size_t k, double& t) {
@@ -334,9 +341,14 @@ class Runner {
     // of a thornton_ning loading, bridge formation): booked as an event loss.
     if (e_before) event_loss_ += *e_before - storedEnergy(t, y_.data());
     if (broke.empty()) {
-      if (jump || rebase || rebuild_requested_) {  // a force jump restarts like a forcing change; a rebase or a
-                                                    // neighbour-list rebuild keeps the step (the rhs is continuous)
-        reinit(t, jump ? restartStep(integ_->lastStep()) : integ_->lastStep());
+      const double h = integ_->lastStep();
+      bool restart = jump || rebase;  // a force jump restarts like a forcing change; a rebase keeps the step
+      if (rebuild_requested_ && !restart) {  // a neighbour-list rebuild alone (the rhs is continuous):
+        if (!rebuildNeighbours(t)) return;   // the same candidates, integration continues
+        restart = true;                      // a new layout: the re-created integrator starts at the step before
+      }
+      if (restart) {
+        reinit(t, jump ? restartStep(h) : h);
         if (rebase) R_.events.push_back({t, sys_.plate().displacement(t), "rebase", -1, -1, "", 0, 0, 0});
       }
       return;

@@ -111,6 +111,7 @@ struct RunResult {
   double first_break_plate_force = std::numeric_limits<double>::quiet_NaN();  ///< at the first breakage [N]
   long recoveries = 0;  ///< integrator convergence failures recovered by a relaxation (simulation.cpp)
   long neighbour_rebuilds = 0;  ///< neighbour-list rebuilds (system_neighbours.cpp)
+  long neighbour_restarts = 0;  ///< of which changed the candidates (new layout, integrator re-created)
   long pair_candidates_initial = 0, pair_candidates_final = 0, pair_candidates_max = 0;  ///< sphere–sphere candidates
   StepLimiters limiters;
 };

@@ -214,9 +214,10 @@ class System {
   /// which a new pair starts to interact, newContactRange()); <= 0: the list may miss a contact, rebuild.
   double neighbourRoot(const double* y) const;
   /// Rebuilds the candidates at state y (bonded pairs + pairs with gap < s + pairs whose contact state must be
-  /// kept); candidates present before keep their flags and states. Returns y in the new layout (its size changes
-  /// with hertz_mindlin); the pattern, slots and root table are rebuilt.
-  std::vector<double> rebuildNeighbours(const double* y);
+  /// kept) and moves the reference positions of the root to y. Returns false when the candidates are the same
+  /// (nothing else changes); true when they changed: candidates present before keep their flags and states, y_new
+  /// receives y in the new layout (its size changes with hertz_mindlin), pattern, slots and root table are rebuilt.
+  bool rebuildNeighbours(const double* y, std::vector<double>& y_new);
 
  private:
   struct Slots;  // CSC slots of one two-particle interaction

@@ -9,7 +9,9 @@
 // list can come within the range rho of a new contact (0; the dmt tail: vdw_range_m) while every particle has
 // moved less than h = (s - rho) / 2. The root
 //     g = 1 - (max_p |x_p - x_p(build)| / h)^2
-// (one root, decreasing) stops the integrator there and the run rebuilds: pairs that stay candidates keep their
+// (one root, decreasing) stops the integrator there and the run rebuilds. When the new list holds the same pairs,
+// only the reference positions move (no layout change, the integrator continues). Otherwise pairs that stay
+// candidates keep their
 // touching flags, ContactState, and with hertz_mindlin their slip states, stick flags and tangential references; a
 // new candidate starts untouched with u = w = 0. The state layout changes with hertz_mindlin (2 slip states per
 // candidate): the old state is mapped into the new one; pattern, slots and roots are rebuilt, and the run
@@ -62,7 +64,7 @@ bool System::candidateHasState(int k) const {
          s.delta_max > 0;
 }
 
-std::vector<double> System::rebuildNeighbours(const double* y) {
+bool System::rebuildNeighbours(const double* y, std::vector<double>& y_new) {
   const int np = numParticles(), nb = numBonds(), nc = numPairCandidates();
   std::vector<Vec3> x(np);
   for (int p = 0; p < np; ++p) x[p] = Map3(y + Index(p) * D_);
@@ -79,6 +81,11 @@ std::vector<double> System::rebuildNeighbours(const double* y) {
   std::sort(want.begin(), want.end());
   want.erase(std::unique(want.begin(), want.end()), want.end());
   std::sort(old.begin(), old.end());
+  if (want.size() == old.size() &&
+      std::equal(want.begin(), want.end(), old.begin(), [](const Key& a, const auto& b) { return a == b.first; })) {
+    x_built_ = x;  // the same candidates: only the reference positions of the root move
+    return false;
+  }
   std::vector<int> from(nb);  // old index of every new candidate, -1: new
   for (int b = 0; b < nb; ++b) from[b] = b;
   for (const Key& ij : want) {
@@ -106,7 +113,8 @@ std::vector<double> System::rebuildNeighbours(const double* y) {
   const Index old_pair_soff = pair_soff_, old_wall_soff = wall_soff_, old_rig = rig_;
   const std::vector<Index> old_woff = woff_;
   buildLayout();
-  std::vector<double> yn(n_, 0.0);
+  std::vector<double>& yn = y_new;
+  yn.assign(n_, 0.0);
   std::copy(y, y + Index(np) * D_, yn.begin());
   if (friction_) {
     for (std::size_t k = 0; k < from.size(); ++k)
@@ -121,7 +129,7 @@ std::vector<double> System::rebuildNeighbours(const double* y) {
   buildPattern();
   buildRoots();
   x_built_ = x;
-  return yn;
+  return true;
 }
 
 }  // namespace ibond

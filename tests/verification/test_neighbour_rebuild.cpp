@@ -54,6 +54,7 @@ RunSettings tightSettings(double max_step) {
   rs.solver.atol_angle_rad = 1e-12;
   rs.solver.max_step_s = max_step;
   rs.samples_per_segment = 100;
+  rs.solver.max_steps = 100000;  // a stalled run fails fast (the runs below take < 2000 steps)
   return rs;
 }
 
@@ -156,13 +157,13 @@ void compareWithReference(const std::string& contact, double skin_ratio, double 
 TEST(NeighbourRebuild, ContactFoundOnlyByRebuildsEqualsAnIndependentRunHertz) {
   compareWithReference("hertz", 0.2, 0.0, 1e-6);
 }
-// hertz_mindlin: the slip states are mapped into a new layout at every rebuild that changes the candidates. The
-// column is offset by 0.01 r: on the exactly aligned column (tangential measures exactly 0) the quasi-static
-// hertz_mindlin run stalls at the A-B onset (h -> 1e-16 s) after any BDF restart shortly before it — measured with
-// the reference itself (skin 5 r, no rebuild) when the protocol is split into two segments at 1.2 s: a known
-// fragility of the quasi-static friction onset, not of the rebuild. Skin 0.15 r.
+// hertz_mindlin: the slip states are mapped into a new layout at the rebuild that adds A-B. Skin 0.3 r (3 rebuilds).
+// Known fragility, not of the rebuild: the quasi-static hertz_mindlin onset of this exactly aligned pair (tangential
+// measures exactly 0) can stall (h -> 1e-16 s, a Newton failure every other step) when BDF restarted shortly before
+// it — measured with the reference itself (skin 5 r, no rebuild) when the protocol is split into two segments at
+// 1.2 s, and with skins 0.15 and 0.2 r here. max_steps makes such a stall fail fast.
 TEST(NeighbourRebuild, ContactFoundOnlyByRebuildsEqualsAnIndependentRunHertzMindlin) {
-  compareWithReference("hertz_mindlin", 0.15, 0.01 * kR, 1e-5);
+  compareWithReference("hertz_mindlin", 0.3, 0.0, 1e-6);
 }
 
 }  // namespace
