@@ -152,7 +152,7 @@ class Runner {
   /// Neighbour-list rebuild at t (root NeighbourRebuild, or a particle moved half the skin within an event
   /// relaxation). Returns true when the candidates changed: the state is then mapped into the new layout and the
   /// integrator and relaxer are re-created (the caller re-initialises); false: the same candidates, only the root's
-  /// reference positions moved, and integration continues without a restart.
+  /// reference positions moved (the caller re-initialises all the same, see handleRoots).
   bool rebuildNeighbours(double t) {
     rebuild_requested_ = false;
     std::vector<double> y_new;
@@ -343,10 +343,10 @@ class Runner {
     if (broke.empty()) {
       const double h = integ_->lastStep();
       bool restart = jump || rebase;  // a force jump restarts like a forcing change; a rebase keeps the step
-      if (rebuild_requested_ && !restart) {  // a neighbour-list rebuild alone (the rhs is continuous):
-        if (!rebuildNeighbours(t)) return;   // the same candidates, integration continues
-        restart = true;                      // a new layout: the re-created integrator starts at the step before
-      }
+      // A neighbour-list rebuild alone (the rhs is continuous) restarts at the step before. Continuing without a
+      // restart when the list is unchanged broke the energy balance of the default case (error 14x the plate
+      // work after the first cascade, one run; not understood yet), so every rebuild re-initialises.
+      if (rebuild_requested_ && !restart) rebuildNeighbours(t), restart = true;
       if (restart) {
         reinit(t, jump ? restartStep(h) : h);
         if (rebase) R_.events.push_back({t, sys_.plate().displacement(t), "rebase", -1, -1, "", 0, 0, 0});

@@ -10,7 +10,7 @@
 // moved less than h = (s - rho) / 2. The root
 //     g = 1 - (max_p |x_p - x_p(build)| / h)^2
 // (one root, decreasing) stops the integrator there and the run rebuilds. When the new list holds the same pairs,
-// only the reference positions move (no layout change, the integrator continues). Otherwise pairs that stay
+// only the reference positions move (no layout change; the run still re-initialises, simulation.cpp). Otherwise pairs that stay
 // candidates keep their
 // touching flags, ContactState, and with hertz_mindlin their slip states, stick flags and tangential references; a
 // new candidate starts untouched with u = w = 0. The state layout changes with hertz_mindlin (2 slip states per
