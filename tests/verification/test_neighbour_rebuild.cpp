@@ -151,7 +151,9 @@ void compareWithReference(const std::string& contact, double skin_ratio, double 
   // 2.1e-6 s apart at 1.25 s (2e-12 m of B's 8e-12 m lag behind the plate), tolerance 1e-5 relative.
   EXPECT_NEAR(small.contact_on_t, ref.contact_on_t, 1e-5 * ref.contact_on_t);
   EXPECT_LT(diff, tol * peak);
-  if (offset == 0) EXPECT_NEAR(F_end, F, 1e-3 * F);
+  if (offset == 0) {
+    EXPECT_NEAR(F_end, F, 1e-3 * F);
+  }
 }
 
 TEST(NeighbourRebuild, ContactFoundOnlyByRebuildsEqualsAnIndependentRunHertz) {
