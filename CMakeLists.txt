@@ -19,16 +19,18 @@ find_package(fmt REQUIRED)
 find_package(GTest REQUIRED)
 find_path(KLU_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(KLU_LIBRARY klu REQUIRED)
+find_path(NLOPT_INCLUDE_DIR nlopt.h REQUIRED)    # Debian libnlopt-dev (clump volume fit, placement)
+find_library(NLOPT_LIBRARY nlopt REQUIRED)
 
 # The model library (pure force laws + registry) and the solver core.
 file(GLOB IBOND_MODEL_SOURCES CONFIGURE_DEPENDS models/*.cpp)
 file(GLOB IBOND_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/geometry/*.cpp src/solver/*.cpp src/io/*.cpp src/effects/*.cpp)
 add_library(ibond_lib STATIC ${IBOND_MODEL_SOURCES} ${IBOND_CORE_SOURCES})
-target_include_directories(ibond_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR} ${KLU_INCLUDE_DIR})
+target_include_directories(ibond_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR} ${KLU_INCLUDE_DIR} ${NLOPT_INCLUDE_DIR})
 target_link_libraries(ibond_lib PUBLIC
   Eigen3::Eigen
   SUNDIALS::cvodes_shared SUNDIALS::idas_shared SUNDIALS::sunlinsolklu_shared SUNDIALS::sunmatrixsparse_shared SUNDIALS::nvecserial_shared
-  ${KLU_LIBRARY} tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
+  ${KLU_LIBRARY} ${NLOPT_LIBRARY} tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
 
 file(GLOB IBOND_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(ibond ${IBOND_CLI_SOURCES})

@@ -11,6 +11,7 @@ namespace ibond {
 struct BuildClumpCommand : ShapeCommand {
   int spheres = 10;
   int grid_cells = 100;
+  std::string fit = "volume";
 
   void add(CLI::App& parent);
   int run() const;  ///< throws InputError for bad input (nothing written then)

@@ -17,9 +17,11 @@
 
 #include "cli/build_agglomerate.hpp"
 #include "cli/build_clump.hpp"
+#include "io/set_option.hpp"
 #include "core/errors.hpp"
 #include "effects/effects.hpp"
 #include "io/agglomerate_input.hpp"
+#include "io/placement_report.hpp"
 #include "io/case.hpp"
 #include "io/outputs.hpp"
 #include "io/setup.hpp"
@@ -30,11 +32,12 @@
 namespace {
 
 int runCase(const std::string& case_file, const std::string& out_dir, bool plot, bool quiet,
-            const std::vector<std::string>& effect_args) {
+            const std::vector<std::string>& effect_args, const std::vector<std::string>& set_args) {
   using namespace ibond;
   std::vector<EffectRequest> effects;
   for (const std::string& e : effect_args) effects.push_back(parseEffectRequest(e));
-  const Case c = readCaseWithEffects(case_file, effects);
+  if (!effects.empty() && !set_args.empty()) throw InputError("--set and --effect cannot be combined (give one)");
+  const Case c = set_args.empty() ? readCaseWithEffects(case_file, effects) : readCase(case_file, parseSetOverrides(set_args));
   if (!quiet)
     for (const CaseOverride& o : c.overrides)
       std::fprintf(stderr, "ibond: %s: %s = %s\n", o.origin.c_str(), o.key.c_str(),
@@ -53,6 +56,9 @@ int runCase(const std::string& case_file, const std::string& out_dir, bool plot,
     rs.start_state = settledInertialStart(a, setup.config, sys, c.solver, setup.segments.front());
   const RunResult r = runSimulation(sys, setup.segments, rs);
   writeOutputs(out_dir, c, a, sys, setup.segments, r);
+  if (c.plate.preload_displacement_m > 0 || rep.placement)
+    writePlacementReport(out_dir, placementReport(c, sys, r.start_state,
+                                                         setup.config.plate_z0_m - setup.segments.front().d_start, rep.placement));
   const auto summary = runSummary(c, sys, setup.segments, r);
   if (!quiet)
     std::fprintf(stderr,
@@ -81,13 +87,16 @@ int main(int argc, char** argv) {
   app.failure_message([](const CLI::App* a, const CLI::Error& e) { return "error: " + CLI::FailureMessage::simple(a, e); });
   std::string case_file, out_dir;
   bool no_plot = false, quiet = false;
-  std::vector<std::string> effect_args;
+  std::vector<std::string> effect_args, set_args;
   auto* run = app.add_subcommand("run", "run a compression case");
   run->add_option("case", case_file, "case file (TOML)")->required();
   run->add_option("--out", out_dir, "output directory (created; files written atomically)")->required();
   run->add_flag("--no-plot", no_plot, "do not call scripts/plot_force_displacement.py");
   run->add_flag("--quiet", quiet, "no progress on stderr");
   run->add_option("--effect", effect_args, "apply an effect of strength s in [0, 1]: name=s (see `ibond effects`)")
+      ->expected(1)
+      ->take_all();
+  run->add_option("--set", set_args, "replace a case key: section.key=value (number or string), repeatable")
       ->expected(1)
       ->take_all();
   auto* effects = app.add_subcommand("effects", "list every registered effect and how s maps to case keys");
@@ -115,7 +124,7 @@ int main(int argc, char** argv) {
       std::cout << ibond::formatEffectTable();
       return 0;
     }
-    return runCase(case_file, out_dir, !no_plot, quiet, effect_args);
+    return runCase(case_file, out_dir, !no_plot, quiet, effect_args, set_args);
   } catch (const ibond::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

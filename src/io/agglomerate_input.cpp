@@ -38,6 +38,7 @@ Agglomerate loadAgglomerate(const Case& c, AgglomerateReport* report) {
                                  c.file.string()));
   }
   validateAgglomerate(a, in.overlap_tolerance, r.source);
+  if (in.placement) r.placement = applyPlacement(a, *in.placement, c.pin.center_x_m, c.pin.center_y_m);
   if (report) *report = r;
   return a;
 }

@@ -1,5 +1,6 @@
 // The agglomerate of a case: read from particles.csv (+ bonds.csv or the gap rule) or generated.
 #pragma once
+#include <optional>
 #include <string>
 
 #include "core/types.hpp"
@@ -13,6 +14,7 @@ struct AgglomerateReport {
   bool gap_rule_bonds = false;    ///< bonds made by the gap rule (no bonds_csv)
   int removed_particles = 0;      ///< generated only: particles outside the largest bonded cluster
   std::string source;             ///< particles file, or "<case>: agglomerate.generate"
+  std::optional<PlacementRecord> placement;  ///< [agglomerate.placement] applied (core/placement.hpp)
 };
 
 /// Reads the CSVs or generates the packing (bonds by the gap rule when there is no bonds_csv; a generated

@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <map>
@@ -156,6 +157,30 @@ PackingParams readGenerate(const Source& src, const toml::table& t) {
   return p;
 }
 
+/// [agglomerate.placement]: rotation_axis and rotation_angle_rad come together; the axis must not be zero.
+PlacementInput readPlacement(const Source& src, const toml::table& t) {
+  PlacementInput p;
+  std::optional<double> angle;
+  const std::string pre = "agglomerate.placement.";
+  readTable(src, t, pre,
+            {
+                real3("rotation_axis", "1", kFinite, p.rotation_axis),
+                real("rotation_angle_rad", "rad", kFinite, angle),
+                real3("translation_m", "m", kFinite, p.translation_m),
+                boolean("rest_on_pin", p.rest_on_pin),
+            });
+  if (p.rotation_axis && !angle)
+    src.fail(lineOf(*t.get("rotation_axis")), pre + "rotation_angle_rad", "missing, required with rotation_axis",
+             "a finite angle in rad");
+  if (angle && !p.rotation_axis)
+    src.fail(lineOf(*t.get("rotation_angle_rad")), pre + "rotation_axis", "missing, required with rotation_angle_rad",
+             "[x, y, z], not all zero");
+  if (p.rotation_axis && !(p.rotation_axis->norm() > 0))
+    src.fail(lineOf(*t.get("rotation_axis")), pre + "rotation_axis", "is the zero vector", "[x, y, z], not all zero");
+  p.rotation_angle_rad = angle.value_or(0);
+  return p;
+}
+
 void readAgglomerate(const Source& src, const toml::table& t, const fs::path& base, AgglomerateInput& a) {
   readTable(src, t, "agglomerate.",
             {
@@ -165,6 +190,7 @@ void readAgglomerate(const Source& src, const toml::table& t, const fs::path& ba
                 real("bond_radius_ratio", "1", leftOpen(0, 1), a.bond_radius_ratio),
                 real("overlap_tolerance", "1", kFraction, a.overlap_tolerance),
                 table("generate", [&](const toml::table& g) { a.generate = readGenerate(src, g); }),
+                table("placement", [&](const toml::table& g) { a.placement = readPlacement(src, g); }),
             });
   const std::string one = "give exactly one of particles_csv and [agglomerate.generate]";
   if (a.particles_csv && a.generate)
@@ -266,6 +292,17 @@ void applyOverrides(const Source& src, toml::table& root, const std::vector<Case
                                    o.key));
     const std::string section = o.key.substr(0, dot), key = o.key.substr(dot + 1);
     toml::table* t = root[section].as_table();
+    if (const auto open = section.find('['); open != std::string::npos && section.back() == ']') {
+      // protocol[N].key: the N-th (1-based) table of an array of tables, as in the messages
+      const std::string name = section.substr(0, open), number = section.substr(open + 1, section.size() - open - 2);
+      toml::array* arr = root[name].as_array();
+      char* end = nullptr;
+      const long n = std::strtol(number.c_str(), &end, 10);
+      if (!arr || !end || *end != '\0' || n < 1 || n > static_cast<long>(arr->size()) || !(*arr)[n - 1].as_table())
+        throw InputError(fmt::format("{}: {}: override key '{}': no table {}[{}] (allowed: {}[1] .. {}[{}])", src.file,
+                                     o.origin, o.key, name, number, name, name, arr ? arr->size() : 0));
+      t = (*arr)[n - 1].as_table();
+    }
     if (!t) {
       if (root.contains(section))
         throw InputError(fmt::format("{}: {}: [{}] is not a table", src.file, o.origin, section));
@@ -347,6 +384,12 @@ Case readCaseTable(Case c, const toml::table& root, const Source& src) {
             });
   if (!have_contact) c.contact = resolveModelParams(*findModel("contact", "hertz"), {}, src.file + ": contact");
   checkRig(src, root, c);
+  if (c.agglomerate.placement && c.agglomerate.placement->rest_on_pin && !(c.plate.preload_displacement_m > 0)) {
+    const toml::node* n = root.at_path("agglomerate.placement.rest_on_pin").node();
+    src.fail(n ? lineOf(*n) : 1, "agglomerate.placement.rest_on_pin",
+             "needs a plate preload to settle under (plate.preload_displacement_m is 0)",
+             "rest_on_pin = true with plate.preload_displacement_m > 0 m");
+  }
   return c;
 }
 

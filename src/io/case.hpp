@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "core/packing.hpp"
+#include "core/placement.hpp"
 #include "models/registry.hpp"
 
 namespace ibond {
@@ -29,6 +30,7 @@ struct AgglomerateInput {
   double bond_gap_ratio = 0.05;        ///< gap rule: bond when gap < ratio (r_i + r_j)
   double bond_radius_ratio = 0.5;      ///< gap rule: R_b = ratio * min(r_i, r_j)
   double overlap_tolerance = 0.02;     ///< allowed initial overlap / min(r_i, r_j)
+  std::optional<PlacementInput> placement;  ///< [agglomerate.placement] (core/placement.hpp)
 };
 
 struct MaterialInput {

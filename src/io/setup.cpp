@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "core/errors.hpp"
+#include "core/placement.hpp"
 #include "io/agglomerate_input.hpp"
 
 namespace ibond {
@@ -19,7 +20,7 @@ Setup makeSetup(const Case& c, const Agglomerate& a) {
   cfg.bond = c.bond;
   cfg.contact = c.contact;
   cfg.pin = c.pin;
-  if (!cfg.pin.top_z_m) cfg.pin.top_z_m = z.bottom;
+  if (!cfg.pin.top_z_m) cfg.pin.top_z_m = pinFirstContactZ(a, c.pin.center_x_m, c.pin.center_y_m, c.pin.radius_m);
   cfg.plate = c.plate;
   cfg.plate_z0_m = z.top + c.plate.initial_gap_m;
   cfg.contact_search_gap_ratio = c.solver.contact_search_gap_ratio;

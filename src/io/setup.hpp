@@ -1,6 +1,7 @@
 // From a validated case and its agglomerate to the solver's inputs: rig positions, the system configuration and
 // the resolved protocol (times, plate displacements and speeds).
-//   pin face  z_pin = top_z_m, or min(z - r) (the lowest particle touches the face at t = 0)
+//   pin face  z_pin = top_z_m, or the height of first contact (core/placement.hpp: pinFirstContactZ; the lowest
+//             particle over the face touches it at t = 0, or a particle beyond it touches the rim)
 //   plate     z_p0  = max(z + r) + initial_gap_m, displacement d(0) = preload_displacement_m
 //   a moving segment to displacement d1 at speed v lasts |d1 - d0| / v; to_height_fraction f means d1 = f H,
 //   H = max(z + r) - min(z - r).

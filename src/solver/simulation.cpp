@@ -90,6 +90,7 @@ class Runner {
     double t = segs_[0].t_start;
     if (relaxer_ && sys_.plate().displacement(t) > 0) settle(t);
     if (!s_.start_state.empty()) initial_energy_ = storedEnergy(t, y_.data());
+    R_.start_state = y_;
     record(t, y_.data(), q_.data());
     for (std::size_t k = 0; k < segs_.size(); ++k) {
       if (k > 0) {

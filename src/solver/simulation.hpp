@@ -96,6 +96,7 @@ struct RunResult {
   std::vector<double> bond_break_time;  ///< per bond, NaN if intact
   std::vector<std::string> bond_break_mode;
   std::vector<double> final_state;
+  std::vector<double> start_state;  ///< the state at t0 after the settling under the preload (placement.json)
   IntegratorStats stats;
   std::string integrator;  ///< "cvodes" or "idas"
   Timers timers;

@@ -1,19 +1,51 @@
-// Shared helpers of the shape tests: a scratch directory, file writing, and small closed meshes
+// Shared helpers of the shape tests: a scratch directory, file reading and writing, a Monte Carlo porosity, and small closed meshes
 // (unit-free coordinates; cube with split faces, octahedron) whose inside sets are known analytically.
 #pragma once
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 
+#include <random>
+#include <vector>
+
+#include "core/packing.hpp"
 #include "geometry/triangle_mesh.hpp"
 
 namespace ibond::test {
+
+/// Porosity of particles in a shape by Monte Carlo: the fraction of n points, uniform in the shape (rejection from
+/// its bounding box with the shape's own inside test), that lie in no particle.
+inline double monteCarloPorosity(const Shape& shape, const std::vector<Particle>& ps, int n, std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  const Box b = shape.boundingBox();
+  int in_shape = 0, solid = 0;
+  while (in_shape < n) {
+    const Vec3 p = b.lo + Vec3(uniform01(rng), uniform01(rng), uniform01(rng)).cwiseProduct(b.size());
+    if (!shape.inside(p)) continue;
+    ++in_shape;
+    for (const Particle& q : ps)
+      if ((q.x - p).squaredNorm() < q.radius * q.radius) {
+        ++solid;
+        break;
+      }
+  }
+  return 1 - static_cast<double>(solid) / n;
+}
 
 inline std::filesystem::path scratchDir(const std::string& name) {
   const auto dir = std::filesystem::temp_directory_path() / ("ibond_shape_tests_" + name);
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
+}
+
+/// The bytes of a file ("" when it cannot be read).
+inline std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return ss.str();
 }
 
 inline std::filesystem::path writeFile(const std::filesystem::path& path, const std::string& bytes) {

@@ -26,31 +26,6 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-/// Porosity inside the analytic ellipsoid e by Monte Carlo: fraction of uniform points not in any particle.
-double monteCarloPorosity(const std::vector<Particle>& ps, const Vec3& e, int n, std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  std::vector<Particle> sorted = ps;
-  int in_shape = 0, in_solid = 0;
-  while (in_shape < n) {
-    const Vec3 p = Vec3(2 * uniform01(rng) - 1, 2 * uniform01(rng) - 1, 2 * uniform01(rng) - 1).cwiseProduct(e);
-    if (p.cwiseQuotient(e).squaredNorm() > 1) continue;
-    ++in_shape;
-    for (const Particle& q : sorted)
-      if ((q.x - p).squaredNorm() < q.radius * q.radius) {
-        ++in_solid;
-        break;
-      }
-  }
-  return 1 - static_cast<double>(in_solid) / n;
-}
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
 BuildParams params(double r, double porosity, std::uint64_t seed = 3) {
   BuildParams p;
   p.primary_radius_m = r;
@@ -69,8 +44,8 @@ TEST(ShapePacking, StlEllipsoidGivesTheAnalyticEllipsoidsPorosity) {
   const BuildResult a = buildAgglomerate(stl, p), b = buildAgglomerate(exact, p);
   EXPECT_FALSE(a.exact_container);
   EXPECT_TRUE(b.exact_container);
-  const double pa = monteCarloPorosity(a.agglomerate.particles, e, 40000, 9);
-  const double pb = monteCarloPorosity(b.agglomerate.particles, e, 40000, 9);
+  const double pa = test::monteCarloPorosity(exact, a.agglomerate.particles, 40000, 9);
+  const double pb = test::monteCarloPorosity(exact, b.agglomerate.particles, 40000, 9);
   std::cout << "porosity by Monte Carlo: STL " << pa << ", analytic " << pb << "; N " << a.agglomerate.particles.size()
             << " / " << b.agglomerate.particles.size() << "\n";
   EXPECT_NEAR(pa, pb, 0.03);
@@ -106,8 +81,8 @@ TEST(ShapePacking, SameSeedGivesIdenticalFiles) {
   const BuildResult b = buildAgglomerate(shape, p);
   writeBuiltAgglomerate(d2 / "out", b.agglomerate, agglomerateReport(shape, "sq", p, b));
   for (const char* f : {"particles.csv", "bonds.csv", "report.json"}) {
-    EXPECT_FALSE(slurp(d1 / "out" / f).empty()) << f;
-    EXPECT_EQ(slurp(d1 / "out" / f), slurp(d2 / "out" / f)) << f;
+    EXPECT_FALSE(test::slurp(d1 / "out" / f).empty()) << f;
+    EXPECT_EQ(test::slurp(d1 / "out" / f), test::slurp(d2 / "out" / f)) << f;
   }
   const BuildResult c = buildAgglomerate(shape, params(6e-6, 0.5, 18));
   EXPECT_NE(c.agglomerate.particles[0].x, a.agglomerate.particles[0].x);
