@@ -1,6 +1,7 @@
 // ibond command line:
 //   ibond run CASE.toml --out DIR     run a compression case, write results (see src/io/outputs.hpp) and a plot
 //   ibond run CASE.toml --out DIR --effect name=s   ... with effects applied (src/effects/effects.hpp; repeatable)
+//   ibond run CASE.toml --out DIR --set section.key=value   ... with case keys replaced (src/io/set_option.hpp; repeatable)
 //   ibond run CASE.toml --out DIR --integrator explicit [--mass-scaling F]   the explicit integrator (inertial mode)
 //   ibond compare CASE.toml --out DIR [--explicit-until-s T]   implicit vs explicit run (src/io/compare.hpp)
 //   ibond models                      list every model and its parameters (name, unit, default, range)
@@ -23,6 +24,8 @@
 #include "core/errors.hpp"
 #include "effects/effects.hpp"
 #include "io/atomic_file.hpp"
+#include "io/placement_report.hpp"
+#include "io/set_option.hpp"
 #include "io/case.hpp"
 #include "io/compare.hpp"
 #include "io/outputs.hpp"
@@ -38,6 +41,7 @@ struct CaseOptions {
   std::vector<std::string> effects;
   std::string integrator;   ///< empty: the case's
   double mass_scaling = 1;  ///< --mass-scaling F (non-physical)
+  std::vector<std::string> sets;  ///< --set section.key=value (set_option.hpp)
 };
 
 /// --integrator X sets solver.integrator; "explicit" also sets solver.mode = "inertial" (what it integrates).
@@ -61,9 +65,11 @@ std::vector<CaseOverride> cliOverrides(const CaseOptions& o, const Case& base) {
 Case readCaseWith(const std::string& file, const CaseOptions& o, const std::vector<CaseOverride>& extra = {}) {
   std::vector<EffectRequest> requests;
   for (const std::string& e : o.effects) requests.push_back(parseEffectRequest(e));
+  if (!requests.empty() && !o.sets.empty()) throw InputError("--set and --effect cannot be combined (give one)");
   const Case base = readCase(file);
   EffectContext ctx(base);
   std::vector<CaseOverride> ov = requests.empty() ? std::vector<CaseOverride>{} : effectOverrides(requests, ctx);
+  for (const CaseOverride& x : parseSetOverrides(o.sets)) ov.push_back(x);
   for (const CaseOverride& x : cliOverrides(o, base)) ov.push_back(x);
   for (const CaseOverride& x : extra) ov.push_back(x);
   return ov.empty() ? base : readCase(file, ov);
@@ -106,6 +112,10 @@ int runCommand(const std::string& case_file, const std::string& out_dir, bool do
   if (!quiet) printOverrides(c);
   const CaseRun run = runCase(c, quiet);
   writeOutputs(out_dir, run.c, run.agglomerate, *run.sys, run.segments, run.result);
+  if (run.c.plate.preload_displacement_m > 0 || run.agglomerate_report.placement)
+    writePlacementReport(out_dir, placementReport(run.c, *run.sys, run.result.start_state,
+                                                  run.setup.config.plate_z0_m - run.segments.front().d_start,
+                                                  run.agglomerate_report.placement));
   if (!quiet) printDone(run);
   if (do_plot) plot("plot_force_displacement.py", out_dir);
   return 0;
@@ -148,6 +158,9 @@ void addCaseOptions(CLI::App* cmd, CaseOptions& o, bool integrator) {
     cmd->add_option("--integrator", o.integrator,
                     "override solver.integrator (auto, cvode, ida, explicit; explicit also sets solver.mode = "
                     "inertial)");
+  cmd->add_option("--set", o.sets, "replace a case key: section.key=value (number or string), repeatable")
+      ->expected(1)
+      ->take_all();
   cmd->add_option("--mass-scaling", o.mass_scaling,
                   "multiply every particle mass by F >= 1 (non-physical; recorded in the outputs)");
 }

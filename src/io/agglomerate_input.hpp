@@ -1,5 +1,6 @@
 // The agglomerate of a case: read from particles.csv (+ bonds.csv or the gap rule) or generated.
 #pragma once
+#include <optional>
 #include <string>
 
 #include "core/types.hpp"
@@ -15,6 +16,7 @@ struct AgglomerateReport {
   std::string source;             ///< particles file, or "<case>: agglomerate.generate"
   int clump_members = 0;          ///< multisphere: member spheres of the clump
   double envelope_volume_m3 = 0;  ///< multisphere filled from [agglomerate.generate]: 4/3 pi a b c
+  std::optional<PlacementRecord> placement;  ///< [agglomerate.placement] applied (core/placement.hpp)
 };
 
 /// Reads the CSVs or generates the packing (bonds by the gap rule when there is no bonds_csv; a generated

@@ -22,7 +22,7 @@ std::vector<Segment> cutProtocol(const std::vector<Segment>& segments, double un
 CaseRun runCase(const Case& c, bool quiet, double until_s) {
   CaseRun run;
   run.c = c;
-  run.agglomerate = loadAgglomerate(c);
+  run.agglomerate = loadAgglomerate(c, &run.agglomerate_report);
   run.setup = makeSetup(c, run.agglomerate);
   run.protocol_end_s = run.setup.segments.back().t_end;
   run.capped = until_s < run.protocol_end_s;

@@ -7,6 +7,7 @@
 #include <memory>
 
 #include "core/types.hpp"
+#include "io/agglomerate_input.hpp"
 #include "io/case.hpp"
 #include "io/setup.hpp"
 #include "solver/simulation.hpp"
@@ -17,6 +18,7 @@ namespace ibond {
 struct CaseRun {
   Case c;
   Agglomerate agglomerate;
+  AgglomerateReport agglomerate_report;  ///< what loading it did (placement applied)
   Setup setup;                     ///< segments: the whole protocol
   std::vector<Segment> segments;   ///< what was run (cut at until_s)
   std::unique_ptr<System> sys;
