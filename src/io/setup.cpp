@@ -22,7 +22,10 @@ Setup makeSetup(const Case& c, const Agglomerate& a) {
   cfg.bond = c.bond;
   cfg.contact = c.contact;
   cfg.pin = c.pin;
-  if (!cfg.pin.top_z_m) cfg.pin.top_z_m = pinFirstContactZ(a, c.pin.center_x_m, c.pin.center_y_m, c.pin.radius_m);
+  // The pin face at the first touching height (placement.hpp); a clump: at its lowest member (zExtent).
+  if (!cfg.pin.top_z_m)
+    cfg.pin.top_z_m = a.clumps.empty() ? pinFirstContactZ(a, c.pin.center_x_m, c.pin.center_y_m, c.pin.radius_m)
+                                       : z.bottom;
   cfg.plate = c.plate;
   cfg.plate_z0_m = z.top + c.plate.initial_gap_m;
   cfg.neighbour_skin_ratio = c.solver.neighbour_skin_ratio;

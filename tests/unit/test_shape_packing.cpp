@@ -91,7 +91,7 @@ TEST(ShapePacking, SameSeedGivesIdenticalFiles) {
   const auto bs = readBondsCsv(d1 / "out" / "bonds.csv", ps);
   EXPECT_EQ(ps.size(), a.agglomerate.particles.size());
   EXPECT_EQ(bs.size(), a.agglomerate.bonds.size());
-  validateAgglomerate(Agglomerate{ps, bs}, 0.02, "built");
+  validateAgglomerate(Agglomerate{ps, bs, {}}, 0.02, "built");
 }
 
 TEST(ShapePacking, ReportOfASphereIsAnalytic) {
