@@ -30,7 +30,7 @@ namespace {
 /// krylov: the preconditioner is kept while c_j stays within this factor of its c_f. In the quasi-static mode c_j
 /// only enters the Maxwell rows (c_j + 1/tau on their diagonal) and the free modes, two clusters GMRES resolves in
 /// a few iterations: measured on the N = 1000 agglomerate loaded to 0.8 um, 4 instead of 12 integrator
-/// factorisations with 100 instead of 4, and the same force to 1e-5 of the peak.
+/// factorisations with 100 instead of 4 (the same force to 1e-5 of the peak; loaded to 2 um, 16 instead of 33).
 constexpr double kKeepRatio = 100.0;
 /// krylov: ... and while GMRES needs at most this many iterations per Newton iteration since the factorisation
 /// (evaluated once 3 Newton iterations have been made on it); a stale preconditioner (a topology change since, many

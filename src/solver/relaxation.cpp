@@ -21,7 +21,8 @@ constexpr int kKrylovDim = 40;
 constexpr double kKrylovTol = 1e-8;
 /// Once GMRES needs more iterations than this on the kept factorisation, the next fresh step factorises (a
 /// factorisation costs ~60 KLU solves at N = 1000). Measured on the N = 1000 agglomerate loaded to 2 um (4 breakage
-/// events, 16 bonds), Krylov dimension 10 without this rule -> 40 with it (and the integrator keeping its preconditioner, ida_integrator.cpp): 67 s instead of 113 s of CPU time.
+/// events, 16 bonds), Krylov dimension 10 without this rule -> 40 with it (and the integrator keeping its
+/// preconditioner, ida_integrator.cpp): event handling 52 s -> 37 s, relaxation factorisations 63 -> 31 (README).
 constexpr int kKrylovRefactorIters = 12;
 }  // namespace
 
