@@ -7,6 +7,9 @@
 //     its depth outside is measured by bisection along the segment to the particle centre;
 //   - one connected cluster (bonds of the result, breadth-first search);
 //   - same seed -> byte-identical particles.csv, bonds.csv, report.json; different seed -> different files.
+// Acceptance 2 (voxel import): a voxelised ellipsoid's volume equals the analytic one within the voxel error
+// (|V_vox - V| <= A h sqrt(3)/2: every voxel the surface does not cut is classified right), and the packing in it
+// passes the checks above (target porosity 0.55).
 // Targets: 0.45 (sphere), 0.5 (superquadric, example STL). The irregular shapes jam near 0.46 at N ~ 100 (README),
 // so 0.5 is what the packing honestly reaches there.
 #include <gtest/gtest.h>
@@ -22,6 +25,7 @@
 #include "geometry/analytic_shapes.hpp"
 #include "geometry/mesh_shape.hpp"
 #include "geometry/stl_io.hpp"
+#include "geometry/voxel_shape.hpp"
 #include "io/agglomerate_report.hpp"
 #include "shape_fixtures.hpp"
 
@@ -110,6 +114,30 @@ TEST(PackingAcceptance, Superquadric) {
 TEST(PackingAcceptance, ExampleStl) {
   const MeshShape shape(readStl(std::filesystem::path(IBOND_SOURCE_DIR) / "cases/shapes/lumpy_agglomerate.stl"));
   checkShape(shape, "lumpy_agglomerate.stl", 8e-6, 0.5, "acc_stl");
+}
+
+TEST(PackingAcceptance, VoxelisedEllipsoid) {
+  constexpr double kPi = 3.14159265358979323846;
+  const int n = 48;
+  const double h = 2.5e-6, a = 22, b = 17, c = 14;  // semi-axes in voxels
+  std::string bytes;
+  for (int k = 0; k < n; ++k)
+    for (int j = 0; j < n; ++j)
+      for (int i = 0; i < n; ++i) {
+        const Vec3 x = Vec3(i + 0.5, j + 0.5, k + 0.5) - Vec3::Constant(n / 2.0);
+        const double q = std::pow(x.x() / a, 2) + std::pow(x.y() / b, 2) + std::pow(x.z() / c, 2);
+        bytes.push_back(static_cast<char>(q <= 1 ? 200 : 0));
+      }
+  const auto dir = test::scratchDir("voxel_ellipsoid");
+  const auto path = test::writeFile(dir / "ellipsoid.raw", bytes);
+  const VoxelShape v(readRawVoxels(path, {n, n, n}, 8), h, 128, path.string());
+  const double V = 4.0 / 3.0 * kPi * a * b * c * h * h * h;
+  // ellipsoid area by Thomsen's formula (error < 1.1 %), with 10 % margin for the bound
+  const double p = 1.6075, A = 4 * kPi * std::pow((std::pow(a * b, p) + std::pow(a * c, p) + std::pow(b * c, p)) / 3, 1 / p) * h * h;
+  std::cout << "voxel ellipsoid: volume " << v.volume() / V << " of the analytic, bound " << 1.1 * A * h * std::sqrt(3.0) / 2 / V << "\n";
+  EXPECT_NEAR(v.volume(), V, 1.1 * A * h * std::sqrt(3.0) / 2);
+  EXPECT_NEAR(v.volume(), V, 0.01 * V);  // measured: +0.09 %
+  checkShape(v, "voxel ellipsoid", 6e-6, 0.55, "acc_voxel");
 }
 
 }  // namespace
