@@ -124,8 +124,9 @@ class IdaIntegrator final : public Integrator {
     preconditioner_factorizations_ = 0;
     setState(t, y);
     call(IDAReInit(mem_, t, y_.get(), yp_.get()), "IDAReInit");
-    // The pattern is fixed for the run (broken bonds stay as explicit zeros): the kept preconditioner stays valid
-    // across a re-initialisation; a topology change shows up as slow GMRES or a Newton failure and refactors it.
+    // The pattern of an integrator never changes (broken bonds stay as explicit zeros; a neighbour-list rebuild
+    // with new candidates re-creates the integrator): the kept preconditioner stays valid across a
+    // re-initialisation, and a topology change shows up as slow GMRES or a Newton failure and refactors it.
     ncf_at_factor_ = 0;
     nli_at_factor_ = 0;
     nni_at_factor_ = 0;
