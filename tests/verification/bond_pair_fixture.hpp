@@ -6,6 +6,7 @@
 #include <map>
 #include <numbers>
 #include <string>
+#include <vector>
 
 #include "models/bond_kinematics.hpp"
 #include "models/registry.hpp"
@@ -111,6 +112,25 @@ inline Integrator::Options tightOptions(const System& sys, double t_end) {
   sys.absoluteTolerances(si, o.atol.data());
   o.max_step = t_end / 20;
   return o;
+}
+
+/// Steps `integ` (stop time t_end set) from y to t_end, y left at t_end; calls sample(t_s, y_s) at the n uniform
+/// times t_end k / n (k = 1..n, the last exactly t_end), interpolated within the steps that reach them.
+template <class Sample>
+void sampleUniformly(Integrator& integ, Index size, double t_end, int n, double* y, Sample&& sample) {
+  std::vector<double> ys(size);
+  double t = 0;
+  int next = 1;
+  for (;;) {
+    const auto status = integ.step(t, y);
+    for (; next <= n; ++next) {
+      const double ts = next == n ? t_end : t_end * next / n;
+      if (ts > t) break;
+      integ.interpolate(ts, ys.data());
+      sample(ts, ys.data());
+    }
+    if (status == Integrator::Status::StopTime) break;
+  }
 }
 
 /// The System's rhs and Jacobian (and, with `quadratures`, its energy quadrature rates) as integrator callbacks.

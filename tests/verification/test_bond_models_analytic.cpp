@@ -57,21 +57,11 @@ Trace integrate(System& sys, std::vector<double> y, double t_end, int n) {
   const auto ip = makeIntegrator(IntegratorKind::Cvode, sys.pattern(), cb, o, 0.0, y.data());
   ip->setStopTime(t_end);
   Trace tr;
-  std::vector<double> ys(sys.size());
-  double t = 0;
-  int next = 1;
-  for (;;) {
-    const auto status = ip->step(t, y.data());
-    for (; next <= n; ++next) {
-      const double ts = next == n ? t_end : t_end * next / n;
-      if (ts > t) break;
-      ip->interpolate(ts, ys.data());
-      tr.t.push_back(ts);
-      tr.f.push_back(sys.bondSpringForces(0, ys.data()));
-      tr.w.push_back(Eigen::Map<const Vec6>(ys.data() + sys.internalOffset(0)));
-    }
-    if (status == Integrator::Status::StopTime) break;
-  }
+  bond_pair::sampleUniformly(*ip, sys.size(), t_end, n, y.data(), [&](double ts, const double* ys) {
+    tr.t.push_back(ts);
+    tr.f.push_back(sys.bondSpringForces(0, ys));
+    tr.w.push_back(Eigen::Map<const Vec6>(ys + sys.internalOffset(0)));
+  });
   tr.y_end = y;
   return tr;
 }

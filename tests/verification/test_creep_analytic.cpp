@@ -58,21 +58,11 @@ CreepRun integrate(System& sys, const Pair& p, std::vector<double> y, double t_e
   const auto ip = makeIntegrator(IntegratorKind::Cvode, sys.pattern(), cb, o, 0.0, y.data());
   ip->setStopTime(t_end);
   CreepRun r;
-  std::vector<double> ys(sys.size());
-  double t = 0;
-  int next = 1;
-  for (;;) {
-    const auto status = ip->step(t, y.data());
-    for (; next <= n; ++next) {
-      const double ts = next == n ? t_end : t_end * next / n;
-      if (ts > t) break;
-      ip->interpolate(ts, ys.data());
-      r.t.push_back(ts);
-      r.u.push_back(measures(p, ys.data(), sys.dofs()));
-      r.f.push_back(sys.bondSpringForces(0, ys.data()));
-    }
-    if (status == Integrator::Status::StopTime) break;
-  }
+  bond_pair::sampleUniformly(*ip, sys.size(), t_end, n, y.data(), [&](double ts, const double* ys) {
+    r.t.push_back(ts);
+    r.u.push_back(measures(p, ys, sys.dofs()));
+    r.f.push_back(sys.bondSpringForces(0, ys));
+  });
   r.y_end = y;
   r.q_end.resize(kNumQuadratures);
   ip->interpolateQuadratures(t_end, r.q_end.data());

@@ -58,20 +58,10 @@ Trace integrate(System& sys, std::vector<double> y, double t_end, int n, Integra
   Integrator& integ = *ip;
   integ.setStopTime(t_end);
   Trace tr;
-  std::vector<double> ys(sys.size());
-  double t = 0;
-  int next = 1;
-  for (;;) {
-    const auto status = integ.step(t, y.data());
-    for (; next <= n; ++next) {
-      const double ts = next == n ? t_end : t_end * next / n;
-      if (ts > t) break;
-      integ.interpolate(ts, ys.data());
-      tr.t.push_back(ts);
-      tr.f.push_back(sys.bondSpringForces(0, ys.data()));
-    }
-    if (status == Integrator::Status::StopTime) break;
-  }
+  bond_pair::sampleUniformly(integ, sys.size(), t_end, n, y.data(), [&](double ts, const double* ys) {
+    tr.t.push_back(ts);
+    tr.f.push_back(sys.bondSpringForces(0, ys));
+  });
   return tr;
 }
 
