@@ -7,6 +7,8 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -357,7 +359,13 @@ void applyOverrides(const Source& src, toml::table& root, const std::vector<Case
       }
       t->insert_or_assign(key, *str);
     } else {
-      t->insert_or_assign(key, std::get<double>(o.value));
+      // An integral value goes in as a TOML integer: integer keys (e.g. solver.max_newton_iterations) need one,
+      // and every floating-point key also accepts an integer.
+      const double x = std::get<double>(o.value);
+      if (std::isfinite(x) && x == std::floor(x) && std::fabs(x) < 9.0e15)
+        t->insert_or_assign(key, static_cast<std::int64_t>(x));
+      else
+        t->insert_or_assign(key, x);
     }
   }
 }

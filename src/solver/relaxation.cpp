@@ -179,6 +179,20 @@ RelaxationStats Relaxer::relax(double t, double* y, double h_ref, double tol, in
       alpha *= 0.5;
       accept = (rtry = trial(alpha)) < res;
     }
+    if (accept && sys_.neighbourRoot(ytry_.data()) < 0) {  // cut back to the list's validity boundary
+      double lo = 0, hi = 1;  // fraction of the step alpha delta; the valid set along it is an interval from 0
+      for (int it = 0; it < 40; ++it) {
+        const double mid = 0.5 * (lo + hi);
+        for (Index k = 0; k < ns_; ++k) ytry_[k] = y[k] + mid * alpha * delta[k];
+        (sys_.neighbourRoot(ytry_.data()) >= 0 ? lo : hi) = mid;
+      }
+      rtry = trial(lo * alpha);
+      std::copy(ytry_.begin(), ytry_.end(), y);
+      std::copy(ftry_.begin(), ftry_.end(), f_.begin());
+      res = rtry;
+      st.needs_rebuild = true;
+      break;
+    }
     if (accept) {
       std::copy(ytry_.begin(), ytry_.end(), y);
       std::copy(ftry_.begin(), ftry_.end(), f_.begin());

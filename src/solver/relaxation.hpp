@@ -15,6 +15,12 @@
 // factorised again. Converged when || h_ref f_s ||_WRMS < tol, i.e. the residual velocity moves no component by
 // more than tol of its error weight within the first restart step h_ref (a contact slip state: within its slip
 // time tau_s, all it can move).
+// Neighbour list: the relaxation sees only the pairs of the list, which is valid while every particle stays
+// within h of its position at the build (System::neighbourRoot >= 0). A step that would leave that region is cut
+// back to its boundary (bisection along the step) and the relaxation returns needs_rebuild; the caller rebuilds
+// the list there and relaxes on. Without this, a fragment freed by a breakage could be relaxed through an
+// unlisted neighbour: measured on the default case with relaxation_time_s = 1e-6, an overlap of ~6 um found at
+// the next rebuild, whose Hertz energy (2.4e-6 J, 70 times the plate work) the drag then dissipated.
 // Slow-manifold start: at equilibrium f_s = 0, but the loaded solution drifts, ydot_s = -J_ss^-1 (df_s/dt + J_sw
 // w'). The state is shifted by J_ss^-1 (ydot_s - f_s) so that f_s(y0) equals that drift: the BDF first predictor is
 // then right and BDF restarts at a large step instead of climbing back from ~t_relax.
@@ -31,6 +37,10 @@ struct RelaxationStats {
   int factorizations = 0;
   long krylov_iterations = 0;  ///< GMRES iterations (each one KLU solve)
   bool converged = false;
+  /// Stopped where a particle reached the neighbour list's validity radius (System::neighbourRoot = 0): the
+  /// caller rebuilds the list and relaxes on. The last step was shortened to end there, so that no particle
+  /// passes through a pair the list does not hold.
+  bool needs_rebuild = false;
   double residual = 0;  ///< final || h_ref f_s ||_WRMS
 };
 

@@ -385,13 +385,27 @@ class Runner {
     bool relaxed = false;
     if (relax) {
       std::vector<double> y_before;
+      int rebuilds = 0;
       for (int generation = 1;; ++generation) {
-        const double e0 = e;
+        double e0 = e;
         y_before = y_;
-        const RelaxationStats rs = relaxer_->relax(t, y_.data(), h_ref);
+        RelaxationStats rs = relaxer_->relax(t, y_.data(), h_ref);
         cost.relax_iterations += rs.iterations;
         R_.relax_factorizations += rs.factorizations;
         R_.relax_krylov_iterations += rs.krylov_iterations;
+        // A particle reached the list's validity radius: book the relaxation so far, rebuild the list there
+        // (which re-creates the relaxer on the new pattern) and relax on, in the same generation.
+        while (rs.needs_rebuild && ++rebuilds <= kMaxRelaxationRebuilds) {
+          e = storedEnergy(t, y_.data());
+          event_loss_ += e0 - e;
+          rebuildNeighbours(t);
+          e0 = e = storedEnergy(t, y_.data());  // unchanged: no unlisted pair was within the contact range
+          y_before = y_;
+          rs = relaxer_->relax(t, y_.data(), h_ref);
+          cost.relax_iterations += rs.iterations;
+          R_.relax_factorizations += rs.factorizations;
+          R_.relax_krylov_iterations += rs.krylov_iterations;
+        }
         if (!rs.converged) {  // keep the unrelaxed state: the integrator resolves the transient
           y_ = y_before;
           ++R_.relax_failures;
@@ -535,6 +549,8 @@ class Runner {
   bool relax_at_events_ = false;
   bool explicit_ = false;  // solver.integrator = "explicit" (explicit_integrator.hpp)
   static constexpr int kMaxRecoveriesInARow = 3;
+  /// Neighbour-list rebuilds within one event relaxation before it counts as unconverged (relaxation.hpp).
+  static constexpr int kMaxRelaxationRebuilds = 50;
   int recoveries_in_a_row_ = 0;
   RunResult R_;
   double event_loss_ = 0, broken_energy_ = 0, event_wall_ = 0, initial_energy_ = 0;

@@ -37,6 +37,12 @@ TEST(CaseOverrides, SetReplacesKeysAndProtocolSegments) {
   EXPECT_EQ(c.protocol[2].speed_m_per_s, base.protocol[2].speed_m_per_s);
   const Case m = readCase(kInput / "valid_small.toml", parseSetOverrides({"bond.model=elastic"}));
   EXPECT_EQ(m.bond.model, "elastic");
+  // An integral value reaches an integer key as an integer, and a floating-point key as its value.
+  const Case i = readCase(kInput / "valid_small.toml",
+                          parseSetOverrides({"solver.max_newton_iterations=8", "bond.youngs_modulus_Pa=2000000000"}));
+  EXPECT_EQ(i.solver.max_newton_iterations, 8);
+  EXPECT_EQ(i.bond.values.at("youngs_modulus_Pa"), 2e9);
+  EXPECT_NE(message({"solver.max_newton_iterations=8.5"}).find("expected an integer"), std::string::npos);
 }
 
 TEST(CaseOverrides, ErrorsNameTheArgument) {

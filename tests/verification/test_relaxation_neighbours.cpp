@@ -1,0 +1,100 @@
+// The event relaxation respects the neighbour list (solver/relaxation.hpp, "Neighbour list").
+//
+// Set-up (z axis, radius r, no walls, quasi-static): sphere C prescribed at the origin, sphere B bonded to C by an
+// elastic bond of rest length L0 = 2 r (B's initial centre at z = 2 r), sphere A prescribed at z_A = 4.6 r (gap
+// 0.6 r to B at rest). The state is then set with B pulled up to z = 7 r, above A (gap 0.4 r), and the list is
+// built there with skin 0.2 r: A-B is no candidate. Relaxed, B is pulled back towards C and must stop on A.
+//   - A relaxation on a list that misses A-B would pull B through A to its rest position z = 2 r (the relaxation
+//     sees only listed pairs). Instead, the first relax() stops where B has moved h = 0.1 r (the validity radius
+//     of the list: neighbourRoot = 0 to the bisection's precision) with needs_rebuild set.
+//   - Rebuilding and relaxing on (as Simulation::topologyChange does) converges with B resting on A. Equilibrium
+//     along the axis: K_n (z_B - L0) = k_H delta^(3/2), delta = 2 r - (z_B - z_A), K_n = E_b pi R_b^2 / L0,
+//     k_H = 4/3 E* sqrt(r / 2), E* = E / (2 (1 - nu^2)) for two equal spheres. Solved here by bisection; the
+//     relaxed z_B must match to 1e-9 of r (the relaxation stops at || h_ref f ||_WRMS < 1e-2 with position
+//     weights rtol |x| + atol ~ 1e-12 m: measured 1.4e-15 r). With weights of 1e-14 m the iteration stagnated
+//     at 1.3 times its tolerance (the force balance then asks for ~1e-19 N on forces of 2e-5 N).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <iostream>
+#include <numbers>
+#include <vector>
+
+#include "models/registry.hpp"
+#include "solver/relaxation.hpp"
+#include "solver/system.hpp"
+
+namespace ibond {
+namespace {
+
+constexpr double kR = 2.5e-6, kRb = 0.5 * kR, kEb = 2e6, kE = 2e9, kNu = 0.25, kZA = 4.6 * kR;
+
+TEST(RelaxationNeighbours, AFragmentPulledPastAnUnlistedSphereStopsOnIt) {
+  Agglomerate a;
+  a.particles = {{0, Vec3(0, 0, 0), kR}, {1, Vec3(0, 0, 2 * kR), kR}, {2, Vec3(0, 0, kZA), kR}};
+  a.bonds = {{0, 1, kRb}};
+  SystemConfig c;
+  c.mode = SolverMode::QuasiStatic;
+  c.material.density_kg_m3 = 3000;
+  c.material.youngs_modulus_Pa = kE;
+  c.material.poisson_ratio = kNu;
+  c.bond = resolveModelParams(*findModel("bond", "elastic"),
+                              {{"youngs_modulus_Pa", kEb}, {"tensile_strength_Pa", kInf}, {"shear_strength_Pa", kInf}},
+                              "test");
+  c.contact = resolveModelParams(*findModel("contact", "hertz"), {}, "test");
+  c.walls = false;
+  c.neighbour_skin_ratio = 0.2;
+  c.prescribed = {1, 0, 1};
+  c.prescribed_velocity = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  System sys(a, c);
+  const int D = sys.dofs();
+  std::vector<double> y(sys.size()), y_new;
+  sys.initialState(y.data());
+  y[D + 2] = 7 * kR;  // B pulled up above A
+  if (sys.rebuildNeighbours(y.data(), y_new)) y = y_new;
+  ASSERT_EQ(sys.numPairCandidates(), 1);  // the bonded pair C-B only
+
+  SolverInput si;
+  si.rtol = 1e-8;
+  si.atol_position_m = 1e-12;
+  si.atol_angle_rad = 1e-12 / kR;
+  const auto relaxOnce = [&](RelaxationStats& st) {
+    std::vector<double> atol(sys.size());
+    sys.absoluteTolerances(si, atol.data());
+    Relaxer relaxer(sys, si.rtol, atol, "amd");
+    st = relaxer.relax(0.0, y.data(), /*h_ref=*/1e-2, /*tol=*/1e-2, /*max_iter=*/200);
+  };
+  RelaxationStats st;
+  relaxOnce(st);
+  ASSERT_TRUE(st.needs_rebuild);
+  EXPECT_FALSE(st.converged);
+  const double root = sys.neighbourRoot(y.data());
+  EXPECT_GE(root, 0.0);
+  EXPECT_LT(root, 1e-6);
+  EXPECT_NEAR(7 * kR - y[D + 2], 0.1 * kR, 1e-6 * kR);  // moved exactly h = skin / 2 along the axis
+
+  int rebuilds = 0;
+  while (st.needs_rebuild && rebuilds < 50) {
+    ++rebuilds;
+    if (sys.rebuildNeighbours(y.data(), y_new)) y = y_new;
+    relaxOnce(st);
+  }
+  ASSERT_TRUE(st.converged);
+  EXPECT_EQ(sys.numPairCandidates(), 2);  // A-B entered the list
+
+  const double Kn = kEb * std::numbers::pi * kRb * kRb / (2 * kR);
+  const double kH = 4.0 / 3.0 * kE / (2 * (1 - kNu * kNu)) * std::sqrt(0.5 * kR);
+  const auto imbalance = [&](double z) { return Kn * (z - 2 * kR) - kH * std::pow(2 * kR - (z - kZA), 1.5); };
+  double lo = kZA + kR, hi = kZA + 2 * kR;  // imbalance < 0 at lo (deep overlap), > 0 at hi (touching)
+  for (int it = 0; it < 200; ++it) (imbalance(0.5 * (lo + hi)) < 0 ? lo : hi) = 0.5 * (lo + hi);
+  const double zB = y[D + 2];
+  std::cout << "[relaxation neighbours] " << rebuilds << " rebuilds; z_B = " << zB / kR << " r, analytic "
+            << lo / kR << " r, error " << std::abs(zB - lo) / kR << " r; lateral drift " << std::hypot(y[D], y[D + 1])
+            << " m\n";
+  EXPECT_GE(rebuilds, 2);
+  EXPECT_NEAR(zB, lo, 1e-9 * kR);
+  EXPECT_LT(std::hypot(y[D], y[D + 1]), 1e-12 * kR);
+}
+
+}  // namespace
+}  // namespace ibond
