@@ -102,7 +102,7 @@ struct SolverInput {
   double relaxation_time_s = 1e-7;         ///< quasi-static mode: relaxation time of the stiffest bond mode
   int max_order = 5;
   IntegratorChoice integrator = IntegratorChoice::Auto;
-  int max_newton_iterations = 0;           ///< per step attempt; 0: the SUNDIALS default (CVODES 3, IDAS 4)
+  int max_newton_iterations = 0;           ///< per step attempt; 0: the SUNDIALS default (CVODES 3, IDAS 4), 20 on the quasi-static IDAS GMRES path
   bool relax_at_events = true;             ///< quasi-static mode: Newton relaxation after breakage
   bool relaxation_chord_steps = true;      ///< the relaxation keeps its factorisation while it converges fast
   std::string klu_ordering = "amd";       ///< amd | colamd | natural

@@ -137,6 +137,12 @@ class Runner {
     // decided once (on the start size) so that a rebuild does not switch the linear solver
     if (!integ_) krylov_ = !explicit_ && useKrylov(s_.solver.linear_solver, kind_, sys_.size());
     o.krylov = krylov_;
+    // GMRES on the exact operator makes each Newton iteration a true (inexact) Newton step, which converges
+    // through the kinks of a step (a Hertz contact whose stiffness grows from zero at its onset) in a few more
+    // iterations; IDAS' default of 4 turns those into convergence failures (step cut x4, refactorisation).
+    if (o.max_newton_iterations == 0 && krylov_ && kind_ == IntegratorKind::Ida &&
+        sys_.mode() == SolverMode::QuasiStatic)
+      o.max_newton_iterations = kKrylovNewtonIterations;
     o.num_roots = sys_.numRoots();
     o.root_directions = sys_.rootDirections();
     o.num_quadratures = kNumQuadratures;
@@ -549,6 +555,9 @@ class Runner {
   bool relax_at_events_ = false;
   bool explicit_ = false;  // solver.integrator = "explicit" (explicit_integrator.hpp)
   static constexpr int kMaxRecoveriesInARow = 3;
+  /// IDAS Newton iterations per step attempt on the quasi-static GMRES path when the case leaves
+  /// solver.max_newton_iterations at 0 (measured on titania_pin_short, README "Linear algebra").
+  static constexpr int kKrylovNewtonIterations = 20;
   /// Neighbour-list rebuilds within one event relaxation before it counts as unconverged (relaxation.hpp).
   static constexpr int kMaxRelaxationRebuilds = 50;
   int recoveries_in_a_row_ = 0;
