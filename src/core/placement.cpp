@@ -102,6 +102,7 @@ PlacementRecord applyPlacement(Agglomerate& a, const PlacementInput& p, double p
     c /= v;
     transform(Mat3::Identity(), Vec3(pin_x_m - c.x(), pin_y_m - c.y(), 0));
   }
+  if (p.offset_x_m != 0) transform(Mat3::Identity(), Vec3(p.offset_x_m, 0, 0));
   rec.height_after_m = zHeight(a);
   return rec;
 }

@@ -8,7 +8,9 @@
 //     the flatter of the two sides down (more particles within a quarter of the mean radius of the lowest
 //     plane), and moved horizontally so that its centroid (particle-volume weighted) lies on the pin axis. The
 //     direction is found on 2 000 Fibonacci directions and refined by Nelder–Mead (NLopt LN_NELDERMEAD) in the
-//     two polar angles. The settling then finds the equilibrium between pin (face and rim) and plate.
+//     two polar angles. The settling then finds the equilibrium between pin (face and rim) and plate;
+//   offset_x_m (a misplacement, e.g. the `placement` effect): last, the agglomerate is translated by
+//     (offset_x_m, 0, 0); after rest_on_pin its centroid then lies offset_x_m off the pin axis.
 // pinFirstContactZ is the pin face height at which the pin, raised from below, first touches a particle: a
 // particle over the face (rho <= R_pin) touches at z - r, one beyond the rim (R_pin < rho < R_pin + r) at
 // z - sqrt(r^2 - (rho - R_pin)^2) (on the rim), one farther out never.
@@ -24,6 +26,7 @@ struct PlacementInput {
   double rotation_angle_rad = 0;
   std::optional<Vec3> translation_m;
   bool rest_on_pin = false;
+  double offset_x_m = 0;  ///< final translation along +x [m] (header)
 };
 
 /// What applyPlacement did, for placement.json.

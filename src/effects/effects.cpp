@@ -126,6 +126,16 @@ std::vector<CaseOverride> sensor(double s, EffectContext& ctx) {
           {"rig.force_drift_N_per_s", kSensorShare * s * r.force_N / r.duration_s, o}};
 }
 
+/// placement: the agglomerate is shifted by s R_pin along +x after the case's own placement
+/// (agglomerate.placement.offset_x_m; placement.hpp). With rest_on_pin its centroid lies s R_pin off the pin axis:
+/// s = 1 puts it on the rim, so that about half of the agglomerate overhangs. s = 0: no change.
+std::vector<CaseOverride> placement(double s, EffectContext& ctx) {
+  if (s == 0) return {};
+  const Case& c = ctx.base();
+  const double base = c.agglomerate.placement ? c.agglomerate.placement->offset_x_m : 0.0;
+  return {{"agglomerate.placement.offset_x_m", base + s * c.pin.radius_m, origin("placement", s)}};
+}
+
 }  // namespace
 
 const ReferenceLoad& EffectContext::reference() {
@@ -183,6 +193,11 @@ const std::vector<EffectSpec>& effectRegistry() {
        "offset = 0.02 s F_ref, drift = 0.02 s F_ref / T (at s = 1 the load cell is off by 2 % of the reference load "
        "at the start and by 4 % at the end of the protocol); s = 0: exact load cell",
        sensor},
+      {"placement", "agglomerate.placement.offset_x_m",
+       "offset_x_m += s R_pin: the agglomerate is moved by s times the pin radius along +x after the case's own "
+       "placement (with rest_on_pin its centroid lies s R_pin off the pin axis; s = 1: on the rim, overhanging); "
+       "s = 0: no change",
+       placement},
   };
   return table;
 }
@@ -203,7 +218,6 @@ std::string formatEffectTable() {
   std::string out = "Effects: ibond run CASE --effect name=s (repeatable), strength s in [0, 1], 0 = off.\n\n";
   for (const EffectSpec& e : effectRegistry())
     out += fmt::format("effect \"{}\"\n  sets     {}\n  mapping  {}\n\n", e.name, e.keys, e.mapping);
-  out += "Not registered yet: placement (no placement model in the solver yet).\n";
   return out;
 }
 

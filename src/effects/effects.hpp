@@ -3,8 +3,6 @@
 // sim-to-real diagnosis (which effect, how strong). One table (effects.cpp) drives the listing, the command line
 // and the tests. An effect is applied to a parsed case as overrides of case keys (CaseOverride), which then go
 // through the normal case checks (case.cpp); each override names its effect in messages.
-//
-// Not registered yet: placement (no placement model in the solver yet).
 #pragma once
 #include <functional>
 #include <string>

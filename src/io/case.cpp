@@ -184,6 +184,7 @@ PlacementInput readPlacement(const Source& src, const toml::table& t) {
                 real("rotation_angle_rad", "rad", kFinite, angle),
                 real3("translation_m", "m", kFinite, p.translation_m),
                 boolean("rest_on_pin", p.rest_on_pin),
+                real("offset_x_m", "m", kFinite, p.offset_x_m),
             });
   if (p.rotation_axis && !angle)
     src.fail(lineOf(*t.get("rotation_axis")), pre + "rotation_angle_rad", "missing, required with rotation_axis",
@@ -324,7 +325,9 @@ void applyOverrides(const Source& src, toml::table& root, const std::vector<Case
     if (dot == std::string::npos || dot == 0 || dot + 1 == o.key.size())
       throw InputError(fmt::format("{}: {}: override key '{}' is not of the form section.key", src.file, o.origin,
                                    o.key));
-    const std::string section = o.key.substr(0, dot), key = o.key.substr(dot + 1);
+    // section.key, or a nested section (agglomerate.placement.offset_x_m): the key is after the last dot
+    const auto last = o.key.rfind('.');
+    const std::string section = o.key.substr(0, dot), key = o.key.substr(last + 1);
     toml::table* t = root[section].as_table();
     if (const auto open = section.find('['); open != std::string::npos && section.back() == ']') {
       // protocol[N].key: the N-th (1-based) table of an array of tables, as in the messages
@@ -342,8 +345,19 @@ void applyOverrides(const Source& src, toml::table& root, const std::vector<Case
         throw InputError(fmt::format("{}: {}: [{}] is not a table", src.file, o.origin, section));
       t = root.insert_or_assign(section, toml::table{}).first->second.as_table();
     }
+    for (std::size_t a = dot + 1, b; a < last + 1; a = b + 1) {  // the nested tables, created where absent
+      b = o.key.find('.', a);
+      const std::string sub = o.key.substr(a, b - a);
+      if (sub.empty())
+        throw InputError(fmt::format("{}: {}: override key '{}' is not of the form section.key", src.file, o.origin,
+                                     o.key));
+      if (t->contains(sub) && !(*t)[sub].as_table())
+        throw InputError(fmt::format("{}: {}: [{}] is not a table", src.file, o.origin, o.key.substr(0, b)));
+      if (!t->contains(sub)) t->insert_or_assign(sub, toml::table{});
+      t = (*t)[sub].as_table();
+    }
     if (const auto* str = std::get_if<std::string>(&o.value)) {
-      if (key == "model" && (section == "bond" || section == "contact")) {
+      if (key == "model" && last == dot && (section == "bond" || section == "contact")) {
         const ModelSpec* spec = findModel(section, *str);
         if (!spec)
           throw InputError(fmt::format("{}: {}: unknown {} model '{}' (allowed: {})", src.file, o.origin, section, *str,

@@ -5,6 +5,9 @@
 //    reference load of compliance and sensor is given (EffectContext::setReference) so the expected values are
 //    closed forms;
 //  - the reference load of the case itself is computed once (positive force at the first target);
+//  - placement: offset_x_m = s R_pin (adds to a given offset), s = 0 no override, s out of range an error; the
+//    loaded particles move by exactly s R_pin along x; a run at s = 1 (two of the four particles beyond the rim
+//    reach) has exactly as many pin contacts fewer as the geometry says (contact count of the samples);
 //  - errors: s outside [0, 1], an unknown name, a bad form, compliance s = 1, viscosity on elastic_plastic, two
 //    effects that set one key differently, an effect whose result the case checks reject (compliance with friction);
 //  - the load cell: a run of the small case with offset and drift; every row of force_displacement.csv has
@@ -20,6 +23,7 @@
 #include "core/errors.hpp"
 #include "effects/effects.hpp"
 #include "io/agglomerate_input.hpp"
+#include "models/hertz_contact.hpp"
 #include "io/outputs.hpp"
 #include "io/setup.hpp"
 #include "solver/simulation.hpp"
@@ -51,8 +55,7 @@ TEST(Effects, RegistryHoldsTheImplementedEffectsOnly) {
   for (const EffectSpec& e : effectRegistry()) names.push_back(e.name);
   EXPECT_EQ(names, (std::vector<std::string>{"compliance", "viscosity", "bond-plasticity", "strength-scatter",
                                              "friction", "contact-plasticity", "adhesion", "liquid-bridge",
-                                             "sensor"}));
-  EXPECT_EQ(findEffect("placement"), nullptr);
+                                             "sensor", "placement"}));
   const std::string table = formatEffectTable();
   for (const std::string& n : names) EXPECT_NE(table.find("effect \"" + n + "\""), std::string::npos);
 }
@@ -141,8 +144,8 @@ TEST(Effects, BadRequestsAreClearErrors) {
   EXPECT_NE(messageOf([] { parseEffectRequest("viscosity=-0.1"); }).find("out of range"), std::string::npos);
   EXPECT_NE(messageOf([] { parseEffectRequest("viscosity=nan"); }).find("out of range"), std::string::npos);
   EXPECT_NE(messageOf([] { parseEffectRequest("viscosity=0.5x"); }).find("not a number"), std::string::npos);
-  const std::string unknown = messageOf([] { parseEffectRequest("placement=0.5"); });
-  EXPECT_NE(unknown.find("unknown effect 'placement' (allowed: compliance, viscosity"), std::string::npos) << unknown;
+  const std::string unknown = messageOf([] { parseEffectRequest("gravity=0.5"); });
+  EXPECT_NE(unknown.find("unknown effect 'gravity' (allowed: compliance, viscosity"), std::string::npos) << unknown;
   EXPECT_NE(messageOf([] { parseEffectRequest("viscosity"); }).find("expected name=s"), std::string::npos);
   EXPECT_EQ(parseEffectRequest("friction=0.25").strength, 0.25);
 
@@ -181,6 +184,81 @@ TEST(Effects, BadRequestsAreClearErrors) {
               effectOverrides({{"viscosity", 0.5}}, ctx);
             }).find("has no viscosity"),
             std::string::npos);
+}
+
+/// Particles whose face or rim contact with the pin is geometrically possible (rho < R_pin + r).
+int particlesWithinPinReach(const Agglomerate& a, const PinInput& pin) {
+  int n = 0;
+  for (const Particle& p : a.particles)
+    n += std::hypot(p.x.x() - pin.center_x_m, p.x.y() - pin.center_y_m) < pin.radius_m + p.radius;
+  return n;
+}
+
+/// Pin contacts (overlap > 0) at the end of the loading segment of case c, and the mean x of their particles.
+std::pair<int, double> pinContactsAtPeak(const Case& c) {
+  const Agglomerate a = loadAgglomerate(c);
+  const ibond::Setup setup = makeSetup(c, a);
+  System sys(a, setup.config);
+  const RunResult r = runSimulation(sys, {setup.segments.front()}, {c.solver, c.output.samples_per_segment, false, {}});
+  const PinInput& pin = setup.config.pin;
+  int n = 0;
+  double xs = 0;
+  for (int p = 0; p < sys.numParticles(); ++p) {
+    const Vec3 x(r.final_state[p * sys.dofs()], r.final_state[p * sys.dofs() + 1], r.final_state[p * sys.dofs() + 2]);
+    if (pinContact<double>(x, sys.radius(p), pin.center_x_m, pin.center_y_m, pin.radius_m, sys.pinTopZ(r.final_state.data()))
+            .delta > 0)
+      ++n, xs += x.x();
+  }
+  return {n, n > 0 ? xs / n : 0.0};
+}
+
+TEST(Effects, PlacementMovesTheAgglomerateOffThePinAxis) {
+  const Case base = readCase(kCase);
+  ASSERT_FALSE(base.agglomerate.placement.has_value());
+  const double R = base.pin.radius_m;
+  ASSERT_EQ(R, 10e-6);
+  // the documented value; s = 0 leaves the case as it is (no override, no placement table)
+  const Case c04 = withEffect("placement", 0.4, base);
+  ASSERT_TRUE(c04.agglomerate.placement.has_value());
+  EXPECT_EQ(c04.agglomerate.placement->offset_x_m, 0.4 * R);
+  {
+    EffectContext ctx(base);
+    EXPECT_TRUE(effectOverrides({{"placement", 0.0}}, ctx).empty());
+    EXPECT_FALSE(withEffect("placement", 0.0, base).agglomerate.placement.has_value());
+  }
+  // a given offset is kept and the effect's shift added to it
+  const Case given = readCase(kCase, {{"agglomerate.placement.offset_x_m", -1e-6, "test"}});
+  EXPECT_EQ(withEffect("placement", 0.5, given).agglomerate.placement->offset_x_m, -1e-6 + 0.5 * R);
+  // out of range
+  EXPECT_NE(messageOf([] { parseEffectRequest("placement=1.5"); }).find("out of range (allowed: [0, 1])"),
+            std::string::npos);
+  EXPECT_NE(messageOf([&] {
+              EffectContext ctx(base);
+              effectOverrides({{"placement", -0.1}}, ctx);
+            }).find("strength out of range"),
+            std::string::npos);
+  // the particles move by s R_pin along x, nothing else changes
+  const Agglomerate a0 = loadAgglomerate(base), a1 = loadAgglomerate(withEffect("placement", 1.0, base));
+  ASSERT_EQ(a0.particles.size(), a1.particles.size());
+  for (std::size_t k = 0; k < a0.particles.size(); ++k) {
+    EXPECT_NEAR(a1.particles[k].x.x() - a0.particles[k].x.x(), R, 1e-20);
+    EXPECT_EQ(a1.particles[k].x.y(), a0.particles[k].x.y());
+    EXPECT_EQ(a1.particles[k].x.z(), a0.particles[k].x.z());
+  }
+  // s = 1: the centroid (2.5, 2.5) um moves onto the rim; particles 2 and 3 (x = 15 um) are 12.75 um from the axis,
+  // beyond R_pin + r = 12.5 um: at the end of the loading the pin touches particles 1 and 4 only (at x = 10 um,
+  // moved by R_pin from 0), against all four (mean x 2.5 um) without the effect
+  const int reach0 = particlesWithinPinReach(a0, base.pin), reach1 = particlesWithinPinReach(a1, base.pin);
+  EXPECT_EQ(reach0, 4);
+  EXPECT_EQ(reach1, 2);
+  const auto [n0, x0] = pinContactsAtPeak(base);
+  const auto [n1, x1] = pinContactsAtPeak(withEffect("placement", 1.0, base));
+  std::cout << "[ placement ] pin contacts at the end of loading: s = 0 " << n0 << " (mean x " << x0 << " m), s = 1 "
+            << n1 << " (mean x " << x1 << " m)\n";
+  EXPECT_EQ(n0, reach0);
+  EXPECT_EQ(n1, reach1);
+  EXPECT_NEAR(x0, 2.5e-6, 0.05e-6);  // the face contact points lie under the particle centres
+  EXPECT_NEAR(x1, 10e-6, 0.5e-6);    // (the overhanging pair tilts the chain: some lateral motion)
 }
 
 /// Columns of a CSV file by header name.
