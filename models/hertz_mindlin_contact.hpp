@@ -1,5 +1,7 @@
 // Hertz–Mindlin contact: the Hertz normal law of hertz_contact.hpp plus a Mindlin no-slip tangential spring with
 // a Coulomb limit, split into elastic, slip (friction) and damping parts. Pure functions of the scalar type S.
+// Optional rolling resistance (Ai et al. 2011 type C, the same spring law on a rolling measure):
+// rolling_resistance.hpp.
 //
 // Tangential measure (total, objective; cf. the bond shear measure of bond_kinematics.hpp). Each contact carries
 // body-fixed unit vectors t_k, s_k (k = i, j; world vectors R(g_k) c) set normal to the contact normal when it is
@@ -126,6 +128,7 @@ struct TangentialReference {
   Eigen::Vector3d ct_i = Eigen::Vector3d::UnitX(), cs_i = Eigen::Vector3d::UnitY();
   Eigen::Vector3d ct_j = Eigen::Vector3d::UnitX(), cs_j = Eigen::Vector3d::UnitY();
   Eigen::Vector2d a = Eigen::Vector2d::Zero();
+  Eigen::Vector2d ar = Eigen::Vector2d::Zero();  ///< offsets of the rolling measure (rolling_resistance.hpp)
 };
 
 /// Sphere–sphere measure (q = (x_i, theta_i, x_j, theta_j)).

@@ -1,6 +1,6 @@
 // Registry entry of the Hertz–Mindlin contact with Coulomb friction (law: hertz_mindlin_contact.hpp).
 // restitution_coefficient (instead of damping_ratio) sets zeta by the normal Hertz impact map (hertz_spec.cpp); the
-// tangential dashpot uses the same zeta.
+// tangential dashpot uses the same zeta, and so does the rolling dashpot (rolling_resistance.hpp).
 #include "models/model_specs.hpp"
 #include "models/registry.hpp"
 
@@ -17,7 +17,10 @@ ModelSpec hertzMindlinContactSpec() {
            {"friction_coefficient", "1", 0.5, 0, 10, false, "Coulomb coefficient mu (sphere-sphere and walls)"},
            {"slip_time_s", "s", 1e-8, 0, 1, true,
             "tau_s of the regularised slip dw/dt = max(0, |e| - mu F_n / k_t) e / (|e| tau_s); a sliding contact carries the "
-            "overstress k_t tau_s |du/dt| above mu F_n"}},
+            "overstress k_t tau_s |du/dt| above mu F_n"},
+           {"rolling_friction_coefficient", "1", 0.0, 0, 1, false,
+            "rolling resistance mu_r, 0 = off (Ai et al. 2011 type C elastic-plastic spring-dashpot: k_r = k_t R*^2, "
+            "|M_r| <= mu_r R* F_n, dashpot 2 zeta sqrt(I_r k_r) below the limit; plastic rolling with the slip time)"}},
           {{"damping_ratio", "restitution_coefficient"}}};
 }
 

@@ -334,6 +334,9 @@ class Runner {
         case RootKind::PairFriction:
         case RootKind::PinFriction:
         case RootKind::PlateFriction:
+        case RootKind::PairRolling:
+        case RootKind::PinRolling:
+        case RootKind::PlateRolling:
           logFriction(t, r, sys_.toggleFriction(r));
           break;
         case RootKind::PairSwitch:
@@ -482,14 +485,17 @@ class Runner {
     const auto& ids = sys_.particleIds();
     long a = -1, b = -1;
     std::string target = "particle";
-    if (r.kind == RootKind::PairFriction) {
+    const bool roll = r.kind == RootKind::PairRolling || r.kind == RootKind::PinRolling ||
+                      r.kind == RootKind::PlateRolling;
+    if (r.kind == RootKind::PairFriction || r.kind == RootKind::PairRolling) {
       const auto [i, j] = sys_.pairEnds(r.index);
       a = ids[i], b = ids[j];
     } else {
       a = ids[r.index];
-      target = r.kind == RootKind::PinFriction ? "pin" : "plate";
+      target = r.kind == RootKind::PinFriction || r.kind == RootKind::PinRolling ? "pin" : "plate";
     }
-    R_.events.push_back({t, sys_.plate().displacement(t), stick ? "stick" : "slip", a, b, target, 0, 0, 0});
+    const char* kind = roll ? (stick ? "hold" : "roll") : (stick ? "stick" : "slip");
+    R_.events.push_back({t, sys_.plate().displacement(t), kind, a, b, target, 0, 0, 0});
   }
 
   /// Progress inside a long cascade (each generation is a relaxation; large agglomerates spend minutes here).

@@ -7,7 +7,9 @@
 //   inertial mode (D = 12):     [x_p, g_p, v_p (m/s), omega_p (rad/s)]  Newton–Euler, masses as given:
 //        dx/dt = v,  dg/dt = 1/2 W(g) omega,  dv/dt = F / m,  domega/dt = T / I  (spheres: I = 2/5 m r^2)
 //   with the hertz_mindlin contact model, the tangential slip displacements (2 per contact: m) follow the particles:
-//        every sphere–sphere candidate k, then per particle its pin and plate contact   (hertz_mindlin_contact.hpp)
+//        every sphere–sphere candidate k, then per particle its pin and plate contact   (hertz_mindlin_contact.hpp);
+//        with rolling resistance (rolling_friction_coefficient > 0) each contact's block holds 4: the 2 slip
+//        states, then the 2 plastic rolling states w_r (m, = R* x plastic rolling angle; rolling_resistance.hpp)
 //   machine compliance (rig_compliance_m_per_N > 0, quasi-static mode only): one state z_r (m), the axial
 //        displacement of the pin face, dz_r/dt = -(z_r + C_m F_pin) / t_relax  (models/machine_compliance.hpp);
 //        it is a fast component (slaved, relaxed at events) after the slip states; the pin face is at top_z + z_r
@@ -75,12 +77,14 @@ struct PlateMotion {
 /// What a root function stands for.
 /// Roots in this order: tensile and shear of every bond, pin and plate contact of every particle, pair candidates,
 /// rebase of every particle, the neighbour-list rebuild (one root), per elastic_plastic bond its 4 yield roots and its plastic-failure root, then (contact
-/// model hertz_mindlin) the stick/slip of every pair candidate, pin and plate contact, then (jkr, thornton_ning, dmt
+/// model hertz_mindlin) the stick/slip of every pair candidate, pin and plate contact (with rolling resistance then
+/// the hold/roll of every pair candidate, pin and plate contact), then (jkr, thornton_ning, dmt
 /// with a cut tail) the normal-law switch and (liquid bridges) the bridge root of every pair candidate, pin and plate
 /// contact.
 enum class RootKind {
   BondTensile, BondShear, PinContact, PlateContact, PairContact, Rebase, BondYield, BondPlasticFailure,
   PairFriction, PinFriction, PlateFriction,  ///< stick <-> slip of a Hertz–Mindlin contact (hysteresis, see roots())
+  PairRolling, PinRolling, PlateRolling,     ///< hold <-> roll of its rolling spring (rolling resistance on)
   PairSwitch, PinSwitch, PlateSwitch,        ///< normal-law state: jkr attach/detach, thornton_ning load/unload,
                                              ///< dmt tail cut (system_contacts.cpp)
   PairBridge, PinBridge, PlateBridge,        ///< liquid bridge formation / rupture
@@ -130,6 +134,10 @@ class System {
     return m;
   }
   bool friction() const { return friction_; }
+  /// Rolling resistance on (hertz_mindlin with rolling_friction_coefficient > 0): 4 states per friction contact.
+  bool rolling() const { return rolling_; }
+  /// States per friction contact: 2 (slip) or 4 (slip, then plastic rolling).
+  int frictionStride() const { return fs_; }
   /// The machine-compliance state z_r (system.hpp header), or -1 for a rigid rig.
   Index rigOffset() const { return rig_; }
   /// Pin face height at state y: top_z_m + z_r.
@@ -175,7 +183,8 @@ class System {
   /// Friction contacts whose stick/slip flag disagrees with the state y (e.g. after an event relaxation) are set
   /// to it; returns their root ids with the new flag (true = stick).
   std::vector<std::pair<RootId, bool>> syncFrictionModes(double t, const double* y);
-  /// Toggles the stick/slip flag of a friction root that fired; returns the new flag (true = stick).
+  /// Toggles the stick/slip flag of a friction root that fired (or hold/roll of a rolling root); returns the new
+  /// flag (true = stick / hold).
   bool toggleFriction(const RootId& r);
   /// Toggles the touching flag of a contact root that fired (see roots()); returns the new flag (true = touching).
   bool toggleContact(const RootId& r);
@@ -260,10 +269,16 @@ class System {
   void buildFriction(const SystemConfig& cfg);
   /// Friction law of a candidate with normal law h (mindlin_proto_ plus the Hertz data).
   MindlinLaw pairMindlin(const HertzLaw& h) const;
+  /// Rolling law of candidate (i, j) with tangential law m (rolling_resistance.hpp).
+  MindlinLaw pairRollLaw(int i, int j, const MindlinLaw& m) const;
   void buildFrictionSlots();
   /// Friction loads into F_, T_, slip rates into ydot (if given); tallies (if given). system_friction.cpp
   void frictionLoads(double t, const double* y, double* ydot, FrictionTally* tally);
   void frictionJacobian(double t, const double* y, double* vals);
+  template <int NP, int NW>  // AD sizes: pair 12 + fs_, wall 6 + fs_
+  void frictionJacobianT(double t, const double* y, double* vals);
+  /// The stick/slip (or hold/roll) flag of friction root r.
+  char& frictionFlag(const RootId& r);
   void frictionRoots(double t, const double* y, double* g) const;
   void reanchorFriction(const double* y);
   /// Normal-law model from [contact] and the per-contact states (system_contacts.cpp).
@@ -329,10 +344,16 @@ class System {
   // Hertz–Mindlin friction (empty without it): per pair candidate, per particle for pin and plate
   bool friction_ = false;
   Index fast_ = 0;                       // particle components + slip states
-  Index pair_soff_ = 0, wall_soff_ = 0;  // first slip state of the pairs, of the walls (4 per particle)
+  Index pair_soff_ = 0, wall_soff_ = 0;  // first slip state of the pairs (fs_ each), of the walls (2 fs_ per particle)
   std::vector<MindlinLaw> pair_mindlin_, pin_mindlin_, plate_mindlin_;
   std::vector<TangentialReference> pair_tref_, pin_tref_, plate_tref_;
   std::vector<char> pair_stick_, pin_stick_, plate_stick_;
+  // rolling resistance (empty without it): laws and hold (1) / roll (0) flags as the slip ones
+  bool rolling_ = false;
+  int fs_ = 2;                           // states per friction contact
+  double mu_roll_ = 0;
+  std::vector<MindlinLaw> pair_roll_, pin_roll_, plate_roll_;
+  std::vector<char> pair_hold_, pin_hold_, plate_hold_;
   std::vector<char> touching_;  // per contact root (pin, plate per particle; pair candidates): flag of roots()
   double contactRoot(int slot, double delta_over_L) const;
   int contactSlot(const RootId& r) const;

@@ -133,14 +133,15 @@ HertzLaw System::pairLaw(int i, int j) const {
 }
 
 void System::buildLayout() {
-  // particles, contact slip states (friction: 2 per pair candidate, then 4 per particle for pin and plate),
+  // particles, contact slip states (friction: fs_ per pair candidate, then 2 fs_ per particle for pin and plate;
+  // fs_ = 2 slip states, 4 with the rolling states),
   // rig state, bond internal variables (law.nw per bond: 0 elastic, 12 burgers, 6 the other models)
   Index next = Index(numParticles()) * D_;
   if (friction_) {
     pair_soff_ = next;
-    next += 2 * Index(ci_.size());
+    next += fs_ * Index(ci_.size());
     wall_soff_ = next;
-    if (!pin_law_.empty()) next += 4 * Index(numParticles());
+    if (!pin_law_.empty()) next += 2 * fs_ * Index(numParticles());
   }
   if (rig_ >= 0) rig_ = next++;
   fast_ = next;
@@ -175,6 +176,13 @@ void System::buildRoots() {
       for (int p = 0; p < np; ++p) roots_.push_back({RootKind::PinFriction, p});
       for (int p = 0; p < np; ++p) roots_.push_back({RootKind::PlateFriction, p});
     }
+    if (rolling_) {
+      for (int k = 0; k < nc; ++k) roots_.push_back({RootKind::PairRolling, k});
+      if (walls) {
+        for (int p = 0; p < np; ++p) roots_.push_back({RootKind::PinRolling, p});
+        for (int p = 0; p < np; ++p) roots_.push_back({RootKind::PlateRolling, p});
+      }
+    }
   }
   auto contactRootSet = [&](RootKind pair, RootKind pin, RootKind plate) {
     for (int k = 0; k < nc; ++k) roots_.push_back({pair, k});
@@ -206,15 +214,17 @@ void System::buildPattern() {
   }
   for (std::size_t k = 0; k < ci_.size(); ++k)
     if (cbond_[k] < 0) addPair(ci_[k], cj_[k], -1, 0);
-  if (friction_) {  // slip states s (2): rows of the particles x columns of s, and rows of s x (particles, s)
+  if (friction_) {  // slip (and rolling) states s (fs_): rows of the particles x columns of s, rows of s x (particles, s)
     auto addSlip = [&](Index s, int p) {
-      pattern_.addBlock(Index(p) * D_, D_, s, 2);
-      pattern_.addBlock(s, 2, Index(p) * D_, D_);
-      pattern_.addBlock(s, 2, s, 2);
+      pattern_.addBlock(Index(p) * D_, D_, s, fs_);
+      pattern_.addBlock(s, fs_, Index(p) * D_, D_);
+      pattern_.addBlock(s, fs_, s, fs_);
     };
-    for (std::size_t k = 0; k < ci_.size(); ++k) addSlip(pair_soff_ + 2 * Index(k), ci_[k]), addSlip(pair_soff_ + 2 * Index(k), cj_[k]);
+    for (std::size_t k = 0; k < ci_.size(); ++k)
+      addSlip(pair_soff_ + fs_ * Index(k), ci_[k]), addSlip(pair_soff_ + fs_ * Index(k), cj_[k]);
     if (!pin_law_.empty())
-      for (int p = 0; p < np; ++p) addSlip(wall_soff_ + 4 * Index(p), p), addSlip(wall_soff_ + 4 * Index(p) + 2, p);
+      for (int p = 0; p < np; ++p)
+        addSlip(wall_soff_ + 2 * fs_ * Index(p), p), addSlip(wall_soff_ + 2 * fs_ * Index(p) + fs_, p);
   }
   if (rig_ >= 0)  // the pin force on every particle depends on z_r, and dz_r/dt on every particle position
     for (int p = 0; p < np; ++p) pattern_.addBlock(Index(p) * D_, D_, rig_, 1), pattern_.addBlock(rig_, 1, Index(p) * D_, D_);

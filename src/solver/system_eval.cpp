@@ -430,7 +430,7 @@ void System::roots(double t, const double* y, double* g) const {
   }
   if (friction_) {
     frictionRoots(t, y, g + k);
-    k += numPairCandidates() + (pin_law_.empty() ? 0 : 2 * np);
+    k += (rolling_ ? 2 : 1) * (numPairCandidates() + (pin_law_.empty() ? 0 : 2 * np));
   }
   contactRoots(t, y, g + k);
 }

@@ -3,6 +3,11 @@
 // Law: models/hertz_mindlin_contact.hpp. Every sphere–sphere candidate and every particle's pin and plate contact
 // carries two slip states s (m) after the particle components (system.hpp). The slip rows are fast: they are
 // relaxed with the particles at an event and, in the quasi-static mode, left out of IDAS' error test.
+// Rolling resistance (rolling_friction_coefficient mu_r > 0; models/rolling_resistance.hpp, Ai et al. 2011 type C):
+// every friction contact carries two more states, the plastic rolling w_r (m), right after its slip states
+// (fs_ = 4 per contact); the rolling spring is evaluated with the same functions as the tangential one and its
+// hold/roll transitions are roots with the same hysteresis rule (PairRolling, PinRolling, PlateRolling; events
+// "hold" and "roll"). With mu_r = 0 nothing of it exists (layout, roots and arithmetic as without the option).
 //
 // Stick/slip events (root functions, with a hysteresis band against chattering; x = slip excess, c = cone radius,
 // mindlinSlipExcess): a contact flagged "stick" has
@@ -12,10 +17,13 @@
 // L = r_i + r_j (pair) or r (wall), eps = 1e-12. After a toggle the new function starts at h c / L > 0, so one
 // transition fires one event; crossing back needs the band h c to be traversed. The force law does not depend on
 // the flag (it is C^1 in x: dw/dt = s(x) ..., see mindlinSlipRate), so an event needs no re-initialisation.
+// The rolling roots are the same functions of the rolling excess x_r and cone c_r (flag "hold" for stick).
 #include <cmath>
 #include <numbers>
 #include <tuple>
+#include <type_traits>
 
+#include "models/rolling_resistance.hpp"
 #include "solver/system.hpp"
 #include "solver/system_slots.hpp"
 
@@ -29,17 +37,24 @@ constexpr double kRootOffset = 1e-12;
 /// Rebase (and re-anchor the tangential measures) once a rotation reaches 20 degrees: the measures are exact to
 /// first order in the rotation since the last anchoring (rolling by theta measures r sin(theta) instead of r theta).
 constexpr double kFrictionRebaseAngle = 20.0 * std::numbers::pi / 180.0;
+/// With rolling resistance: 2 degrees. A sphere rolling without slip by theta since the anchoring has the tangential
+/// measure r (theta - sin theta) ~ r theta^3 / 6: at 20 degrees 7e-3 r, far beyond the cone radius mu F_n / k_t
+/// (~1e-4 r at delta ~ 1e-3 r), so a rolling sphere would slide spuriously over part of every 20 degrees and drag
+/// mu F_n against the roll; at 2 degrees it is 7e-6 r. The rolling measure R* sin(theta) then carries the moment
+/// to cos(theta) >= 0.9994 of its value.
+constexpr double kRollingRebaseAngle = 2.0 * std::numbers::pi / 180.0;
 
 // Friction slot table: per pair candidate kPairStride entries, then per particle and wall (pin 0, plate 1)
-// kWallStride entries. Rows of a particle (D) and rows of a slip pair (2) are contiguous in CSC.
-constexpr int kPairStride = 30;  // wcol(a, l): 2a + l | wrow(b, c): 4 + 12 b + c | wblk(l): 28 + l
-constexpr int kWallStride = 16;  // wcol(l): l | wrow(c): 2 + c | wblk(l): 14 + l
-constexpr int pairWCol(int a, int l) { return 2 * a + l; }
-constexpr int pairWRow(int b, int c) { return 4 + 12 * b + c; }
-constexpr int pairWBlk(int l) { return 28 + l; }
+// kWallStride entries, for up to 4 states per contact (l < fs_). Rows of a particle (D) and the rows of one
+// contact's states (fs_) are contiguous in CSC.
+constexpr int kPairStride = 36;  // wcol(a, l): 4a + l | wrow(b, c): 8 + 12 b + c | wblk(l): 32 + l
+constexpr int kWallStride = 20;  // wcol(l): l | wrow(c): 4 + c | wblk(l): 16 + l
+constexpr int pairWCol(int a, int l) { return 4 * a + l; }
+constexpr int pairWRow(int b, int c) { return 8 + 12 * b + c; }
+constexpr int pairWBlk(int l) { return 32 + l; }
 constexpr int wallWCol(int l) { return l; }
-constexpr int wallWRow(int c) { return 2 + c; }
-constexpr int wallWBlk(int l) { return 14 + l; }
+constexpr int wallWRow(int c) { return 4 + c; }
+constexpr int wallWBlk(int l) { return 16 + l; }
 
 }  // namespace
 
@@ -68,13 +83,31 @@ void System::buildFriction(const SystemConfig& cfg) {
   pair_stick_.assign(ci_.size(), 0);
   pin_stick_.assign(pin_law_.size(), 0);
   plate_stick_.assign(pin_law_.size(), 0);
-  rebase_g2_ = std::pow(std::tan(0.5 * kFrictionRebaseAngle), 2);
+  mu_roll_ = cfg.contact["rolling_friction_coefficient"];
+  rolling_ = mu_roll_ > 0;
+  fs_ = rolling_ ? 4 : 2;
+  if (rolling_) {
+    for (std::size_t k = 0; k < ci_.size(); ++k) pair_roll_.push_back(pairRollLaw(ci_[k], cj_[k], pair_mindlin_[k]));
+    for (std::size_t p = 0; p < pin_law_.size(); ++p) {
+      const double Ir = rollingInertia(inertia_[p], m_[p], r_[p], 0, 0, 0);
+      pin_roll_.push_back(rollingLaw(pin_mindlin_[p], mu_roll_, Ir));
+      plate_roll_.push_back(rollingLaw(plate_mindlin_[p], mu_roll_, Ir));
+    }
+    pair_hold_.assign(ci_.size(), 0);
+    pin_hold_.assign(pin_law_.size(), 0);
+    plate_hold_.assign(pin_law_.size(), 0);
+  }
+  rebase_g2_ = std::pow(std::tan(0.5 * (rolling_ ? kRollingRebaseAngle : kFrictionRebaseAngle)), 2);
 }
 
 MindlinLaw System::pairMindlin(const HertzLaw& h) const {
   MindlinLaw m = mindlin_proto_;
   m.Estar = h.Estar, m.Rstar = h.Rstar, m.mstar = h.mstar, m.zeta = h.zeta;
   return m;
+}
+
+MindlinLaw System::pairRollLaw(int i, int j, const MindlinLaw& m) const {
+  return rollingLaw(m, mu_roll_, rollingInertia(inertia_[i], m_[i], r_[i], inertia_[j], m_[j], r_[j]));
 }
 
 TangentialReference System::freshPairReference(int i, int j, const double* y) const {
@@ -85,16 +118,17 @@ TangentialReference System::freshPairReference(int i, int j, const double* y) co
   ref.ct_i = rotateByGibbs<double>(Vec3(-gi), t0), ref.cs_i = rotateByGibbs<double>(Vec3(-gi), s0);
   ref.ct_j = rotateByGibbs<double>(Vec3(-gj), t0), ref.cs_j = rotateByGibbs<double>(Vec3(-gj), s0);
   ref.a = pairTangential<double>(ref, r_[i], r_[j], xi, gi, xj, gj).u;  // u = 0 now
+  ref.ar = pairRolling<double>(ref, r_[i] * r_[j] / (r_[i] + r_[j]), xi, gi, xj, gj).u;  // u_r = 0 now
   return ref;
 }
 
 std::vector<double> System::fastTimeScales() const {
   std::vector<double> t(fast_, HUGE_VAL);
   for (std::size_t k = 0; k < pair_mindlin_.size(); ++k)
-    t[pair_soff_ + 2 * k] = t[pair_soff_ + 2 * k + 1] = 1.0 / pair_mindlin_[k].inv_tau_slip;
+    for (int l = 0; l < fs_; ++l) t[pair_soff_ + fs_ * k + l] = 1.0 / pair_mindlin_[k].inv_tau_slip;
   for (std::size_t p = 0; p < pin_mindlin_.size(); ++p) {
-    for (int l = 0; l < 2; ++l) t[wall_soff_ + 4 * p + l] = 1.0 / pin_mindlin_[p].inv_tau_slip;
-    for (int l = 0; l < 2; ++l) t[wall_soff_ + 4 * p + 2 + l] = 1.0 / plate_mindlin_[p].inv_tau_slip;
+    for (int l = 0; l < fs_; ++l) t[wall_soff_ + 2 * fs_ * p + l] = 1.0 / pin_mindlin_[p].inv_tau_slip;
+    for (int l = 0; l < fs_; ++l) t[wall_soff_ + 2 * fs_ * p + fs_ + l] = 1.0 / plate_mindlin_[p].inv_tau_slip;
   }
   return t;
 }
@@ -113,47 +147,70 @@ Eigen::Matrix<double, 6, 6> System::rowScale(int p, const double* y) const {
 
 namespace {
 
-/// Everything one friction contact computes, for a scalar type S (double: rhs; AD: Jacobian).
+
+/// One spring of a friction contact (tangential or rolling), for a scalar type S (double: rhs; AD: Jacobian).
+template <class S, int Q>
+struct SpringEval {
+  S x, c;                    // excess, cone radius (mindlinSlipExcess)
+  V2<S> e, wdot, f, udot;    // elastic displacement, plastic rate, force, du/dt (inertial)
+  TangentialKinematics<S, Q> kin;
+  S ct;                      // dashpot coefficient (inertial)
+};
+
+/// Everything one friction contact computes.
 template <class S, int Q>
 struct FrictionEval {
   bool active = false;       // in contact (bond broken or none) with delta > 0
-  S delta, psi, c, x;        // overlap, weight, cone radius, slip excess (mindlinSlipExcess)
-  V2<S> e, wdot, f, udot;    // elastic displacement, slip rate, tangential force, du/dt (inertial)
+  bool rolling = false;      // the rolling spring r is evaluated
+  S delta, psi;              // overlap, weight
+  SpringEval<S, Q> t, r;     // tangential (slip) and rolling spring
   Eigen::Matrix<S, Q, 1> Q_; // loads on q
-  TangentialKinematics<S, Q> kin;
-  S ct;                      // tangential dashpot coefficient (inertial)
 };
 
-/// Shared tail of a contact: force, loads, cone, slip rate from the kinematics and geometry.
+/// One spring from its kinematics and state w: plastic rate, force; returns its loads (zero out of contact).
 template <class S, int Q>
-void finishFriction(FrictionEval<S, Q>& r, const MindlinLaw& law, const V2<S>& w,
-                    const Eigen::Matrix<S, Q, 1>& ddelta, const Eigen::Matrix<S, Q, 1>& dpsi,
-                    const Eigen::Matrix<double, Q, 1>* V) {
+Eigen::Matrix<S, Q, 1> finishSpring(SpringEval<S, Q>& sp, const MindlinLaw& law, const V2<S>& w, bool active,
+                                    const S& delta, const S& psi, const Eigen::Matrix<S, Q, 1>& ddelta,
+                                    const Eigen::Matrix<S, Q, 1>& dpsi, const Eigen::Matrix<double, Q, 1>* V) {
   using std::sqrt;
-  r.e = r.kin.u - w;
-  r.ct = S(0.0);
-  std::tie(r.x, r.c) = mindlinSlipExcess(law, r.active ? r.delta : S(0.0), r.psi, r.e);
-  r.wdot = mindlinSlipRate(law, r.e, r.x, r.c);
-  if (!r.active) {  // out of contact: x = |e|, w follows u
-    r.f = V2<S>(S(0.0), S(0.0));
-    r.Q_.setZero();
-    return;
+  sp.e = sp.kin.u - w;
+  sp.ct = S(0.0);
+  std::tie(sp.x, sp.c) = mindlinSlipExcess(law, active ? delta : S(0.0), psi, sp.e);
+  sp.wdot = mindlinSlipRate(law, sp.e, sp.x, sp.c);
+  Eigen::Matrix<S, Q, 1> loads;
+  if (!active) {  // out of contact: x = |e|, w follows u
+    sp.f = V2<S>(S(0.0), S(0.0));
+    loads.setZero();
+    return loads;
   }
-  r.udot = V2<S>(S(0.0), S(0.0));
-  if (V) r.udot = r.kin.B * V->template cast<S>();
-  const V2<S> edot = r.udot - r.wdot;
-  r.f = mindlinForce(law, r.delta, r.psi, r.e, V ? &edot : nullptr);
-  const S k = r.psi * mindlinStiffness(law, r.delta);
-  if (V && law.zeta > 0 && val(k) > 0) r.ct = 2 * law.zeta * sqrt(law.mstar * k);
-  r.Q_ = mindlinLoads(law, r.kin, r.f, r.e, r.delta, r.psi, ddelta, dpsi);
+  sp.udot = V2<S>(S(0.0), S(0.0));
+  if (V) sp.udot = sp.kin.B * V->template cast<S>();
+  const V2<S> edot = sp.udot - sp.wdot;
+  sp.f = mindlinForce(law, delta, psi, sp.e, V ? &edot : nullptr);
+  const S k = psi * mindlinStiffness(law, delta);
+  if (V && law.zeta > 0 && val(k) > 0) sp.ct = 2 * law.zeta * sqrt(law.mstar * k);
+  return mindlinLoads(law, sp.kin, sp.f, sp.e, delta, psi, ddelta, dpsi);
 }
 
+/// Shared tail of a contact: both springs' rates, forces and loads.
+template <class S, int Q>
+void finishFriction(FrictionEval<S, Q>& r, const MindlinLaw& law, const MindlinLaw* rlaw, const V2<S>& w,
+                    const V2<S>* wr, const Eigen::Matrix<S, Q, 1>& ddelta, const Eigen::Matrix<S, Q, 1>& dpsi,
+                    const Eigen::Matrix<double, Q, 1>* V) {
+  r.Q_ = finishSpring(r.t, law, w, r.active, r.delta, r.psi, ddelta, dpsi, V);
+  if (r.rolling) r.Q_ += finishSpring(r.r, *rlaw, *wr, r.active, r.delta, r.psi, ddelta, dpsi, V);
+}
+
+/// rlaw, wr: the rolling law and plastic rolling state, or nullptr (no rolling spring evaluated).
 template <class S>
-FrictionEval<S, 12> pairFriction(const MindlinLaw& law, const TangentialReference& ref, double ri, double rj,
-                                 bool candidate, const V3<S>& xi, const V3<S>& gi, const V3<S>& xj, const V3<S>& gj,
-                                 const V2<S>& w, const Eigen::Matrix<double, 12, 1>* V) {
+FrictionEval<S, 12> pairFriction(const MindlinLaw& law, const MindlinLaw* rlaw, const TangentialReference& ref,
+                                 double ri, double rj, bool candidate, const V3<S>& xi, const V3<S>& gi,
+                                 const V3<S>& xj, const V3<S>& gj, const V2<S>& w, const V2<S>* wr,
+                                 const Eigen::Matrix<double, 12, 1>* V) {
   FrictionEval<S, 12> r;
-  r.kin = pairTangential<S>(ref, ri, rj, xi, gi, xj, gj);
+  r.t.kin = pairTangential<S>(ref, ri, rj, xi, gi, xj, gj);
+  r.rolling = rlaw != nullptr;
+  if (r.rolling) r.r.kin = pairRolling<S>(ref, law.Rstar, xi, gi, xj, gj);
   const V3<S> d = xj - xi;
   const S L = d.norm();
   r.delta = ri + rj - L;
@@ -166,16 +223,19 @@ FrictionEval<S, 12> pairFriction(const MindlinLaw& law, const TangentialReferenc
     dd.template segment<3>(0) = n;
     dd.template segment<3>(6) = -n;
   }
-  finishFriction(r, law, w, dd, dp, V);
+  finishFriction(r, law, rlaw, w, wr, dd, dp, V);
   return r;
 }
 
 template <class S>
-FrictionEval<S, 6> wallFriction(const MindlinLaw& law, const TangentialReference& ref, double r, double nz,
-                                const ContactGeometry<S>& geo, bool pin, const V3<S>& x, const V3<S>& g,
-                                const V2<S>& w, const Eigen::Matrix<double, 6, 1>* V) {
+FrictionEval<S, 6> wallFriction(const MindlinLaw& law, const MindlinLaw* rlaw, const TangentialReference& ref,
+                                double r, double nz, const ContactGeometry<S>& geo, bool pin, const V3<S>& x,
+                                const V3<S>& g, const V2<S>& w, const V2<S>* wr,
+                                const Eigen::Matrix<double, 6, 1>* V) {
   FrictionEval<S, 6> out;
-  out.kin = wallTangential<S>(ref, r, nz, x, g);
+  out.t.kin = wallTangential<S>(ref, r, nz, x, g);
+  out.rolling = rlaw != nullptr;
+  if (out.rolling) out.r.kin = wallRolling<S>(ref, law.Rstar, nz, g);
   out.delta = geo.delta;
   Eigen::Matrix<S, 6, 1> dd, dp;
   dd.setZero(), dp.setZero();
@@ -187,7 +247,7 @@ FrictionEval<S, 6> wallFriction(const MindlinLaw& law, const TangentialReference
   }
   out.active = val(out.delta) > 0 && val(out.psi) > 0;
   if (out.active) dd.template segment<3>(0) = -geo.normal;
-  finishFriction(out, law, w, dd, dp, V);
+  finishFriction(out, law, rlaw, w, wr, dd, dp, V);
   return out;
 }
 
@@ -198,28 +258,30 @@ void System::frictionLoads(double t, const double* y, double* ydot, FrictionTall
   auto pos = [&](int p) { return Map3(y + Index(p) * D_); };
   auto rot = [&](int p) { return Map3(y + Index(p) * D_ + 3); };
   auto slip = [&](Index s) { return Eigen::Vector2d(y[s], y[s + 1]); };
-  auto book = [&](const auto& r, const MindlinLaw& law, Index s) {
-    if (ydot) ydot[s] = r.wdot[0], ydot[s + 1] = r.wdot[1];
+  auto bookSpring = [&](const auto& sp, const auto& r, const MindlinLaw& law, Index s) {
+    if (ydot) ydot[s] = sp.wdot[0], ydot[s + 1] = sp.wdot[1];
     if (tally && r.active) {
-      tally->energy += mindlinEnergy(law, r.delta, r.psi, r.e);
-      tally->slip_power += r.psi * mindlinStiffness(law, r.delta) * r.e.dot(r.wdot);
+      tally->energy += mindlinEnergy(law, r.delta, r.psi, sp.e);
+      tally->slip_power += r.psi * mindlinStiffness(law, r.delta) * sp.e.dot(sp.wdot);
+      if (inertial) tally->damping_power += sp.ct * (sp.udot - sp.wdot).dot(sp.udot);
     }
   };
   for (std::size_t k = 0; k < ci_.size(); ++k) {
     const int i = ci_[k], j = cj_[k];
     const bool candidate = cbond_[k] < 0 || !alive_[cbond_[k]];
-    const Index s = pair_soff_ + 2 * Index(k);
+    const Index s = pair_soff_ + fs_ * Index(k);
     Eigen::Matrix<double, 12, 1> V;
     if (inertial) V << Map3(y + Index(i) * D_ + 6), Map3(y + Index(i) * D_ + 9), Map3(y + Index(j) * D_ + 6),
         Map3(y + Index(j) * D_ + 9);
-    const auto r = pairFriction<double>(pair_mindlin_[k], pair_tref_[k], r_[i], r_[j], candidate, pos(i), rot(i),
-                                        pos(j), rot(j), slip(s), inertial ? &V : nullptr);
-    if (r.active) {
+    const Eigen::Vector2d wr = rolling_ ? slip(s + 2) : Eigen::Vector2d::Zero();
+    const auto r = pairFriction<double>(pair_mindlin_[k], rolling_ ? &pair_roll_[k] : nullptr, pair_tref_[k], r_[i],
+                                        r_[j], candidate, pos(i), rot(i), pos(j), rot(j), slip(s), &wr,
+                                        inertial ? &V : nullptr);
+    if (r.active)
       F_[i] += r.Q_.segment<3>(0), T_[i] += r.Q_.segment<3>(3), F_[j] += r.Q_.segment<3>(6),
           T_[j] += r.Q_.segment<3>(9);
-      if (tally && inertial) tally->damping_power += r.ct * (r.udot - r.wdot).dot(r.udot);
-    }
-    book(r, pair_mindlin_[k], s);
+    bookSpring(r.t, r, pair_mindlin_[k], s);
+    if (rolling_) bookSpring(r.r, r, pair_roll_[k], s + 2);
   }
   if (pin_law_.empty()) return;
   const double zp = plateZ(t);
@@ -232,72 +294,93 @@ void System::frictionLoads(double t, const double* y, double* ydot, FrictionTall
                                                 *pin_.top_z_m)
                            : plateContact<double>(pos(p), r_[p], zp);
       const MindlinLaw& law = pin ? pin_mindlin_[p] : plate_mindlin_[p];
-      const Index s = wall_soff_ + 4 * Index(p) + 2 * wall;
-      const auto r = wallFriction<double>(law, pin ? pin_tref_[p] : plate_tref_[p], r_[p], pin ? 1.0 : -1.0, geo,
-                                          pin, pos(p), rot(p), slip(s), inertial ? &V : nullptr);
+      const MindlinLaw* rlaw = rolling_ ? &(pin ? pin_roll_ : plate_roll_)[p] : nullptr;
+      const Index s = wall_soff_ + 2 * fs_ * Index(p) + fs_ * wall;
+      const Eigen::Vector2d wr = rolling_ ? slip(s + 2) : Eigen::Vector2d::Zero();
+      const auto r = wallFriction<double>(law, rlaw, pin ? pin_tref_[p] : plate_tref_[p], r_[p], pin ? 1.0 : -1.0,
+                                          geo, pin, pos(p), rot(p), slip(s), &wr, inertial ? &V : nullptr);
       if (r.active) {
         F_[p] += r.Q_.segment<3>(0), T_[p] += r.Q_.segment<3>(3);
-        if (tally && inertial) tally->damping_power += r.ct * (r.udot - r.wdot).dot(r.udot);
         if (tally) (pin ? tally->pin_fz : tally->plate_fz) += pin ? r.Q_[2] : -r.Q_[2];
       }
-      book(r, law, s);
+      bookSpring(r.t, r, law, s);
+      if (rolling_) bookSpring(r.r, r, *rlaw, s + 2);
     }
   }
 }
 
 void System::frictionJacobian(double t, const double* y, double* vals) {
-  using AD14 = AD<14>;
-  using AD8 = AD<8>;
+  if (rolling_)
+    frictionJacobianT<16, 10>(t, y, vals);
+  else
+    frictionJacobianT<14, 8>(t, y, vals);
+}
+
+template <int NP, int NW>
+void System::frictionJacobianT(double t, const double* y, double* vals) {
+  using ADP = AD<NP>;
+  using ADW = AD<NW>;
   const bool inertial = D_ == 12;
   const int rowOff = inertial ? 6 : 0;
   auto pos = [&](int p) { return Map3(y + Index(p) * D_); };
   auto rot = [&](int p) { return Map3(y + Index(p) * D_ + 3); };
   const Index* fs = fslots_.data();
+  /// Velocity columns of the loads of a spring with a dashpot: dQ/dV = -c B^T B (rows of particle a).
+  auto dashpotBlock = [&](const auto& sp, int a, const Mat6& S, auto&& add) {
+    constexpr int Q = std::decay_t<decltype(sp.kin.B)>::ColsAtCompileTime;
+    if (!inertial || !(sp.ct.value() > 0)) return;
+    Eigen::Matrix<double, 2, Q> Bv;
+    for (int l = 0; l < 2; ++l)
+      for (int c = 0; c < Q; ++c) Bv(l, c) = sp.kin.B(l, c).value();
+    const Eigen::Matrix<double, 6, Q> Sv = -sp.ct.value() * S * Bv.template middleCols<6>(6 * a).transpose() * Bv;
+    add(Sv);
+  };
 
   for (std::size_t k = 0; k < ci_.size(); ++k) {
     const int ends[2] = {ci_[k], cj_[k]};
     const bool candidate = cbond_[k] < 0 || !alive_[cbond_[k]];
-    const Index s = pair_soff_ + 2 * Index(k);
+    const Index s = pair_soff_ + fs_ * Index(k);
     Eigen::Matrix<double, 12, 1> V;
     if (inertial)
       V << Map3(y + Index(ends[0]) * D_ + 6), Map3(y + Index(ends[0]) * D_ + 9), Map3(y + Index(ends[1]) * D_ + 6),
           Map3(y + Index(ends[1]) * D_ + 9);
-    V2<AD14> w(AD14(y[s], 14, 12), AD14(y[s + 1], 14, 13));
-    const auto r = pairFriction<AD14>(pair_mindlin_[k], pair_tref_[k], r_[ends[0]], r_[ends[1]], candidate,
-                                      seed<14>(pos(ends[0]), 0), seed<14>(rot(ends[0]), 3), seed<14>(pos(ends[1]), 6),
-                                      seed<14>(rot(ends[1]), 9), w, inertial ? &V : nullptr);
+    V2<ADP> w(ADP(y[s], NP, 12), ADP(y[s + 1], NP, 13));
+    V2<ADP> wr(ADP(0.0), ADP(0.0));
+    if (rolling_) wr = V2<ADP>(ADP(y[s + 2], NP, 14), ADP(y[s + 3], NP, 15));
+    const auto r = pairFriction<ADP>(pair_mindlin_[k], rolling_ ? &pair_roll_[k] : nullptr, pair_tref_[k],
+                                     r_[ends[0]], r_[ends[1]], candidate, seed<NP>(pos(ends[0]), 0),
+                                     seed<NP>(rot(ends[0]), 3), seed<NP>(pos(ends[1]), 6), seed<NP>(rot(ends[1]), 9), w,
+                                     &wr, inertial ? &V : nullptr);
     const Index* sl = &slots_[(bi_.size() + k) * kSlotStride];
     const Index* f = fs + k * kPairStride;
     if (r.active) {
-      Eigen::Matrix<double, 2, 12> Bv;
-      for (int a = 0; a < 2; ++a)
-        for (int c = 0; c < 12; ++c) Bv(a, c) = r.kin.B(a, c).value();
       for (int a = 0; a < 2; ++a) {
         const Mat6 S = rowScale(ends[a], y);
-        Eigen::Matrix<double, 6, 14> dQ;
+        Eigen::Matrix<double, 6, NP> dQ;
         for (int q = 0; q < 6; ++q) {
           dQ.row(q) = r.Q_[6 * a + q].derivatives().transpose();
           (q < 3 ? F_[ends[a]][q] : T_[ends[a]][q - 3]) += r.Q_[6 * a + q].value();
         }
-        const Eigen::Matrix<double, 6, 14> Sd = S * dQ;
+        const Eigen::Matrix<double, 6, NP> Sd = S * dQ;
         for (int b = 0; b < 2; ++b)
           for (int c = 0; c < 6; ++c)
             for (int q = 0; q < 6; ++q) vals[sl[slotPair(a, b, c)] + rowOff + q] += Sd(q, 6 * b + c);
-        for (int l = 0; l < 2; ++l)
+        for (int l = 0; l < fs_; ++l)
           for (int q = 0; q < 6; ++q) vals[f[pairWCol(a, l)] + rowOff + q] += Sd(q, 12 + l);
-        if (inertial && r.ct.value() > 0) {
-          const Eigen::Matrix<double, 6, 12> Sv = -r.ct.value() * S * Bv.middleCols<6>(6 * a).transpose() * Bv;
+        auto addV = [&](const Eigen::Matrix<double, 6, 12>& Sv) {
           for (int b = 0; b < 2; ++b)
             for (int c = 0; c < 6; ++c)
               for (int q = 0; q < 6; ++q) vals[sl[slotPair(a, b, 6 + c)] + rowOff + q] += Sv(q, 6 * b + c);
-        }
+        };
+        dashpotBlock(r.t, a, S, addV);
+        if (rolling_) dashpotBlock(r.r, a, S, addV);
       }
     }
-    for (int l = 0; l < 2; ++l) {
-      const auto& dw = r.wdot[l].derivatives();
+    for (int l = 0; l < fs_; ++l) {
+      const auto& dw = (l < 2 ? r.t.wdot[l] : r.r.wdot[l - 2]).derivatives();
       for (int b = 0; b < 2; ++b)
         for (int c = 0; c < 6; ++c) vals[f[pairWRow(b, c)] + l] += dw[6 * b + c];
-      for (int m = 0; m < 2; ++m) vals[f[pairWBlk(m)] + l] += dw[12 + m];
+      for (int m = 0; m < fs_; ++m) vals[f[pairWBlk(m)] + l] += dw[12 + m];
     }
   }
   if (pin_law_.empty()) return;
@@ -306,43 +389,44 @@ void System::frictionJacobian(double t, const double* y, double* vals) {
   for (int p = 0; p < numParticles(); ++p) {
     Eigen::Matrix<double, 6, 1> V;
     if (inertial) V << Map3(y + Index(p) * D_ + 6), Map3(y + Index(p) * D_ + 9);
-    const auto x = seed<8>(pos(p), 0), g = seed<8>(rot(p), 3);
+    const auto x = seed<NW>(pos(p), 0), g = seed<NW>(rot(p), 3);
     const Index* d = &diag_slots_[Index(p) * D_];
     for (int wall = 0; wall < 2; ++wall) {
       const bool pin = wall == 0;
-      const auto geo = pin ? pinContact<AD8>(x, r_[p], pin_.center_x_m, pin_.center_y_m, pin_.radius_m, *pin_.top_z_m)
-                           : plateContact<AD8>(x, r_[p], zp);
+      const auto geo = pin ? pinContact<ADW>(x, r_[p], pin_.center_x_m, pin_.center_y_m, pin_.radius_m, *pin_.top_z_m)
+                           : plateContact<ADW>(x, r_[p], zp);
       const MindlinLaw& law = pin ? pin_mindlin_[p] : plate_mindlin_[p];
-      const Index s = wall_soff_ + 4 * Index(p) + 2 * wall;
-      V2<AD8> w(AD8(y[s], 8, 6), AD8(y[s + 1], 8, 7));
-      const auto r = wallFriction<AD8>(law, pin ? pin_tref_[p] : plate_tref_[p], r_[p], pin ? 1.0 : -1.0, geo, pin,
-                                       x, g, w, inertial ? &V : nullptr);
+      const MindlinLaw* rlaw = rolling_ ? &(pin ? pin_roll_ : plate_roll_)[p] : nullptr;
+      const Index s = wall_soff_ + 2 * fs_ * Index(p) + fs_ * wall;
+      V2<ADW> w(ADW(y[s], NW, 6), ADW(y[s + 1], NW, 7));
+      V2<ADW> wr(ADW(0.0), ADW(0.0));
+      if (rolling_) wr = V2<ADW>(ADW(y[s + 2], NW, 8), ADW(y[s + 3], NW, 9));
+      const auto r = wallFriction<ADW>(law, rlaw, pin ? pin_tref_[p] : plate_tref_[p], r_[p], pin ? 1.0 : -1.0, geo,
+                                       pin, x, g, w, &wr, inertial ? &V : nullptr);
       const Index* f = fw + (2 * Index(p) + wall) * kWallStride;
       if (r.active) {
         const Mat6 S = rowScale(p, y);
-        Eigen::Matrix<double, 6, 8> dQ;
+        Eigen::Matrix<double, 6, NW> dQ;
         for (int q = 0; q < 6; ++q) {
           dQ.row(q) = r.Q_[q].derivatives().transpose();
           (q < 3 ? F_[p][q] : T_[p][q - 3]) += r.Q_[q].value();
         }
-        const Eigen::Matrix<double, 6, 8> Sd = S * dQ;
+        const Eigen::Matrix<double, 6, NW> Sd = S * dQ;
         for (int c = 0; c < 6; ++c)
           for (int q = 0; q < 6; ++q) vals[d[c] + rowOff + q] += Sd(q, c);
-        for (int l = 0; l < 2; ++l)
+        for (int l = 0; l < fs_; ++l)
           for (int q = 0; q < 6; ++q) vals[f[wallWCol(l)] + rowOff + q] += Sd(q, 6 + l);
-        if (inertial && r.ct.value() > 0) {
-          Eigen::Matrix<double, 2, 6> Bv;
-          for (int a = 0; a < 2; ++a)
-            for (int c = 0; c < 6; ++c) Bv(a, c) = r.kin.B(a, c).value();
-          const Mat6 Sv = -r.ct.value() * S * Bv.transpose() * Bv;
+        auto addV = [&](const Mat6& Sv) {
           for (int c = 0; c < 6; ++c)
             for (int q = 0; q < 6; ++q) vals[d[6 + c] + rowOff + q] += Sv(q, c);
-        }
+        };
+        dashpotBlock(r.t, 0, S, addV);
+        if (rolling_) dashpotBlock(r.r, 0, S, addV);
       }
-      for (int l = 0; l < 2; ++l) {
-        const auto& dw = r.wdot[l].derivatives();
+      for (int l = 0; l < fs_; ++l) {
+        const auto& dw = (l < 2 ? r.t.wdot[l] : r.r.wdot[l - 2]).derivatives();
         for (int c = 0; c < 6; ++c) vals[f[wallWRow(c)] + l] += dw[c];
-        for (int m = 0; m < 2; ++m) vals[f[wallWBlk(m)] + l] += dw[6 + m];
+        for (int m = 0; m < fs_; ++m) vals[f[wallWBlk(m)] + l] += dw[6 + m];
       }
     }
   }
@@ -353,67 +437,98 @@ void System::buildFrictionSlots() {
   fslots_.assign(ci_.size() * kPairStride + (pin_law_.empty() ? 0 : 2 * Index(np) * kWallStride), -1);
   for (std::size_t k = 0; k < ci_.size(); ++k) {
     Index* f = &fslots_[k * kPairStride];
-    const Index s = pair_soff_ + 2 * Index(k);
+    const Index s = pair_soff_ + fs_ * Index(k);
     const int ends[2] = {ci_[k], cj_[k]};
     for (int a = 0; a < 2; ++a) {
-      for (int l = 0; l < 2; ++l) f[pairWCol(a, l)] = pattern_.slot(Index(ends[a]) * D_, s + l);
+      for (int l = 0; l < fs_; ++l) f[pairWCol(a, l)] = pattern_.slot(Index(ends[a]) * D_, s + l);
       for (int c = 0; c < D_; ++c) f[pairWRow(a, c)] = pattern_.slot(s, Index(ends[a]) * D_ + c);
     }
-    for (int l = 0; l < 2; ++l) f[pairWBlk(l)] = pattern_.slot(s, s + l);
+    for (int l = 0; l < fs_; ++l) f[pairWBlk(l)] = pattern_.slot(s, s + l);
   }
   if (pin_law_.empty()) return;
   Index* fw = &fslots_[ci_.size() * kPairStride];
   for (int p = 0; p < np; ++p)
     for (int wall = 0; wall < 2; ++wall) {
       Index* f = fw + (2 * Index(p) + wall) * kWallStride;
-      const Index s = wall_soff_ + 4 * Index(p) + 2 * wall;
-      for (int l = 0; l < 2; ++l) f[wallWCol(l)] = pattern_.slot(Index(p) * D_, s + l);
+      const Index s = wall_soff_ + 2 * fs_ * Index(p) + fs_ * wall;
+      for (int l = 0; l < fs_; ++l) f[wallWCol(l)] = pattern_.slot(Index(p) * D_, s + l);
       for (int c = 0; c < D_; ++c) f[wallWRow(c)] = pattern_.slot(s, Index(p) * D_ + c);
-      for (int l = 0; l < 2; ++l) f[wallWBlk(l)] = pattern_.slot(s, s + l);
+      for (int l = 0; l < fs_; ++l) f[wallWBlk(l)] = pattern_.slot(s, s + l);
     }
 }
 
-// --- stick/slip state
+// --- stick/slip state (and hold/roll of the rolling springs)
+
+namespace {
+bool isRollingRoot(RootKind k) {
+  return k == RootKind::PairRolling || k == RootKind::PinRolling || k == RootKind::PlateRolling;
+}
+bool isFrictionRoot(RootKind k) {
+  return k == RootKind::PairFriction || k == RootKind::PinFriction || k == RootKind::PlateFriction ||
+         isRollingRoot(k);
+}
+}  // namespace
+
+char& System::frictionFlag(const RootId& r) {
+  switch (r.kind) {
+    case RootKind::PairFriction: return pair_stick_[r.index];
+    case RootKind::PinFriction: return pin_stick_[r.index];
+    case RootKind::PlateFriction: return plate_stick_[r.index];
+    case RootKind::PairRolling: return pair_hold_[r.index];
+    case RootKind::PinRolling: return pin_hold_[r.index];
+    default: return plate_hold_[r.index];
+  }
+}
 
 double System::frictionRoot(const RootId& rid, double t, const double* y) const {
   auto pos = [&](int p) { return Map3(y + Index(p) * D_); };
   auto rot = [&](int p) { return Map3(y + Index(p) * D_ + 3); };
+  const bool roll = isRollingRoot(rid.kind);
   double x = 0, c = 0, L = 0;
   bool stick = false;
-  if (rid.kind == RootKind::PairFriction) {
+  if (rid.kind == RootKind::PairFriction || rid.kind == RootKind::PairRolling) {
     const int k = rid.index, i = ci_[k], j = cj_[k];
-    const Index s = pair_soff_ + 2 * Index(k);
-    const auto r = pairFriction<double>(pair_mindlin_[k], pair_tref_[k], r_[i], r_[j],
-                                        cbond_[k] < 0 || !alive_[cbond_[k]], pos(i), rot(i), pos(j), rot(j),
-                                        Eigen::Vector2d(y[s], y[s + 1]), nullptr);
-    x = r.x, c = r.c, L = r_[i] + r_[j], stick = pair_stick_[k];
+    const Index s = pair_soff_ + fs_ * Index(k);
+    const Eigen::Vector2d wr = roll ? Eigen::Vector2d(y[s + 2], y[s + 3]) : Eigen::Vector2d::Zero();
+    const auto r = pairFriction<double>(pair_mindlin_[k], roll ? &pair_roll_[k] : nullptr, pair_tref_[k], r_[i],
+                                        r_[j], cbond_[k] < 0 || !alive_[cbond_[k]], pos(i), rot(i), pos(j), rot(j),
+                                        Eigen::Vector2d(y[s], y[s + 1]), &wr, nullptr);
+    const auto& sp = roll ? r.r : r.t;
+    x = sp.x, c = sp.c, L = r_[i] + r_[j], stick = (roll ? pair_hold_ : pair_stick_)[k];
   } else {
     const int p = rid.index;
-    const bool pin = rid.kind == RootKind::PinFriction;
+    const bool pin = rid.kind == RootKind::PinFriction || rid.kind == RootKind::PinRolling;
     const auto geo = pin ? pinContact<double>(pos(p), r_[p], pin_.center_x_m, pin_.center_y_m, pin_.radius_m,
                                               *pin_.top_z_m)
                          : plateContact<double>(pos(p), r_[p], plateZ(t));
-    const Index s = wall_soff_ + 4 * Index(p) + (pin ? 0 : 2);
-    const auto r = wallFriction<double>(pin ? pin_mindlin_[p] : plate_mindlin_[p], pin ? pin_tref_[p] : plate_tref_[p],
-                                        r_[p], pin ? 1.0 : -1.0, geo, pin, pos(p), rot(p),
-                                        Eigen::Vector2d(y[s], y[s + 1]), nullptr);
-    x = r.x, c = r.c, L = r_[p], stick = (pin ? pin_stick_ : plate_stick_)[p];
+    const Index s = wall_soff_ + 2 * fs_ * Index(p) + (pin ? 0 : fs_);
+    const Eigen::Vector2d wr = roll ? Eigen::Vector2d(y[s + 2], y[s + 3]) : Eigen::Vector2d::Zero();
+    const MindlinLaw* rlaw = roll ? &(pin ? pin_roll_ : plate_roll_)[p] : nullptr;
+    const auto r = wallFriction<double>(pin ? pin_mindlin_[p] : plate_mindlin_[p], rlaw,
+                                        pin ? pin_tref_[p] : plate_tref_[p], r_[p], pin ? 1.0 : -1.0, geo, pin, pos(p),
+                                        rot(p), Eigen::Vector2d(y[s], y[s + 1]), &wr, nullptr);
+    const auto& sp = roll ? r.r : r.t;
+    x = sp.x, c = sp.c, L = r_[p];
+    stick = roll ? (pin ? pin_hold_ : plate_hold_)[p] : (pin ? pin_stick_ : plate_stick_)[p];
   }
   return (stick ? -x : x + kHysteresis * c) / L + kRootOffset;
 }
 
 void System::frictionRoots(double t, const double* y, double* g) const {
   int k = 0;
-  for (std::size_t c = 0; c < ci_.size(); ++c) g[k++] = frictionRoot({RootKind::PairFriction, int(c)}, t, y);
-  if (pin_law_.empty()) return;
-  for (int p = 0; p < numParticles(); ++p) g[k++] = frictionRoot({RootKind::PinFriction, p}, t, y);
-  for (int p = 0; p < numParticles(); ++p) g[k++] = frictionRoot({RootKind::PlateFriction, p}, t, y);
+  const bool walls = !pin_law_.empty();
+  auto set = [&](RootKind pair, RootKind pinK, RootKind plateK) {
+    for (std::size_t c = 0; c < ci_.size(); ++c) g[k++] = frictionRoot({pair, int(c)}, t, y);
+    if (!walls) return;
+    for (int p = 0; p < numParticles(); ++p) g[k++] = frictionRoot({pinK, p}, t, y);
+    for (int p = 0; p < numParticles(); ++p) g[k++] = frictionRoot({plateK, p}, t, y);
+  };
+  set(RootKind::PairFriction, RootKind::PinFriction, RootKind::PlateFriction);
+  if (rolling_) set(RootKind::PairRolling, RootKind::PinRolling, RootKind::PlateRolling);
 }
 
 bool System::toggleFriction(const RootId& r) {
-  char& f = r.kind == RootKind::PairFriction ? pair_stick_[r.index]
-            : r.kind == RootKind::PinFriction ? pin_stick_[r.index]
-                                              : plate_stick_[r.index];
+  char& f = frictionFlag(r);
   f = !f;
   return f;
 }
@@ -422,12 +537,9 @@ std::vector<std::pair<RootId, bool>> System::syncFrictionModes(double t, const d
   std::vector<std::pair<RootId, bool>> changed;
   if (!friction_) return changed;
   for (const RootId& r : roots_) {
-    if (r.kind != RootKind::PairFriction && r.kind != RootKind::PinFriction && r.kind != RootKind::PlateFriction)
-      continue;
+    if (!isFrictionRoot(r.kind)) continue;
     // Decided by the cone itself: stick iff x < 0.
-    char& f = r.kind == RootKind::PairFriction ? pair_stick_[r.index]
-              : r.kind == RootKind::PinFriction ? pin_stick_[r.index]
-                                                : plate_stick_[r.index];
+    char& f = frictionFlag(r);
     const char old = f;
     f = 1;
     const double g_stick = frictionRoot(r, t, y) - kRootOffset;  // -x / L
@@ -442,8 +554,11 @@ void System::reanchorFriction(const double* y) {
   auto rot = [&](int p) { return Map3(y + Index(p) * D_ + 3); };
   for (std::size_t k = 0; k < ci_.size(); ++k) {
     const int i = ci_[k], j = cj_[k];
+    const double Rs = pair_mindlin_[k].Rstar;
     TangentialReference& ref = pair_tref_[k];
     const auto before = pairTangential<double>(ref, r_[i], r_[j], pos(i), rot(i), pos(j), rot(j));
+    const Eigen::Vector2d before_r =
+        rolling_ ? pairRolling<double>(ref, Rs, pos(i), rot(i), pos(j), rot(j)).u : Eigen::Vector2d::Zero();
     const double alpha = r_[i] / (r_[i] + r_[j]);
     const Vec3 tb = alpha * rotateByGibbs<double>(rot(i), ref.ct_i) + (1 - alpha) * rotateByGibbs<double>(rot(j), ref.ct_j);
     const Vec3 n = (pos(j) - pos(i)).normalized();
@@ -454,15 +569,25 @@ void System::reanchorFriction(const double* y) {
     ref.a.setZero();
     const auto raw = pairTangential<double>(ref, r_[i], r_[j], pos(i), Vec3::Zero(), pos(j), Vec3::Zero());
     ref.a = raw.u - before.u;
+    if (rolling_) {  // u_r kept as well
+      ref.ar.setZero();
+      ref.ar = pairRolling<double>(ref, Rs, pos(i), Vec3::Zero(), pos(j), Vec3::Zero()).u - before_r;
+    }
   }
   for (std::size_t p = 0; p < pin_tref_.size(); ++p)
     for (int wall = 0; wall < 2; ++wall) {
       TangentialReference& ref = (wall == 0 ? pin_tref_ : plate_tref_)[p];
-      const double nz = wall == 0 ? 1.0 : -1.0;
+      const double nz = wall == 0 ? 1.0 : -1.0, Rs = (wall == 0 ? pin_mindlin_ : plate_mindlin_)[p].Rstar;
       const auto before = wallTangential<double>(ref, r_[p], nz, pos(int(p)), rot(int(p)));
+      const Eigen::Vector2d before_r =
+          rolling_ ? wallRolling<double>(ref, Rs, nz, rot(int(p))).u : Eigen::Vector2d::Zero();
       ref.ct_i = Vec3::UnitX(), ref.cs_i = Vec3::UnitY(), ref.a.setZero();
       const auto raw = wallTangential<double>(ref, r_[p], nz, pos(int(p)), Vec3::Zero());
       ref.a = raw.u - before.u;
+      if (rolling_) {
+        ref.ar.setZero();
+        ref.ar = wallRolling<double>(ref, Rs, nz, Vec3::Zero()).u - before_r;
+      }
     }
 }
 

@@ -108,6 +108,10 @@ bool System::rebuildNeighbours(const double* y, std::vector<double>& y_new) {
     remap(pair_mindlin_, from, [&](int k) { return pairMindlin(pair_law_[k]); });
     remap(pair_tref_, from, [&](int k) { return freshPairReference(ci_[k], cj_[k], y); });
     remap(pair_stick_, from, [](int) { return char(0); });
+    if (rolling_) {
+      remap(pair_roll_, from, [&](int k) { return pairRollLaw(ci_[k], cj_[k], pair_mindlin_[k]); });
+      remap(pair_hold_, from, [](int) { return char(0); });
+    }
   }
 
   // The state in the new layout.
@@ -120,8 +124,9 @@ bool System::rebuildNeighbours(const double* y, std::vector<double>& y_new) {
   if (friction_) {
     for (std::size_t k = 0; k < from.size(); ++k)
       if (from[k] >= 0)
-        for (int l = 0; l < 2; ++l) yn[pair_soff_ + 2 * Index(k) + l] = y[old_pair_soff + 2 * Index(from[k]) + l];
-    if (!pin_law_.empty()) std::copy(y + old_wall_soff, y + old_wall_soff + 4 * Index(np), yn.begin() + wall_soff_);
+        for (int l = 0; l < fs_; ++l) yn[pair_soff_ + fs_ * Index(k) + l] = y[old_pair_soff + fs_ * Index(from[k]) + l];
+    if (!pin_law_.empty())
+      std::copy(y + old_wall_soff, y + old_wall_soff + 2 * fs_ * Index(np), yn.begin() + wall_soff_);
   }
   if (rig_ >= 0) yn[rig_] = y[old_rig];
   for (int b = 0; b < nb; ++b)

@@ -10,7 +10,8 @@
 //   * Hertz law: hertzNormalForce (zeta > 0) in delta and rate; pinContact (face, rim, side) and plateContact
 //     geometry and wall-force derivatives vs FD.
 //   * assembled System: CSC values of jacobian() vs FD of rhs() for every column, on random small lattice agglomerates
-//     with active pin (face + rim), plate and sphere–sphere (broken bond) contacts; both modes, every bond model
+//     with active pin (face + rim), plate and sphere–sphere (broken bond) contacts (hertz_mindlin: also with
+//     rolling resistance, its plastic rolling states holding and rolling); both modes, every bond model
 //     (maxwell, elastic, zener, elastic_plastic, kelvin_voigt, burgers), freeze_internal, prescribed particles, external loads. FD entries
 //     outside the pattern must be below the floor. elastic_plastic: the rhs has kinks at |e_g| = e_y,g (yield), so
 //     the random state places every mode group's |e_g| either in [0.3, 0.8] e_y (elastic) or in [1.2, 2.5] e_y
@@ -669,6 +670,7 @@ struct RigOptions {
   bool external = false;       ///< external forces and torques on some particles
   bool external_torque = true;
   bool friction = false;       ///< hertz_mindlin contacts (slip states, stick and slip mixed)
+  double rolling = 0;          ///< hertz_mindlin rolling_friction_coefficient (> 0: rolling states, hold and roll mixed)
   double compliance = 0;       ///< machine compliance [m/N] (the rig state z_r)
   /// Another normal law (normal_contact.hpp) with its parameters; material_E_Pa > 0 overrides the particles'
   /// Young's modulus (soft spheres make the adhesive ranges comparable to the overlaps).
@@ -740,7 +742,9 @@ Rig makeRig(std::mt19937_64& rng, const RigOptions& o) {
   else
     c.bond = bondParams("elastic", {{"youngs_modulus_Pa", 3e9}, {"damping_ratio", 0.4}});
   c.contact = o.friction ? resolveModelParams(*findModel("contact", "hertz_mindlin"),
-                                               {{"damping_ratio", 0.3}, {"friction_coefficient", 0.4}}, "test_jacobian")
+                                               {{"damping_ratio", 0.3}, {"friction_coefficient", 0.4},
+                                                {"rolling_friction_coefficient", o.rolling}},
+                                               "test_jacobian")
                          : hertzParams(0.3);
   if (!o.contact.empty()) c.contact = resolveModelParams(*findModel("contact", o.contact), o.contact_params, "test");
   if (o.material_E_Pa > 0) c.material.youngs_modulus_Pa = o.material_E_Pa;
@@ -777,6 +781,7 @@ Rig makeRig(std::mt19937_64& rng, const RigOptions& o) {
 struct ContactCensus {
   int face = 0, rim = 0, side = 0, plate = 0, pair = 0;
   int stick = 0, slip = 0;  ///< friction contacts inside / on the cone (flag "slip": g < 0 means inside)
+  int hold = 0, roll = 0;   ///< rolling springs inside / on their cone (rolling resistance)
   int engaged = 0;          ///< contacts attached / bridged / unloading (their switch root < 0)
   bool ok = true;
 };
@@ -816,9 +821,14 @@ ContactCensus census(const System& sys, const SystemConfig& c, const std::vector
     sys.roots(0.0, y.data(), g.data());
     for (int q = 0; q < sys.numRoots(); ++q) {
       const RootKind kind = sys.rootId(q).kind;
-      if (kind != RootKind::PairFriction && kind != RootKind::PinFriction && kind != RootKind::PlateFriction) continue;
+      const bool rolling = kind == RootKind::PairRolling || kind == RootKind::PinRolling || kind == RootKind::PlateRolling;
+      if (kind != RootKind::PairFriction && kind != RootKind::PinFriction && kind != RootKind::PlateFriction && !rolling)
+        continue;
       if (std::abs(g[q]) < 0.2 * margin / kR) k.ok = false;  // 6e-3 (r_i + r_j) or 6e-3 r
-      (g[q] < 0 ? k.stick : k.slip)++;
+      if (rolling)
+        (g[q] < 0 ? k.hold : k.roll)++;
+      else
+        (g[q] < 0 ? k.stick : k.slip)++;
     }
   }
   // Normal-law switches (jkr detachment, dmt tail cut, bridge rupture, thornton_ning reload) are distances over
@@ -952,9 +962,10 @@ struct AssembledResult {
   double worst = 0, worst_rel = 0, worst_outside = 0, noise = 0;
   long checked = 0, above_floor = 0, outside = 0;
   int rigs = 0, face = 0, rim = 0, plate = 0, pair = 0, stick = 0, slip = 0, flowing = 0, elastic = 0, engaged = 0;
+  int hold = 0, roll = 0;
   int rebuilt_candidates = 0;  ///< candidates added by the rebuild (o.rebuild)
   void add(const Comparison& c, const ContactCensus& k) {
-    stick += k.stick, slip += k.slip;
+    stick += k.stick, slip += k.slip, hold += k.hold, roll += k.roll;
     worst = std::max(worst, c.worst), worst_rel = std::max(worst_rel, c.worst_rel);
     worst_outside = std::max(worst_outside, c.worst_outside), noise = std::max(noise, c.noise);
     checked += c.checked, above_floor += c.above_floor, outside += c.outside_checked;
@@ -993,6 +1004,7 @@ void checkAssembled(std::uint64_t seed, const RigOptions& o, bool freeze, const 
     if (!k.ok || k.face == 0 || k.rim == 0 || k.plate == 0 || k.pair == 0) continue;
     if (o.prepare && k.engaged == 0) continue;
     if (o.friction && (k.stick == 0 || k.slip == 0)) continue;
+    if (o.rolling > 0 && (k.hold == 0 || k.roll == 0)) continue;
 
     if (o.bond == "elastic_plastic") {
       const auto [flowing, elastic] = plasticCensus(sys, y);
@@ -1085,6 +1097,7 @@ struct AssembledCase {
   double compliance = 0;
   RigOptions contact = {};  ///< contact, contact_params, material_E_Pa, prepare (other fields ignored)
   bool rebuild = false;     ///< on a rebuilt neighbour list (RigOptions::rebuild)
+  double rolling = 0;       ///< rolling resistance mu_r (RigOptions::rolling; with friction)
 };
 
 void runAssembled(const AssembledCase& ac) {
@@ -1099,6 +1112,7 @@ void runAssembled(const AssembledCase& ac) {
     o.contact = ac.contact.contact, o.contact_params = ac.contact.contact_params;
     o.material_E_Pa = ac.contact.material_E_Pa, o.prepare = ac.contact.prepare;
     o.rebuild = ac.rebuild;
+    o.rolling = ac.rolling;
     o.nx = lattices[s % 3][0], o.ny = lattices[s % 3][1], o.nz = lattices[s % 3][2];
     checkAssembled(1000 + 17 * s, o, ac.freeze,
                    std::string(ac.name) + " lattice " + std::to_string(o.nx) + "x" + std::to_string(o.ny) + "x" +
@@ -1112,6 +1126,7 @@ void runAssembled(const AssembledCase& ac) {
             << res.worst_rel << ", max error measure " << res.worst << ", max outside-pattern |FD|/floor "
             << res.worst_outside << ", noise " << res.noise;
   if (res.engaged) std::cout << "; engaged contact states " << res.engaged;
+  if (res.hold + res.roll) std::cout << "; rolling roots hold " << res.hold << ", roll " << res.roll;
   if (res.rebuilt_candidates) std::cout << "; candidates added by rebuilds " << res.rebuilt_candidates;
   if (res.flowing + res.elastic) std::cout << "; plastic groups flowing " << res.flowing << ", elastic " << res.elastic;
   std::cout << "\n";
@@ -1166,6 +1181,20 @@ TEST(JacobianAssembled, QuasiStaticFrictionRebuiltNeighbourList) {
 }
 TEST(JacobianAssembled, InertialFrictionRebuiltNeighbourList) {
   runAssembled({"inertial friction rebuilt", SolverMode::Inertial, "maxwell", false, false, false, false, true, 0, {}, true});
+}
+// Rolling resistance (mu_r = 0.3: 4 states per friction contact, the rolling springs holding and rolling mixed; the
+// random state draws the plastic rolling states like the slip states).
+TEST(JacobianAssembled, QuasiStaticFrictionRollingResistance) {
+  runAssembled({"QS friction rolling", SolverMode::QuasiStatic, "maxwell", false, false, false, false, true, 0, {}, false,
+                0.3});
+}
+TEST(JacobianAssembled, InertialFrictionRollingResistanceDamped) {
+  runAssembled({"inertial friction rolling", SolverMode::Inertial, "maxwell", false, false, false, false, true, 0, {},
+                false, 0.3});
+}
+TEST(JacobianAssembled, InertialFrictionRollingResistanceRebuiltNeighbourList) {
+  runAssembled({"inertial friction rolling rebuilt", SolverMode::Inertial, "maxwell", false, false, false, false, true, 0,
+                {}, true, 0.3});
 }
 
 // ------------------------------------------------------------------------------------------------ normal laws
