@@ -1220,8 +1220,8 @@ TEST(JacobianAssembled, InertialFrictionRollingResistanceDamped) {
   runAssembled({"inertial friction rolling", SolverMode::Inertial, "maxwell", false, false, false, false, true, 0, {},
                 false, 0.3});
 }
-TEST(JacobianAssembled, InertialFrictionRollingResistanceRebuiltNeighbourList) {
-  runAssembled({"inertial friction rolling rebuilt", SolverMode::Inertial, "maxwell", false, false, false, false, true, 0,
+TEST(JacobianAssembled, QuasiStaticFrictionRollingResistanceRebuiltNeighbourList) {
+  runAssembled({"QS friction rolling rebuilt", SolverMode::QuasiStatic, "maxwell", false, false, false, false, true, 0,
                 {}, true, 0.3});
 }
 
