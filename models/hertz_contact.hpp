@@ -20,6 +20,7 @@ struct HertzLaw {
   double Rstar = 0;  ///< effective radius [m]
   double mstar = 0;  ///< effective mass [kg]
   double zeta = 0;   ///< damping ratio [1]
+  double Rlin = 0;   ///< linear_spring_dashpot with stiffness_modulus_Pa: 2 r_a r_b / (r_a + r_b) [m], a wall r_b = r_a
 };
 
 inline double effectiveModulus(double E1, double nu1, double E2, double nu2) {

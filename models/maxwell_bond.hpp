@@ -28,7 +28,7 @@ using VecW = Eigen::Matrix<double, kMaxInternal, 1>;
 
 /// Which force law a bond follows (dispatched per bond in the hot loops, no virtual calls; see bond_law.hpp).
 /// Maxwell covers the elastic bond (invTau = 0, no internal variables).
-enum class BondModel : unsigned char { Maxwell, Zener, ElasticPlastic, KelvinVoigt, Burgers };
+enum class BondModel : unsigned char { Maxwell, Zener, ElasticPlastic, KelvinVoigt, Burgers, YadeCohFrict };
 
 /// Per-bond constants of the law.
 struct BondLaw {
@@ -46,6 +46,7 @@ struct BondLaw {
   Vec6 invTau = Vec6::Zero();  ///< 1 / tau_k [1/s]; 0 for an elastic mode
   double A = 0, I = 0, J = 0, Rb = 0;  ///< section [m^2], second moments [m^4], radius [m]
   double sigma_max = 0, tau_max = 0;   ///< strengths [Pa]
+  double tan_phi = 0;                  ///< yade_cohfrict: tan of the friction angle of the shear criterion
 };
 
 /// Builds the law of one bond from the model parameters (maxwell, elastic, zener, elastic_plastic) and its geometry.
@@ -78,8 +79,11 @@ inline void maxwellRates(const BondLaw& law, const Vec6& u, const VecW& w, VecW&
   for (int k = 0; k < 6; ++k) r[k] = law.invTau[k] * (u[k] - w[k]);
 }
 
-/// Breakage part: (tensile stress sigma, shear stress tau) [Pa] from the spring forces.
+/// Breakage part: (tensile stress sigma, shear stress tau) [Pa] from the spring forces. yade_cohfrict
+/// (yade_bond.hpp): (f_n / A, (|F_s| + f_n tan(phi)) / A), the moments do not enter.
 inline std::array<double, 2> bondStresses(const BondLaw& law, const Vec6& fel) {
+  if (law.model == BondModel::YadeCohFrict)
+    return {fel[0] / law.A, (std::hypot(fel[1], fel[2]) + fel[0] * law.tan_phi) / law.A};
   const double sigma = fel[0] / law.A + std::hypot(fel[4], fel[5]) * law.Rb / law.I;
   const double tau = std::hypot(fel[1], fel[2]) / law.A + std::abs(fel[3]) * law.Rb / law.J;
   return {sigma, tau};

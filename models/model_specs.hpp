@@ -11,6 +11,7 @@ ModelSpec zenerBondSpec();
 ModelSpec elasticPlasticBondSpec();
 ModelSpec kelvinVoigtBondSpec();
 ModelSpec burgersBondSpec();
+ModelSpec yadeBondSpec();
 ModelSpec hertzContactSpec();
 ModelSpec hertzMindlinContactSpec();
 

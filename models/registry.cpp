@@ -37,6 +37,7 @@ const std::vector<ModelSpec>& modelRegistry() {
                                             elasticPlasticBondSpec(),
                                             kelvinVoigtBondSpec(),
                                             burgersBondSpec(),
+                                            yadeBondSpec(),
                                             withBridge(hertzContactSpec()),
                                             withBridge(hertzMindlinContactSpec()),
                                             withBridge(linearSpringDashpotContactSpec()),

@@ -1,6 +1,7 @@
 // Basic geometric types of ibond. All quantities in SI units (m, kg, s, N, Pa).
 #pragma once
 #include <Eigen/Dense>
+#include <optional>
 #include <vector>
 
 namespace ibond {
@@ -15,11 +16,19 @@ struct Particle {
   double radius = 0;  ///< radius [m]
 };
 
+/// Per-bond stiffnesses and strengths of bonds.csv (columns kn_N_per_m, ks_N_per_m, kr_Nm_per_rad,
+/// ktw_Nm_per_rad, normal_strength_N, shear_strength_N; Yade's CohFrictPhys values, used by the yade_cohfrict model).
+struct BondValues {
+  double kn_N_per_m = 0, ks_N_per_m = 0, kr_Nm_per_rad = 0, ktw_Nm_per_rad = 0;
+  double normal_strength_N = 0, shear_strength_N = 0;
+};
+
 /// A solid bond as read from bonds.csv or made by the gap rule.
 struct BondSpec {
   int i = 0;          ///< index (not id) of the first particle in the particle vector
   int j = 0;          ///< index of the second particle
   double radius = 0;  ///< bond (cylinder) radius R_b [m]
+  std::optional<BondValues> values = std::nullopt;  ///< from bonds.csv when it has all six value columns
 };
 
 /// A rigid multi-sphere body (core/clump.hpp): member spheres at t = 0 (world frame) and the mass properties of

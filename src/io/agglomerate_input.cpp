@@ -14,6 +14,27 @@
 
 namespace ibond {
 
+namespace {
+/// bond.per_bond_values of yade_cohfrict (models/yade_bond.hpp): 0 or 1, and 1 needs the six value columns of
+/// bonds.csv (types.hpp BondValues) on every bond.
+void checkPerBondValues(const Case& c, const Agglomerate& a) {
+  if (c.bond.model != "yade_cohfrict") return;
+  const double flag = c.bond["per_bond_values"];
+  if (flag != 0 && flag != 1)
+    throw InputError(fmt::format("{}: [bond] per_bond_values: {} must be 0 (formulas) or 1 (bonds.csv columns)",
+                                 c.file.string(), flag));
+  if (flag == 0) return;
+  const std::string src = c.agglomerate.bonds_csv ? c.agglomerate.bonds_csv->string() : std::string("the gap rule");
+  for (const BondSpec& b : a.bonds)
+    if (!b.values)
+      throw InputError(fmt::format(
+          "{}: bond model 'yade_cohfrict' with per_bond_values = 1 needs the bonds.csv columns kn_N_per_m, "
+          "ks_N_per_m, kr_Nm_per_rad, ktw_Nm_per_rad, normal_strength_N, shear_strength_N; the bonds from {} have "
+          "none (set per_bond_values = 0 to use Yade's formulas)",
+          c.file.string(), src));
+}
+}  // namespace
+
 Agglomerate loadAgglomerate(const Case& c, AgglomerateReport* report) {
   const AgglomerateInput& in = c.agglomerate;
   AgglomerateReport r;
@@ -59,6 +80,7 @@ Agglomerate loadAgglomerate(const Case& c, AgglomerateReport* report) {
                                  c.file.string()));
   }
   validateAgglomerate(a, in.overlap_tolerance, r.source);
+  checkPerBondValues(c, a);
   if (in.placement) r.placement = applyPlacement(a, *in.placement, c.pin.center_x_m, c.pin.center_y_m);
   if (report) *report = r;
   return a;

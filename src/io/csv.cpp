@@ -2,6 +2,7 @@
 #include "io/csv.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <charconv>
@@ -47,7 +48,10 @@ class CsvFile {
     std::vector<std::string> fields;
   };
 
-  CsvFile(const fs::path& path, const char* what, const std::vector<std::string>& required) : name_(path.string()) {
+  /// `optional` columns are indexed when present (has()).
+  CsvFile(const fs::path& path, const char* what, const std::vector<std::string>& required,
+          const std::vector<std::string>& optional = {})
+      : name_(path.string()) {
     std::ifstream in(path);
     std::error_code ec;
     if (!in || fs::is_directory(path, ec))
@@ -81,6 +85,9 @@ class CsvFile {
           fail(line, fmt::format("missing column '{}' (the header must contain {} in any order)", name, expected));
         column_[name] = static_cast<std::size_t>(it - header_.begin());
       }
+      for (const auto& name : optional)
+        if (auto it = std::find(header_.begin(), header_.end(), name); it != header_.end())
+          column_[name] = static_cast<std::size_t>(it - header_.begin());
     }
     if (in.bad()) throw InputError(fmt::format("{}: read error", name_));
     if (!have_header) throw InputError(fmt::format("{}: empty file (expected a header line {})", name_, expected));
@@ -88,6 +95,7 @@ class CsvFile {
 
   const std::string& name() const { return name_; }
   const std::vector<Row>& rows() const { return rows_; }
+  bool has(const std::string& col) const { return column_.count(col) != 0; }
 
   [[noreturn]] void fail(int line, const std::string& problem) const {
     throw InputError(fmt::format("{}:{}: {}", name_, line, problem));
@@ -156,7 +164,16 @@ void readClumpCsv(const fs::path& path, std::vector<Vec3>& centres, std::vector<
 }
 
 std::vector<BondSpec> readBondsCsv(const fs::path& path, const std::vector<Particle>& particles) {
-  const CsvFile csv(path, "bonds", {"i", "j", "radius_m"});
+  // optional per-bond values (all six or none; the yade_cohfrict model, types.hpp BondValues)
+  static const std::vector<std::string> kValueColumns{"kn_N_per_m",     "ks_N_per_m",        "kr_Nm_per_rad",
+                                                      "ktw_Nm_per_rad", "normal_strength_N", "shear_strength_N"};
+  const CsvFile csv(path, "bonds", {"i", "j", "radius_m"}, kValueColumns);
+  std::string missing;
+  int present = 0;
+  for (const auto& c : kValueColumns) csv.has(c) ? void(++present) : void(missing += (missing.empty() ? "" : ", ") + c);
+  if (present > 0 && present < 6)
+    throw InputError(fmt::format("{}: per-bond value columns incomplete: missing {} (give all six of {} or none)",
+                                 csv.name(), missing, fmt::join(kValueColumns, ", ")));
   std::map<long, int> index;
   for (std::size_t k = 0; k < particles.size(); ++k) index.emplace(particles[k].id, static_cast<int>(k));
   std::vector<BondSpec> out;
@@ -181,6 +198,13 @@ std::vector<BondSpec> readBondsCsv(const fs::path& path, const std::vector<Parti
     if (auto [it, fresh] = first_line.emplace(std::minmax(b.i, b.j), row.line); !fresh)
       csv.fail(row.line,
                fmt::format("duplicate bond between particles {} and {} (first on line {})", pi.id, pj.id, it->second));
+    if (present == 6) {
+      double v[6];
+      for (int k = 0; k < 6; ++k)
+        if (!((v[k] = csv.real(row, kValueColumns[k])) > 0))
+          csv.fail(row.line, fmt::format("{}: {} must be > 0 (allowed: (0, inf))", kValueColumns[k], v[k]));
+      b.values = BondValues{v[0], v[1], v[2], v[3], v[4], v[5]};
+    }
     out.push_back(b);
   }
   return out;

@@ -46,6 +46,7 @@ enum class NormalModel { Hertz, LinearSpringDashpot, Dmt, Jkr, ThorntonNing };
 struct NormalContactModel {
   NormalModel model = NormalModel::Hertz;
   double kn = 0, zeta_lsd = 0;                       ///< linear_spring_dashpot: k_n [N/m], zeta(e) (0 quasi-static)
+  double E_lin = 0;  ///< linear_spring_dashpot stiffness_modulus_Pa [Pa]: k_n = E_lin Rlin per contact (0 = kn for all)
   double W = 0;                                      ///< jkr, dmt: work of adhesion [J/m^2]
   double D0 = 0, Dmax = std::numeric_limits<double>::infinity();  ///< dmt tail [m]
   double py = 0;                                     ///< thornton_ning: limiting contact pressure [Pa]
@@ -70,7 +71,8 @@ inline LiquidBridgeLaw bridgeLaw(const NormalContactModel& m, const HertzLaw& h)
   return {h.Rstar, m.gamma, m.theta, m.V};
 }
 inline LinearSpringDashpotLaw lsdLaw(const NormalContactModel& m, const HertzLaw& h) {
-  return {m.kn, 2 * m.zeta_lsd * std::sqrt(h.mstar * m.kn), false};
+  const double kn = m.E_lin > 0 ? m.E_lin * h.Rlin : m.kn;  // per contact (Yade's harmonic mean) or one k_n
+  return {kn, 2 * m.zeta_lsd * std::sqrt(h.mstar * kn), false};
 }
 
 inline bool jkrAttached(const ContactState& s, double delta) { return s.attached || delta > 0; }

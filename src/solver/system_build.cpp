@@ -8,6 +8,7 @@
 #include "models/model_specs.hpp"
 #include "models/rotation.hpp"
 #include "models/strength_scatter.hpp"
+#include "models/yade_bond.hpp"
 #include "solver/system.hpp"
 #include "solver/system_slots.hpp"
 
@@ -36,8 +37,8 @@ System::System(const Agglomerate& a, const SystemConfig& cfg)
     const double m = rho * 4.0 / 3.0 * std::numbers::pi * std::pow(p.radius, 3);
     m_.push_back(m);
     inertia_.push_back(0.4 * m * p.radius * p.radius);
-    pin_law_.push_back({Estar_pin, p.radius, m, zeta_c});
-    plate_law_.push_back({Estar_plate, p.radius, m, zeta_c});
+    pin_law_.push_back({Estar_pin, p.radius, m, zeta_c, p.radius});
+    plate_law_.push_back({Estar_plate, p.radius, m, zeta_c, p.radius});
   }
   if (!cfg.walls) pin_law_.clear(), plate_law_.clear();
   auto perParticle = [np](const auto& v, const char* what) {
@@ -63,10 +64,17 @@ System::System(const Agglomerate& a, const SystemConfig& cfg)
     ref.cn_i = ref.cn_j = d / ref.L0;
     ref.ct_i = ref.ct_j = anyNormal(ref.cn_i);
     const double mi = m_[b.i], mj = m_[b.j], Ii = inertia_[b.i], Ij = inertia_[b.j];
+    const double meff = mi * mj / (mi + mj), Ieff = Ii * Ij / (Ii + Ij);
     bi_.push_back(b.i);
     bj_.push_back(b.j);
+    if (bondParams.model == "yade_cohfrict") {  // Yade's law: own stiffnesses, shear arms r_i, r_j (yade_bond.hpp)
+      const double ri = a.particles[b.i].radius, rj = a.particles[b.j].radius;
+      setYadeShearArms(ref, ri, rj);
+      law_.push_back(makeYadeBondLaw(bondParams, b.values, ri, rj, b.radius, ref.L0, meff, Ieff));
+    } else {
+      law_.push_back(makeBondLaw(bondParams, b.radius, ref.L0, meff, Ieff));
+    }
     ref_.push_back(ref);
-    law_.push_back(makeBondLaw(bondParams, b.radius, ref.L0, mi * mj / (mi + mj), Ii * Ij / (Ii + Ij)));
     alive_.push_back(1);
     if (law_.back().model == BondModel::ElasticPlastic) plastic_.push_back(static_cast<int>(law_.size()) - 1);
   }
@@ -129,7 +137,7 @@ System::System(const Agglomerate& a, const SystemConfig& cfg)
 
 HertzLaw System::pairLaw(int i, int j) const {
   const double ri = r_[i], rj = r_[j], mi = m_[i], mj = m_[j];
-  return {estar_pp_, ri * rj / (ri + rj), mi * mj / (mi + mj), zeta_pp_};
+  return {estar_pp_, ri * rj / (ri + rj), mi * mj / (mi + mj), zeta_pp_, 2 * ri * rj / (ri + rj)};
 }
 
 void System::buildLayout() {

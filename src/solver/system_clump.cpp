@@ -41,8 +41,8 @@ void System::addClumpBody(const Clump& c, double rho, double Estar_pin, double E
     mbody_.push_back(p);
     mr_.push_back(c.radii[k]);
     marm_.push_back(c.centres[k] - c.centroid);
-    pin_law_.push_back({Estar_pin, c.radii[k], m, zeta});
-    plate_law_.push_back({Estar_plate, c.radii[k], m, zeta});
+    pin_law_.push_back({Estar_pin, c.radii[k], m, zeta, c.radii[k]});
+    plate_law_.push_back({Estar_plate, c.radii[k], m, zeta, c.radii[k]});
   }
 }
 

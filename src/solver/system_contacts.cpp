@@ -42,7 +42,14 @@ void System::buildNormalModel(const SystemConfig& cfg) {
   m.model = normalModelOf(c.model);
   switch (m.model) {
     case NormalModel::LinearSpringDashpot:
-      m.kn = c["normal_stiffness_N_per_m"];
+      if (c.has("stiffness_modulus_Pa")) {  // k_n = E_lin 2 r_a r_b / (r_a + r_b), a wall r_b = r_a (HertzLaw::Rlin)
+        m.E_lin = c["stiffness_modulus_Pa"];
+        for (const auto* laws : {&pin_law_, &plate_law_, &pair_law_})
+          for (const HertzLaw& h : *laws)
+            if (!(h.Rlin > 0)) throw std::invalid_argument("contact.stiffness_modulus_Pa: a contact without Rlin");
+      } else {
+        m.kn = c["normal_stiffness_N_per_m"];
+      }
       m.zeta_lsd = mode_ == SolverMode::Inertial ? linearDampingRatioForRestitution(c["restitution_coefficient"]) : 0;
       break;
     case NormalModel::Dmt:

@@ -56,6 +56,7 @@
 #include "models/bond_law.hpp"
 #include "models/registry.hpp"
 #include "models/rotation.hpp"
+#include "models/yade_bond.hpp"
 #include "solver/system.hpp"
 
 namespace ibond {
@@ -384,6 +385,29 @@ TEST(JacobianBondLaw, ElasticLawWithoutVelocities) {
   }
   std::cout << "[ jacobian ] elastic bond law max error measures: dQ " << mx.loads << ", B " << mx.B << ", -dE/dq "
             << mx.energy << ", du/dg " << mx.dudg << ", chain " << mx.dudg_vs_B << "\n";
+}
+
+TEST(JacobianBondLaw, YadeLawUnequalArmsDamped) {
+  // yade_cohfrict (models/yade_bond.hpp): per-bond K = (kn, ks, ks, ktw, kr, kr) from Yade's formulas for unequal
+  // radii, shear arms (r_i, r_j) instead of L0/2 (bond_kinematics.hpp), parallel dashpot; the loads, B and -dE/dq
+  // against central differences as for the other laws.
+  const ModelParams py = bondParams("yade_cohfrict", {{"youngs_modulus_Pa", 1e9}, {"damping_ratio", 0.3}});
+  std::mt19937_64 rng(55);
+  BondLevelMax mx;
+  for (int trial = 0; trial < 16; ++trial) {
+    const bool large = trial % 4 == 3, rebased = trial % 2 == 1;
+    BondCase c = randomBond(rng, large ? 0.8 : 0.3, large, rebased, bondParams("elastic", {}));
+    const double ri = 2.5e-6 * uni(rng, 0.8, 1.2), rj = 2.5e-6 * uni(rng, 0.8, 1.2);
+    const double m = 3000 * 4.0 / 3.0 * std::numbers::pi * ri * ri * ri, I = 0.4 * m * ri * ri;
+    c.law = makeYadeBondLaw(py, std::nullopt, ri, rj, 0.5 * std::min(ri, rj), c.ref.L0, m / 2, I / 2);
+    setYadeShearArms(c.ref, ri, rj);
+    c.w.setZero();
+    ASSERT_EQ(c.law.nw, 0);
+    ASSERT_GT(c.law.C.norm(), 0.0);
+    checkBondCase(c, "yade bond trial " + std::to_string(trial), mx);
+  }
+  std::cout << "[ jacobian ] yade_cohfrict bond law max error measures: dQ " << mx.loads << ", B " << mx.B
+            << ", -dE/dq " << mx.energy << ", du/dg " << mx.dudg << ", chain " << mx.dudg_vs_B << "\n";
 }
 
 TEST(JacobianBondLaw, ZenerLawLoadsAndEnergy) {
@@ -739,6 +763,8 @@ Rig makeRig(std::mt19937_64& rng, const RigOptions& o) {
     c.bond = bondParams("elastic_plastic", {{"youngs_modulus_Pa", 3e9}, {"poisson_ratio", 0.3},
                                             {"yield_stress_Pa", 0.05 * 3e9}, {"shear_yield_stress_Pa", 0.05 * 3e9 / 2.6},
                                             {"plastic_regularisation_time_s", 2e-8}, {"damping_ratio", 0.5}});
+  else if (o.bond == "yade_cohfrict")  // Yade's formulas; shear arms r_i, r_j != L0/2 (L0 = 1.95 r)
+    c.bond = bondParams("yade_cohfrict", {{"youngs_modulus_Pa", 3e9}, {"damping_ratio", 0.4}});
   else
     c.bond = bondParams("elastic", {{"youngs_modulus_Pa", 3e9}, {"damping_ratio", 0.4}});
   c.contact = o.friction ? resolveModelParams(*findModel("contact", "hertz_mindlin"),
@@ -1249,6 +1275,18 @@ AssembledCase lawCase(const char* name, SolverMode mode, const std::string& mode
   return ac;
 }
 
+TEST(JacobianAssembled, QuasiStaticYadeBondLinearContacts) {  // the peer cases' laws: yade_cohfrict + per-contact k_n
+  AssembledCase ac = lawCase("QS yade_cohfrict + linear_spring_dashpot(stiffness_modulus)", SolverMode::QuasiStatic,
+                             "linear_spring_dashpot", {{"stiffness_modulus_Pa", 1e9}});
+  ac.bond = "yade_cohfrict";
+  runAssembled(ac);
+}
+TEST(JacobianAssembled, InertialYadeBondLinearContacts) {
+  AssembledCase ac = lawCase("inertial yade_cohfrict + linear_spring_dashpot(stiffness_modulus)", SolverMode::Inertial,
+                             "linear_spring_dashpot", {{"stiffness_modulus_Pa", 1e9}, {"restitution_coefficient", 0.8}});
+  ac.bond = "yade_cohfrict";
+  runAssembled(ac);
+}
 TEST(JacobianAssembled, QuasiStaticLinearSpringDashpot) {
   runAssembled(lawCase("QS linear_spring_dashpot", SolverMode::QuasiStatic, "linear_spring_dashpot",
                        {{"normal_stiffness_N_per_m", 5e3}}));
