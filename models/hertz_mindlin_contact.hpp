@@ -40,6 +40,12 @@
 // Damping part (inertial mode): f_d = c_t de/dt = c_t (du/dt - dw/dt), c_t = 2 zeta sqrt(m* psi k_t) (Tsuji-type,
 // vanishes at onset; in series with the slip, so that a sliding contact carries mu F_n and no viscous extra).
 // Dashpot power f_d . du/dt.
+// Linear variant (linear_spring_dashpot with friction_coefficient > 0; Yade's Law2_ScGeom_FrictPhys_CundallStrack
+// with kn, ks = r_t kn): MindlinLaw::kn_lin > 0 replaces the Hertz elastic force by F_el = kn delta and the Mindlin
+// stiffness by k_t = kt delta^2 / (delta + delta_0)^2 (kt = r_t kn, delta_0 = 1e-4 R*), i.e. the constant ks of the
+// linear law with the same C^1 onset (k_t' -> 0 at delta = 0, so the normal push 1/2 k_t' |e|^2 starts at zero;
+// k_t is within 1 % of kt from delta = 200 delta_0 = 0.02 R* ... 1e-6 m here, below the overlaps that carry load).
+// Everything else (measures, slip law, cone, roots, energy) is shared.
 #pragma once
 #include <cmath>
 
@@ -53,6 +59,7 @@ struct MindlinLaw {
   double mu = 0;           ///< Coulomb friction coefficient [1]
   double inv_tau_slip = 0; ///< 1 / tau_s [1/s]
   double Estar = 0, Rstar = 0, mstar = 0, zeta = 0;  ///< as HertzLaw (zeta: inertial mode only)
+  double kn_lin = 0, kt_lin = 0;  ///< linear variant: k_n, k_t [N/m] (0 = Hertz–Mindlin), header comment
 };
 
 inline double effectiveShearModulus(double E1, double nu1, double E2, double nu2) {
@@ -64,7 +71,7 @@ template <class S>
 using V2 = Eigen::Matrix<S, 2, 1>;
 
 /// Regularisation overlap delta_0 of k_t [m].
-inline double mindlinDelta0(const MindlinLaw& law) { return 1e-8 * law.Rstar; }
+inline double mindlinDelta0(const MindlinLaw& law) { return (law.kn_lin > 0 ? 1e-4 : 1e-8) * law.Rstar; }
 
 /// Tangential stiffness k_t(delta) [N/m] (0 for delta <= 0).
 template <class S>
@@ -72,6 +79,10 @@ S mindlinStiffness(const MindlinLaw& law, const S& delta) {
   using std::sqrt;
   using std::pow;
   if (val(delta) <= 0) return S(0.0);
+  if (law.kn_lin > 0) {  // linear variant: kt delta^2 / (delta + delta_0)^2
+    const S q = delta / (delta + mindlinDelta0(law));
+    return law.kt_lin * q * q;
+  }
   return 8 * law.Gstar * std::sqrt(law.Rstar) * pow(delta, 1.25) / pow(delta + mindlinDelta0(law), 0.75);
 }
 
@@ -81,6 +92,10 @@ S mindlinStiffnessSlope(const MindlinLaw& law, const S& delta) {
   using std::sqrt;
   using std::pow;
   if (val(delta) <= 0) return S(0.0);
+  if (law.kn_lin > 0) {  // d/ddelta of kt delta^2 / (delta + delta_0)^2 = 2 kt delta delta_0 / (delta + delta_0)^3
+    const S q = delta + mindlinDelta0(law);
+    return 2 * law.kt_lin * delta * mindlinDelta0(law) / (q * q * q);
+  }
   const S q = delta + mindlinDelta0(law);
   return 8 * law.Gstar * std::sqrt(law.Rstar) * pow(delta, 0.25) * (0.5 * delta + 1.25 * mindlinDelta0(law)) /
          pow(q, 1.75);
@@ -97,7 +112,7 @@ std::pair<S, S> mindlinSlipExcess(const MindlinLaw& law, const S& delta, const S
   const S en = sqrt(e.squaredNorm() + 1e-300);
   if (val(delta) <= 0 || val(psi) <= 0) return {en, S(0.0)};
   const S k = psi * mindlinStiffness(law, delta);
-  const S Fel = (4.0 / 3.0) * law.Estar * std::sqrt(law.Rstar) * delta * sqrt(delta);
+  const S Fel = law.kn_lin > 0 ? S(law.kn_lin * delta) : S((4.0 / 3.0) * law.Estar * std::sqrt(law.Rstar) * delta * sqrt(delta));
   const S Fn = Fel + 0.5 * psi * mindlinStiffnessSlope(law, delta) * e.squaredNorm();
   return {en - law.mu * Fn / k, law.mu * Fel / k};
 }

@@ -271,6 +271,8 @@ class System {
   MindlinLaw pairMindlin(const HertzLaw& h) const;
   /// Rolling law of candidate (i, j) with tangential law m (rolling_resistance.hpp).
   MindlinLaw pairRollLaw(int i, int j, const MindlinLaw& m) const;
+  /// m with the linear variant's k_n, k_t and zeta when the normal law is linear_spring_dashpot (else m).
+  MindlinLaw linearFriction(MindlinLaw m, const HertzLaw& h) const;
   void buildFrictionSlots();
   /// Friction loads into F_, T_, slip rates into ydot (if given); tallies (if given). system_friction.cpp
   void frictionLoads(double t, const double* y, double* ydot, FrictionTally* tally);
@@ -336,6 +338,7 @@ class System {
   double estar_pp_ = 0, zeta_pp_ = 0;              // pair normal law constants (pairLaw)
   double skin_ = 0;                                // neighbour-list skin [m]
   std::vector<Vec3> x_built_;                      // positions at the last build
+  double kt_ratio_ = 0;                             // linear_spring_dashpot friction: k_t / k_n
   MindlinLaw mindlin_proto_;                       // G*, mu, 1/tau_s of the pair friction (pairs copy Hertz data)
   // normal law of every contact and the discrete contact states (normal_contact.hpp)
   NormalContactModel ncm_;

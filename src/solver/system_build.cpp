@@ -111,7 +111,8 @@ System::System(const Agglomerate& a, const SystemConfig& cfg)
                                 std::to_string(newContactRange()) + " m");
 
   // State layout (buildLayout): particles, contact slip states (friction), rig, bond internal variables.
-  friction_ = cfg.contact.model == "hertz_mindlin";
+  friction_ = cfg.contact.model == "hertz_mindlin" ||
+              (cfg.contact.model == "linear_spring_dashpot" && cfg.contact["friction_coefficient"] > 0);
   if (friction_) buildFriction(cfg);
   if (cfg.rig_compliance_m_per_N > 0) {  // machine compliance: the pin face displacement z_r (fast, slaved)
     if (inertial)

@@ -25,6 +25,8 @@ void System::checkClumpConfig(const Agglomerate& a, const SystemConfig& cfg) con
   if (a.clumps.size() != a.particles.size()) no("one clump per particle (body) expected");
   if (!a.bonds.empty()) no("bonds between clumps are not supported");
   if (cfg.contact.model == "hertz_mindlin") no("contact.model = hertz_mindlin (friction) is not supported yet");
+  if (cfg.contact.model == "linear_spring_dashpot" && cfg.contact["friction_coefficient"] > 0)
+    no("contact.friction_coefficient > 0 (friction) is not supported yet");
   if (cfg.rig_compliance_m_per_N > 0) no("rig.compliance_m_per_N > 0 is not supported");
 }
 

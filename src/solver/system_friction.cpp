@@ -1,4 +1,5 @@
-// Hertz–Mindlin friction of the ODE system (contact model "hertz_mindlin"): tangential loads, slip rates, their
+// Hertz–Mindlin friction of the ODE system (contact model "hertz_mindlin", or "linear_spring_dashpot" with
+// friction_coefficient > 0: the linear variant of hertz_mindlin_contact.hpp): tangential loads, slip rates, their
 // Jacobian blocks, the stick/slip root functions and the re-anchoring of the tangential measures at a rebase.
 // Law: models/hertz_mindlin_contact.hpp. Every sphere–sphere candidate and every particle's pin and plate contact
 // carries two slip states s (m) after the particle components (system.hpp). The slip rows are fast: they are
@@ -60,6 +61,7 @@ constexpr int wallWBlk(int l) { return 16 + l; }
 
 void System::buildFriction(const SystemConfig& cfg) {
   const double mu = cfg.contact["friction_coefficient"], inv_tau = 1.0 / cfg.contact["slip_time_s"];
+  kt_ratio_ = cfg.contact.has("tangential_stiffness_ratio") ? cfg.contact["tangential_stiffness_ratio"] : 0.0;
   const double Ep = cfg.material.youngs_modulus_Pa, nup = cfg.material.poisson_ratio;
   const double Gpp = effectiveShearModulus(Ep, nup, Ep, nup);
   const double Gpin = effectiveShearModulus(Ep, nup, cfg.pin.youngs_modulus_Pa, cfg.pin.poisson_ratio);
@@ -73,8 +75,8 @@ void System::buildFriction(const SystemConfig& cfg) {
   }
   for (std::size_t p = 0; p < pin_law_.size(); ++p) {
     const HertzLaw &hp = pin_law_[p], &hl = plate_law_[p];
-    pin_mindlin_.push_back({Gpin, mu, inv_tau, hp.Estar, hp.Rstar, hp.mstar, hp.zeta});
-    plate_mindlin_.push_back({Gplate, mu, inv_tau, hl.Estar, hl.Rstar, hl.mstar, hl.zeta});
+    pin_mindlin_.push_back(linearFriction({Gpin, mu, inv_tau, hp.Estar, hp.Rstar, hp.mstar, hp.zeta}, hp));
+    plate_mindlin_.push_back(linearFriction({Gplate, mu, inv_tau, hl.Estar, hl.Rstar, hl.mstar, hl.zeta}, hl));
     TangentialReference ref;  // t = e_x, s = e_y: u = (x, y) + r n_w . (t, s) - a = (x, y) - a
     ref.a = x0_[p].head<2>();
     pin_tref_.push_back(ref);
@@ -83,7 +85,8 @@ void System::buildFriction(const SystemConfig& cfg) {
   pair_stick_.assign(ci_.size(), 0);
   pin_stick_.assign(pin_law_.size(), 0);
   plate_stick_.assign(pin_law_.size(), 0);
-  mu_roll_ = cfg.contact["rolling_friction_coefficient"];
+  // rolling resistance: hertz_mindlin only (linear_spring_dashpot friction has no rolling parameter)
+  mu_roll_ = cfg.contact.has("rolling_friction_coefficient") ? cfg.contact["rolling_friction_coefficient"] : 0.0;
   rolling_ = mu_roll_ > 0;
   fs_ = rolling_ ? 4 : 2;
   if (rolling_) {
@@ -103,6 +106,16 @@ void System::buildFriction(const SystemConfig& cfg) {
 MindlinLaw System::pairMindlin(const HertzLaw& h) const {
   MindlinLaw m = mindlin_proto_;
   m.Estar = h.Estar, m.Rstar = h.Rstar, m.mstar = h.mstar, m.zeta = h.zeta;
+  return linearFriction(m, h);
+}
+
+MindlinLaw System::linearFriction(MindlinLaw m, const HertzLaw& h) const {
+  if (ncm_.model != NormalModel::LinearSpringDashpot) return m;
+  // linear_spring_dashpot with friction (hertz_mindlin_contact.hpp, linear variant): k_n of the contact, k_t = r_t k_n,
+  // the tangential dashpot with the normal one's zeta(e)
+  m.kn_lin = lsdLaw(ncm_, h).kn;
+  m.kt_lin = kt_ratio_ * m.kn_lin;
+  m.zeta = ncm_.zeta_lsd;
   return m;
 }
 

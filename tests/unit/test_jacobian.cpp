@@ -1287,6 +1287,22 @@ TEST(JacobianAssembled, InertialYadeBondLinearContacts) {
   ac.bond = "yade_cohfrict";
   runAssembled(ac);
 }
+// + the linear variant of the friction (stick and slip). mu = 0.15: the linear cone c = mu k_n delta / k_t (3.3 delta
+// at mu = 1) is wider than Hertz-Mindlin's, and with mu = 0.4 the C^1 point of the slip ramp (x = a = 0.01 c), which
+// the census does not keep clear of the FD stencil, fell inside it (one entry 0.9 % off, QS lattice 2x2x2).
+TEST(JacobianAssembled, QuasiStaticYadeBondLinearFriction) {
+  AssembledCase ac = lawCase("QS yade_cohfrict + linear friction", SolverMode::QuasiStatic, "linear_spring_dashpot",
+                             {{"stiffness_modulus_Pa", 1e9}, {"friction_coefficient", 0.15}});
+  ac.bond = "yade_cohfrict", ac.friction = true;
+  runAssembled(ac);
+}
+TEST(JacobianAssembled, InertialYadeBondLinearFriction) {
+  AssembledCase ac = lawCase("inertial yade_cohfrict + linear friction", SolverMode::Inertial, "linear_spring_dashpot",
+                             {{"stiffness_modulus_Pa", 1e9}, {"friction_coefficient", 0.15},
+                              {"restitution_coefficient", 0.8}});
+  ac.bond = "yade_cohfrict", ac.friction = true;
+  runAssembled(ac);
+}
 TEST(JacobianAssembled, QuasiStaticLinearSpringDashpot) {
   runAssembled(lawCase("QS linear_spring_dashpot", SolverMode::QuasiStatic, "linear_spring_dashpot",
                        {{"normal_stiffness_N_per_m", 5e3}}));
