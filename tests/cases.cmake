@@ -31,11 +31,17 @@ function(ibond_case_test name case_file)
   set_tests_properties(case.${name} PROPERTIES TIMEOUT 3000)
 endfunction()
 
+# Cases too slow for a CTest regression (measured wall time in README, "Peer comparison with Yade"): not registered.
+set(IBOND_CASES_NOT_REGRESSED peer_yade/n1000)
+
 file(GLOB IBOND_CASE_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cases/*.toml ${CMAKE_SOURCE_DIR}/cases/*/*.toml)
 foreach(case_file ${IBOND_CASE_FILES})
   get_filename_component(name ${case_file} NAME_WE)
   get_filename_component(dir ${case_file} DIRECTORY)
   get_filename_component(dir ${dir} NAME)
+  if("${dir}/${name}" IN_LIST IBOND_CASES_NOT_REGRESSED)
+    continue()
+  endif()
   if(EXISTS ${CMAKE_SOURCE_DIR}/tests/cases/${dir}.${name}.answer.json)
     ibond_case_test(${dir}.${name} ${case_file})
   elseif(NOT EXISTS ${CMAKE_SOURCE_DIR}/scripts/run_${dir})
