@@ -237,7 +237,7 @@ TEST(ModelRegistry, ResolveFillsDefaultsAndChecks) {
   const ModelSpec* maxwell = findModel("bond", "maxwell");
   ASSERT_NE(maxwell, nullptr);
   EXPECT_EQ(findModel("contact", "maxwell"), nullptr);
-  EXPECT_EQ(modelNames("bond"), "maxwell, elastic, zener, elastic_plastic, kelvin_voigt, burgers");
+  EXPECT_EQ(modelNames("bond"), "maxwell, elastic, zener, elastic_plastic, kelvin_voigt, burgers, yade_cohfrict");
   EXPECT_EQ(modelNames("contact"), "hertz, hertz_mindlin, linear_spring_dashpot, dmt, jkr, thornton_ning");
 
   const ModelParams p = resolveModelParams(*maxwell, {{"viscosity_Pa_s", 2e8}}, "here");

@@ -12,7 +12,7 @@
 //   * assembled System: CSC values of jacobian() vs FD of rhs() for every column, on random small lattice agglomerates
 //     with active pin (face + rim), plate and sphere–sphere (broken bond) contacts (hertz_mindlin: also with
 //     rolling resistance, its plastic rolling states holding and rolling); both modes, every bond model
-//     (maxwell, elastic, zener, elastic_plastic, kelvin_voigt, burgers), freeze_internal, prescribed particles, external loads. FD entries
+//     (maxwell, elastic, zener, elastic_plastic, kelvin_voigt, burgers, yade_cohfrict), freeze_internal, prescribed particles, external loads. FD entries
 //     outside the pattern must be below the floor. elastic_plastic: the rhs has kinks at |e_g| = e_y,g (yield), so
 //     the random state places every mode group's |e_g| either in [0.3, 0.8] e_y (elastic) or in [1.2, 2.5] e_y
 //     (flowing), at least 0.2 e_y from its kink; the FD steps move e by <= 1e-3 r (positions), ~1e-3 rad (Gibbs) and
