@@ -31,7 +31,8 @@ function(ibond_case_test name case_file)
   set_tests_properties(case.${name} PROPERTIES TIMEOUT 3000)
 endfunction()
 
-# Cases too slow for a CTest regression (measured wall time in README, "Peer comparison with Yade"): not registered.
+# Cases too slow for a CTest regression (measured wall time in README, "Peer comparison with Yade"): not registered;
+# each has a short variant that is (peer_yade/n1000_short.toml).
 set(IBOND_CASES_NOT_REGRESSED peer_yade/n1000)
 
 file(GLOB IBOND_CASE_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/cases/*.toml ${CMAKE_SOURCE_DIR}/cases/*/*.toml)
