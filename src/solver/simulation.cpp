@@ -564,7 +564,8 @@ class Runner {
   /// IDAS Newton iterations per step attempt on the quasi-static GMRES path when the case leaves
   /// solver.max_newton_iterations at 0 (measured on titania_pin_short, README "Linear algebra").
   static constexpr int kKrylovNewtonIterations = 20;
-  /// Neighbour-list rebuilds within one event relaxation before it counts as unconverged (relaxation.hpp).
+  /// Neighbour-list rebuilds within one event's relaxations (all its cascade generations) before the relaxation
+  /// counts as unconverged (relaxation.hpp).
   static constexpr int kMaxRelaxationRebuilds = 50;
   int recoveries_in_a_row_ = 0;
   RunResult R_;
