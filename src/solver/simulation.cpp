@@ -394,26 +394,27 @@ class Runner {
     bool relaxed = false;
     if (relax) {
       std::vector<double> y_before;
-      int rebuilds = 0;
-      for (int generation = 1;; ++generation) {
-        double e0 = e;
+      const auto relaxOnce = [&] {  // from y_, kept in y_before for an unconverged relaxation
         y_before = y_;
-        RelaxationStats rs = relaxer_->relax(t, y_.data(), h_ref);
+        const RelaxationStats rs = relaxer_->relax(t, y_.data(), h_ref);
         cost.relax_iterations += rs.iterations;
         R_.relax_factorizations += rs.factorizations;
         R_.relax_krylov_iterations += rs.krylov_iterations;
+        return rs;
+      };
+      int rebuilds = 0;
+      for (int generation = 1;; ++generation) {
+        double e0 = e;
+        RelaxationStats rs = relaxOnce();
         // A particle reached the list's validity radius: book the relaxation so far, rebuild the list there
-        // (which re-creates the relaxer on the new pattern) and relax on, in the same generation.
+        // (which re-creates the relaxer on the new pattern) and relax on, in the same generation. The stored
+        // energy at y_ is unchanged by the rebuild: no unlisted pair was within the contact range.
         while (rs.needs_rebuild && ++rebuilds <= kMaxRelaxationRebuilds) {
           e = storedEnergy(t, y_.data());
           event_loss_ += e0 - e;
+          e0 = e;
           rebuildNeighbours(t);
-          e0 = e = storedEnergy(t, y_.data());  // unchanged: no unlisted pair was within the contact range
-          y_before = y_;
-          rs = relaxer_->relax(t, y_.data(), h_ref);
-          cost.relax_iterations += rs.iterations;
-          R_.relax_factorizations += rs.factorizations;
-          R_.relax_krylov_iterations += rs.krylov_iterations;
+          rs = relaxOnce();
         }
         if (!rs.converged) {  // keep the unrelaxed state: the integrator resolves the transient
           y_ = y_before;

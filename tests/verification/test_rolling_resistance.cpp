@@ -28,6 +28,7 @@
 #include "models/rolling_resistance.hpp"
 #include "solver/simulation.hpp"
 #include "solver/system.hpp"
+#include "tests/verification/inertial_friction_settings.hpp"
 
 namespace ibond {
 namespace {
@@ -63,18 +64,7 @@ Agglomerate sphere() {
   return a;
 }
 
-RunSettings settings() {
-  RunSettings rs;
-  rs.solver.mode = SolverMode::Inertial;
-  rs.solver.rtol = 1e-8;
-  rs.solver.atol_position_m = 1e-15;
-  rs.solver.atol_velocity_m_per_s = 1e-8;
-  rs.solver.atol_angle_rad = 1e-10;
-  rs.solver.atol_angular_velocity_rad_per_s = 1e-3;
-  rs.solver.max_step_s = 1e-6;
-  rs.samples_per_segment = 50;
-  return rs;
-}
+RunSettings settings() { return friction_test::inertialSettings(); }
 
 /// The sphere–pin-face laws of the system (E*, G* from the material and the pin's defaults).
 MindlinLaw faceLaw(const SystemConfig& c) {
