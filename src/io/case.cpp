@@ -106,6 +106,7 @@ std::vector<Field> solverFields(SolverInput& s) {
       real("atol_angular_velocity_rad_per_s", "rad/s", kPositive, s.atol_angular_velocity_rad_per_s),
       real("max_step_s", "s", kPositive, s.max_step_s),
       real("relaxation_time_s", "s", kPositive, s.relaxation_time_s),
+      choice<DragFrame>("drag_frame", {{"affine", DragFrame::Affine}, {"rest", DragFrame::Rest}}, s.drag_frame),
       integer("max_order", closed(1, 5), s.max_order),
       choice<IntegratorChoice>("integrator",
                                {{"auto", IntegratorChoice::Auto}, {"cvode", IntegratorChoice::Cvode},

@@ -86,6 +86,10 @@ struct SegmentInput {
 };
 
 enum class SolverMode { QuasiStatic, Inertial };
+/// Quasi-static mode: the frame the particle drag acts against (system.hpp). affine: the compression flow of the
+/// plate over the pin, v_bg(z) = -v_plate (z - z_pin) / (z_plate - z_pin) e_z, so a body deforming with the plate
+/// drags (and lags its equilibrium) only by its departure from that flow; rest: the laboratory frame.
+enum class DragFrame { Affine, Rest };
 /// Which SUNDIALS integrator: auto = IDAS in the quasi-static mode (slaved particle coordinates out of the error
 /// test), CVODES in the inertial mode.
 /// explicit = velocity-Verlet DEM stepping of the inertial mode (solver/explicit_integrator.hpp).
@@ -100,6 +104,7 @@ struct SolverInput {
   double atol_angular_velocity_rad_per_s = 1e-3;
   double max_step_s = 1e-2;
   double relaxation_time_s = 1e-7;         ///< quasi-static mode: relaxation time of the stiffest bond mode
+  DragFrame drag_frame = DragFrame::Affine;  ///< quasi-static mode: what the drag is relative to
   int max_order = 5;
   IntegratorChoice integrator = IntegratorChoice::Auto;
   int max_newton_iterations = 0;           ///< per step attempt; 0: the SUNDIALS default (CVODES 3, IDAS 4), 20 on the quasi-static IDAS GMRES path

@@ -1,5 +1,6 @@
 // Writing the run's results (formats in outputs.hpp).
 #include "io/outputs.hpp"
+#include "io/fragments.hpp"
 
 #include <fmt/format.h>
 
@@ -215,6 +216,11 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
                     {"displacement_at_peak_m", peak->displacement},
                     {"bonds_broken", bonds_broken},
                     {"segments", segsj}};
+    const FragmentSummary fr = fragmentSummary(sys, r.events);
+    j["results"]["fragments"] = {{"count", fr.count},
+                                 {"largest_particles", fr.largest_particles},
+                                 {"single_particles", fr.single_particles},
+                                 {"contacts_between_fragments", fr.contacts_between_fragments}};
     // The first breakage and the largest force before it: the deterministic part of the curve (after it, the
     // cascades depend on the path of the event relaxation; the global peak may come from reloaded fragments).
     const auto first = std::find_if(r.events.begin(), r.events.end(), [](const EventRecord& ev) {

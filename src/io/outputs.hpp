@@ -12,6 +12,7 @@
 //                           step, event costs, time split, energy balance, key results, and which state
 //                           components limited the step size (largest weighted local error per step); with the
 //                           explicit integrator an "explicit" block (steps, critical steps, wall time per step);
+//                           results.fragments: the final fragments and the contacts made between them (fragments.hpp);
 //                           "non_physical": overrides such as --mass-scaling (also a "# non-physical:" first line
 //                           of force_displacement.csv)
 //   final_particles.csv     id, x_m, y_m, z_m, radius_m (readable as particles.csv)

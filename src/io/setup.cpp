@@ -18,6 +18,7 @@ Setup makeSetup(const Case& c, const Agglomerate& a) {
   SystemConfig& cfg = s.config;
   cfg.mode = c.solver.mode;
   cfg.relaxation_time_s = c.solver.relaxation_time_s;
+  cfg.drag_frame = c.solver.drag_frame;
   cfg.material = c.material;
   cfg.bond = c.bond;
   cfg.contact = c.contact;

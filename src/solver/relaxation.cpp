@@ -71,7 +71,7 @@ Relaxer::Relaxer(System& sys, double rtol, std::vector<double> atol, const std::
 
 bool Relaxer::krylovSolve(double t, const double* y, double dtau, double* x) {
   const Index n = sys_.size();
-  sys_.jacobian(t, y, jac_.data(), /*freeze_internal=*/true);
+  assembleJacobian(t, y);
   dtau_krylov_ = dtau;
   double bnorm = 0;
   for (Index k = 0; k < n; ++k) bnorm += x[k] * x[k];
@@ -101,16 +101,22 @@ double Relaxer::norm(const double* v, const double* y, double scale) const {
   return std::sqrt(s / double(ns_));
 }
 
-void Relaxer::particleRhs(double t, const double* y, double* f) {
+void Relaxer::particleRhs(double t, const double* y, double* f, bool with_flow) {
   sys_.rhs(t, y, f);
+  if (!with_flow) sys_.addBackgroundFlow(t, y, f, -1.0);  // the residual of F = 0: F / c
   std::fill(f + ns_, f + sys_.size(), 0.0);  // Maxwell variables are frozen during the relaxation (slip states relax)
   const int D = sys_.dofs();
   for (int p = 0; p < sys_.numParticles(); ++p)  // prescribed particles stay where they are at time t
     if (sys_.isPrescribed(p)) std::fill(f + Index(p) * D, f + Index(p + 1) * D, 0.0);
 }
 
+void Relaxer::assembleJacobian(double t, const double* y) {
+  sys_.jacobian(t, y, jac_.data(), /*freeze_internal=*/true);
+  sys_.addBackgroundFlowJacobian(t, jac_.data(), -1.0);  // of the residual F / c (particleRhs)
+}
+
 void Relaxer::factor(double t, const double* y, double dtau, bool jacobian_current) {
-  if (!jacobian_current) sys_.jacobian(t, y, jac_.data(), /*freeze_internal=*/true);
+  if (!jacobian_current) assembleJacobian(t, y);
   const auto& cp = sys_.pattern().colPtr();
   const auto& ri = sys_.pattern().rowIdx();
   double* a = SUNSparseMatrix_Data(A_.get());
@@ -240,7 +246,7 @@ bool Relaxer::startOnSlowManifold(double t, double* y, double h_ref) {
   };
   std::vector<double> ydrift(n), shift(n);
   solveJ(b, ydrift);  // J ydrift = -b
-  particleRhs(t, y, f_.data());
+  particleRhs(t, y, f_.data(), /*with_flow=*/true);  // the rate dx/dt = v_bg + F / c that is to match the drift
   for (Index k = 0; k < n; ++k) e[k] = k < ns_ ? -(ydrift[k] - f_[k]) : 0.0;
   solveJ(e, shift);  // J shift = ydrift - f_s
   // The shift is O(t_relax * drift), far inside the error weights. A larger one means J was (nearly) singular

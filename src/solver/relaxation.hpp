@@ -1,7 +1,8 @@
 // Event relaxation of the quasi-static mode: after a bond breaks, the released energy is dissipated at once and
 // the new topology is brought to equilibrium at the event time, with the plate and the Maxwell variables frozen.
 //
-// Pseudo-transient continuation (Kelley & Keyes 1998) on the overdamped right-hand side f_s (particle rows):
+// Pseudo-transient continuation (Kelley & Keyes 1998) on the overdamped right-hand side f_s = F / c (particle
+// rows; without the background flow of drag_frame = affine, so that f_s = 0 is the equilibrium F = 0):
 //   (I - dtau J_ss) delta = dtau f_s(y),  y <- y + delta,   dtau follows the residual ratio (switched evolution
 // relaxation, at most x10 per step; Newton as dtau -> inf). A step that raises the residual more than x10 is
 // backtracked to 1/2, 1/4, 1/8 of itself before dtau is cut x10. It is robust to free fragments (singular
@@ -22,8 +23,8 @@
 // unlisted neighbour: measured on the default case with relaxation_time_s = 1e-6, an overlap of ~6 um found at
 // the next rebuild, whose Hertz energy (2.4e-6 J, 70 times the plate work) the drag then dissipated.
 // Slow-manifold start: at equilibrium f_s = 0, but the loaded solution drifts, ydot_s = -J_ss^-1 (df_s/dt + J_sw
-// w'). The state is shifted by J_ss^-1 (ydot_s - f_s) so that f_s(y0) equals that drift: the BDF first predictor is
-// then right and BDF restarts at a large step instead of climbing back from ~t_relax.
+// w'). The state is shifted by J_ss^-1 (ydot_s - v_bg - f_s) so that the rate v_bg + f_s(y0) equals that drift: the
+// BDF first predictor is then right and BDF restarts at a large step instead of climbing back from ~t_relax.
 #pragma once
 #include <vector>
 
@@ -63,7 +64,10 @@ class Relaxer {
   void solve(double* x);  // in place: x <- M^-1 x
   /// x <- (I - dtau J(t, y))^-1 x by GMRES preconditioned with the kept factorisation; false if not converged.
   bool krylovSolve(double t, const double* y, double dtau, double* x);
-  void particleRhs(double t, const double* y, double* f);  // f_s, w rows zero
+  /// f_s (w rows zero): F / c, the residual of the equilibrium; with_flow: the rate v_bg + F / c (system.hpp).
+  void particleRhs(double t, const double* y, double* f, bool with_flow = false);
+  /// jac_ <- the Jacobian of particleRhs (w rows frozen, no background flow).
+  void assembleJacobian(double t, const double* y);
 
   System& sys_;
   double rtol_;

@@ -3,7 +3,12 @@
 // State (SI units), particle p first, then the Maxwell internal variables of every bond b:
 //   quasi-static mode (D = 6):  [x_p (m), g_p (1)]                        overdamped, no inertia:
 //        dx/dt = F / c,  dg/dt = 1/2 W(g) T / c_r,   c = m / t_d,  c_r = I / t_d,
-//        t_d = (m_min / K_max) / t_relax: the stiffest bond mode relaxes in t_relax (relaxation_time_s)
+//        t_d = (m_min / K_max) / t_relax: the stiffest bond mode relaxes in t_relax (relaxation_time_s);
+//        drag_frame = affine (default) adds the background flow of the compression to dx/dt,
+//          dx/dt = v_bg(x, t) + F / c,   v_bg = -v_plate (z - z_pin) / (z_plate(t) - z_pin) e_z
+//        (z_pin the nominal pin face, v_plate = dd/dt), so the drag c (dx/dt - v_bg) = F resists only the departure
+//        from the affine compression: a body that deforms with the plate lags its equilibrium far less than
+//        against rest (measured in README, "Quasi-static drag"); the equilibrium F = 0 is the same
 //   inertial mode (D = 12):     [x_p, g_p, v_p (m/s), omega_p (rad/s)]  Newton–Euler, masses as given:
 //        dx/dt = v,  dg/dt = 1/2 W(g) omega,  dv/dt = F / m,  domega/dt = T / I  (spheres: I = 2/5 m r^2)
 //   with the hertz_mindlin contact model, the tangential slip displacements (2 per contact: m) follow the particles:
@@ -46,6 +51,7 @@ namespace ibond {
 struct SystemConfig {
   SolverMode mode = SolverMode::QuasiStatic;
   double relaxation_time_s = 1e-7;  ///< quasi-static: relaxation time of the stiffest mode [s]
+  DragFrame drag_frame = DragFrame::Affine;  ///< quasi-static: the drag acts against the background flow or rest
   MaterialInput material;
   ModelParams bond;     ///< a bond model of the registry (maxwell, elastic, zener, elastic_plastic, kelvin_voigt, burgers)
   ModelParams contact;  ///< "hertz"
@@ -159,6 +165,14 @@ class System {
   void quadratureRates(double t, const double* y, double* qdot);
   /// rhs and quadratureRates from one load pass (the explicit integrator's one force evaluation per step).
   void rhsWithQuadratures(double t, const double* y, double* ydot, double* qdot);
+  /// The quasi-static background flow v_bg(x, t) [m/s] (header; zero without it: drag_frame = rest, the inertial
+  /// mode, no walls) and its only derivative dv_bg,z/dz [1/s].
+  Vec3 backgroundVelocity(double t, const Vec3& x) const;
+  double backgroundStrainRate(double t) const;
+  /// Adds sign x v_bg to the position rates of the force-balanced particles (rhs: +1; the event relaxation, which
+  /// seeks F = 0, removes it: -1), and sign x dv_bg,z/dz to their (z, z) Jacobian entries.
+  void addBackgroundFlow(double t, const double* y, double* ydot, double sign) const;
+  void addBackgroundFlowJacobian(double t, double* values, double sign) const;
 
   // --- observables and topology
   Measures measure(double t, const double* y);
@@ -299,7 +313,7 @@ class System {
   template <class Tally>
   void rhsPass(double t, const double* y, double* ydot, Tally& tally);
   template <class Tally>
-  void quadraturesFromTally(const Tally& tally, const double* y, double* q) const;
+  void quadraturesFromTally(double t, const Tally& tally, const double* y, double* q) const;
 
   // Multi-sphere clumps (system_clump.cpp; equations in models/rigid_body.hpp).
   void checkClumpConfig(const Agglomerate& a, const SystemConfig& cfg) const;
@@ -312,6 +326,7 @@ class System {
   void clumpEulerJacobian(const double* y, double* vals) const;
 
   SolverMode mode_;
+  bool flow_ = false;  // the background flow is on (quasi-static, drag_frame = affine, walls)
   int D_;
   Index n_ = 0;
   double plate_z0_;

@@ -41,6 +41,7 @@ System::System(const Agglomerate& a, const SystemConfig& cfg)
     plate_law_.push_back({Estar_plate, p.radius, m, zeta_c, p.radius});
   }
   if (!cfg.walls) pin_law_.clear(), plate_law_.clear();
+  flow_ = !inertial && cfg.drag_frame == DragFrame::Affine && cfg.walls && pin_.top_z_m.has_value();
   auto perParticle = [np](const auto& v, const char* what) {
     if (!v.empty() && static_cast<int>(v.size()) != np)
       throw std::invalid_argument(std::string("SystemConfig::") + what + ": one entry per particle expected");

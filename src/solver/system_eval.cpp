@@ -142,7 +142,7 @@ void System::rhs(double t, const double* y, double* ydot) {
 void System::rhsWithQuadratures(double t, const double* y, double* ydot, double* q) {
   Tally tl;
   rhsPass(t, y, ydot, tl);
-  quadraturesFromTally(tl, y, q);
+  quadraturesFromTally(t, tl, y, q);
 }
 
 template <class Tl>
@@ -170,7 +170,31 @@ void System::rhsPass(double t, const double* y, double* ydot, Tl& tally) {
     }
   }
   if (clump_ && D_ == 12) clumpEulerRates(y, ydot);  // Euler's equations with the full inertia tensor
+  if (flow_) addBackgroundFlow(t, y, ydot, 1.0);
   if (rig_ >= 0) ydot[rig_] = rigRate(rig_law_, y[rig_], pin_fz_);
+}
+
+double System::backgroundStrainRate(double t) const {
+  if (!flow_) return 0.0;
+  const double gap = plateZ(t) - *pin_.top_z_m;  // > 0 while the agglomerate is between pin and plate
+  return gap > 0 ? -plate_.v / gap : 0.0;
+}
+
+Vec3 System::backgroundVelocity(double t, const Vec3& x) const {
+  return Vec3(0, 0, backgroundStrainRate(t) * (x.z() - *pin_.top_z_m));
+}
+
+void System::addBackgroundFlow(double t, const double* y, double* ydot, double sign) const {
+  if (!flow_ || plate_.v == 0) return;
+  for (int p = 0; p < numParticles(); ++p)
+    if (!isPrescribed(p)) ydot[Index(p) * D_ + 2] += sign * backgroundVelocity(t, Map3(y + Index(p) * D_)).z();
+}
+
+void System::addBackgroundFlowJacobian(double t, double* values, double sign) const {
+  if (!flow_ || plate_.v == 0) return;
+  const double rate = sign * backgroundStrainRate(t);
+  for (int p = 0; p < numParticles(); ++p)
+    if (!isPrescribed(p)) values[diag_slots_[Index(p) * D_ + 2] + 2] += rate;
 }
 
 void System::jacobian(double t, const double* y, double* vals, bool freeze_internal) {
@@ -353,6 +377,7 @@ void System::jacobian(double t, const double* y, double* vals, bool freeze_inter
     }
   }
   if (clump_ && inertial) clumpEulerJacobian(y, vals);  // d(domega/dt)/d(g, omega) at fixed torque
+  if (flow_) addBackgroundFlowJacobian(t, vals, 1.0);
 }
 
 // Contact roots, with a flag per contact (touching or not) and a band against chattering (delta the overlap, L the
@@ -450,17 +475,19 @@ VecW System::internalState(int b, const double* y) const {
 void System::quadratureRates(double t, const double* y, double* q) {
   Tally tl;
   accumulateLoads(t, y, nullptr, tl);
-  quadraturesFromTally(tl, y, q);
+  quadraturesFromTally(t, tl, y, q);
 }
 
 // The energy rates from the tally of a load pass (F_, T_ and pin_fz_ of that pass); y as in that pass.
 template <class Tl>
-void System::quadraturesFromTally(const Tl& tl, const double* y, double* q) const {
+void System::quadraturesFromTally(double t, const Tl& tl, const double* y, double* q) const {
   q[kPlateWork] = tl.plate_force * plate_.v;
   double drag = 0;
   if (D_ == 6)
     for (int p = 0; p < numParticles(); ++p)
-      if (prescribed_.empty() || !prescribed_[p]) drag += F_[p].squaredNorm() / c_[p] + T_[p].squaredNorm() / cr_[p];
+      if (!isPrescribed(p))  // F . dx/dt + T . (rotation rate): the loads' work against the drag (and the flow)
+        drag += F_[p].squaredNorm() / c_[p] + T_[p].squaredNorm() / cr_[p] +
+                (flow_ ? F_[p].dot(backgroundVelocity(t, Map3(y + Index(p) * D_))) : 0.0);
   if (rig_ >= 0) drag += rigDragPower(rig_law_, rigRate(rig_law_, y[rig_], pin_fz_));
   q[kDragLoss] = drag;
   q[kMaxwellLoss] = tl.maxwell_power;

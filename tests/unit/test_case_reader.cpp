@@ -205,7 +205,7 @@ TEST(CaseReader, ErrorsNameFileLineKeyAndRange) {
   EXPECT_EQ(err("[pin]\nradius_m = inf\n"), f + ":12: pin.radius_m: inf is not finite (allowed: (0, inf) m)");
   EXPECT_EQ(err("[solver]\n\nfoo = 1\n"), f + ":13: solver.foo: unknown key (allowed: mode, rtol, atol_position_m, "
                                                "atol_angle_rad, atol_velocity_m_per_s, atol_angular_velocity_rad_per_s, "
-                                               "max_step_s, relaxation_time_s, max_order, integrator, "
+                                               "max_step_s, relaxation_time_s, drag_frame, max_order, integrator, "
                                                "max_newton_iterations, relax_at_events, relaxation_chord_steps, "
                                                "klu_ordering, linear_solver, neighbour_skin_ratio, max_steps, explicit_safety_factor)");
   EXPECT_EQ(err("[contact]\nmodel = \"hertz\"\nstiffness = 1\n"),

@@ -44,6 +44,10 @@ SystemConfig baseConfig(const std::string& contact, double skin_ratio) {
   c.pin.youngs_modulus_Pa = kEw, c.pin.poisson_ratio = kNuw;
   c.plate.youngs_modulus_Pa = kEw, c.plate.poisson_ratio = kNuw;
   c.neighbour_skin_ratio = skin_ratio;
+  // Drag against rest: B's lag behind the plate is then c v / k (the estimates above). With the affine
+  // background flow B, next to the plate, moves almost with it and presses on it with ~0 force, so its position
+  // rests on a far softer Hertz contact (measured: onset 1.6e-5 relative apart for hertz_mindlin).
+  c.drag_frame = DragFrame::Rest;
   return c;
 }
 
