@@ -1,10 +1,13 @@
 """Tabulates runs of one case (solver_stats.json + force_displacement.csv + events.csv), one per solver variant,
 the last being the default (the reference of the ratios).
 
-Usage: bench_report.py CASE OUTDIR [--explicit COMPAREDIR] NAME=RUNDIR [NAME=RUNDIR ...]
+Usage: bench_report.py CASE OUTDIR [--explicit COMPAREDIR] [--scaling SCALINGDIR] [NAME=RUNDIR ...]
 --explicit: an `ibond compare --explicit-until-s` directory; its explicit steps, step size, wall time per step,
 extrapolated cost of the whole protocol and the ratio to the implicit run of that compare (measured in one run)
 become the "explicit" section.
+--scaling: the directory of scripts/bench_scaling (one <N>/ per size, with run.json and run/); becomes the "scaling"
+section (scripts/bench_scaling_report.py: per size the measured quantities, the extrapolation of a run stopped by its
+budget, marked as such, the fitted exponent of wall time vs N, and the targets of issue 5).
 Rows: wall time [s], steps, Newton convergence failures, error-test failures, KLU factorisations (integrator +
 event relaxations), median step [s] and its ratio to the explicit critical step, steps and wall time per
 breakage event (median), bonds broken, peak force [N], energy balance error (fraction of the plate work), and the
@@ -16,6 +19,9 @@ import csv
 import json
 import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import bench_scaling_report  # noqa: E402
 
 
 def load(d):
@@ -77,13 +83,23 @@ def explicit_section(d):
 def main():
     case_file, out = sys.argv[1:3]
     args = sys.argv[3:]
-    explicit = None
-    if args[:1] == ["--explicit"]:
-        explicit = explicit_section(args[1])
+    explicit = scaling = None
+    explicit_dir = None
+    while args[:1] in (["--explicit"], ["--scaling"]):
+        if args[0] == "--explicit":
+            explicit_dir = args[1]
+            explicit = explicit_section(explicit_dir)
+        else:
+            scaling = bench_scaling_report.section(args[1])
         args = args[2:]
     runs = [arg.split("=", 1) for arg in args]
-    if not runs:  # the explicit section only: the compare's implicit run is the reference
-        runs = [["implicit", os.path.join(sys.argv[4], "implicit")]]
+    if not runs and explicit_dir:  # the explicit section only: the compare's implicit run is the reference
+        runs = [["implicit", os.path.join(explicit_dir, "implicit")]]
+    if not runs:  # the scaling section only
+        res = {"scaling": scaling}
+        md = ["# Benchmark (scripts/bench)", ""] + bench_scaling_report.markdown(scaling)
+        write(out, res, md)
+        return
     loaded = {name: load(d) for name, d in runs}
     names = [name for name, _ in runs]
     ref = names[-1]
@@ -113,6 +129,13 @@ def main():
                "| quantity | value |", "|---|---|"]
         md += [f"| {k} | {fmt(v)} |" for k, v in explicit.items()]
         md.append("")
+    if scaling:
+        res["scaling"] = scaling
+        md += bench_scaling_report.markdown(scaling)
+    write(out, res, md)
+
+
+def write(out, res, md):
     for name, text in (("results.json", json.dumps(res, indent=2) + "\n"), ("results.md", "\n".join(md))):
         tmp = os.path.join(out, name + ".tmp")
         with open(tmp, "w") as f:

@@ -3,6 +3,9 @@
 //   ibond run CASE.toml --out DIR --effect name=s   ... with effects applied (src/effects/effects.hpp; repeatable)
 //   ibond run CASE.toml --out DIR --set section.key=value   ... with case keys replaced (src/io/set_option.hpp; repeatable)
 //   ibond run CASE.toml --out DIR --integrator explicit [--mass-scaling F]   the explicit integrator (inertial mode)
+//   ibond run CASE.toml --out DIR --wall-time-limit-s T   stop cleanly once T s of wall time have passed since ibond
+//                                     started (checked after every integrator step), writing the outputs up to the
+//                                     protocol time reached (solver_stats.json "wall_time_limit")
 //   ibond compare CASE.toml --out DIR [--explicit-until-s T]   implicit vs explicit run (src/io/compare.hpp)
 //   ibond models                      list every model and its parameters (name, unit, default, range)
 //   ibond effects                     list every registered effect and its map s -> case keys
@@ -31,6 +34,7 @@
 #include "io/outputs.hpp"
 #include "models/registry.hpp"
 #include "solver/case_run.hpp"
+#include "solver/sundials_handles.hpp"
 
 namespace {
 
@@ -107,16 +111,24 @@ void printDone(const CaseRun& run) {
 }
 
 int runCommand(const std::string& case_file, const std::string& out_dir, bool do_plot, bool quiet,
-               const CaseOptions& o) {
+               const CaseOptions& o, double wall_time_limit_s, double process_start) {
+  if (!(wall_time_limit_s > 0))
+    throw InputError(fmt::format("--wall-time-limit-s: {} is out of range (allowed: (0, inf] s of wall time from "
+                                 "the start of ibond)", wall_time_limit_s));
   const Case c = readCaseWith(case_file, o);
   if (!quiet) printOverrides(c);
-  const CaseRun run = runCase(c, quiet);
+  const CaseRun run = runCase(c, quiet, HUGE_VAL, wall_time_limit_s, process_start);
   writeOutputs(out_dir, run.c, run.agglomerate, *run.sys, run.segments, run.result);
   if (run.c.plate.preload_displacement_m > 0 || run.agglomerate_report.placement)
     writePlacementReport(out_dir, placementReport(run.c, *run.sys, run.result.start_state,
                                                   run.setup.config.plate_z0_m - run.segments.front().d_start,
                                                   run.agglomerate_report.placement));
   if (!quiet) printDone(run);
+  if (!quiet && !std::isnan(run.result.stopped_at_s))
+    std::fprintf(stderr, "ibond: stopped by --wall-time-limit-s %g at t = %.6g s of %.6g s (plate displacement "
+                 "%.4g m of %.4g m); the outputs cover the time reached\n", wall_time_limit_s,
+                 run.result.stopped_at_s, run.protocol_end_s, run.result.samples.back().displacement,
+                 run.result.protocol_max_displacement_m);
   if (do_plot) plot("plot_force_displacement.py", out_dir);
   return 0;
 }
@@ -168,6 +180,7 @@ void addCaseOptions(CLI::App* cmd, CaseOptions& o, bool integrator) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  const double process_start = ibond::wallClock();  // the origin of --wall-time-limit-s
   CLI::App app{"ibond: implicit solver for bonded-particle agglomerates (SUNDIALS IDAS/CVODES BDF + KLU). SI units throughout."};
   app.require_subcommand(1);
   app.failure_message([](const CLI::App* a, const CLI::Error& e) { return "error: " + CLI::FailureMessage::simple(a, e); });
@@ -181,6 +194,10 @@ int main(int argc, char** argv) {
   run->add_flag("--no-plot", no_plot, "do not call scripts/plot_force_displacement.py");
   run->add_flag("--quiet", quiet, "no progress on stderr");
   addCaseOptions(run, opts, true);
+  double wall_time_limit_s = HUGE_VAL;
+  run->add_option("--wall-time-limit-s", wall_time_limit_s,
+                  "wall-time budget [s] from the start of ibond: the run stops cleanly after the step that spends it "
+                  "and writes its outputs up to the protocol time reached (solver_stats.json wall_time_limit)");
   auto* compare = app.add_subcommand("compare", "run a case with its implicit integrator and the explicit one, compare");
   compare->add_option("case", case_file, "case file (TOML)")->required();
   compare->add_option("--out", out_dir, "output directory: implicit/, explicit/, compare.json, compare.md, compare.png")
@@ -216,7 +233,7 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (*compare) return compareCommand(case_file, out_dir, !no_plot, quiet, opts, until_s);
-    return runCommand(case_file, out_dir, !no_plot, quiet, opts);
+    return runCommand(case_file, out_dir, !no_plot, quiet, opts, wall_time_limit_s, process_start);
   } catch (const ibond::InputError& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 2;

@@ -11,6 +11,7 @@
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
 #include "io/load_cell.hpp"
+#include "io/process_usage.hpp"
 
 namespace ibond {
 namespace {
@@ -70,9 +71,9 @@ std::string eventsCsv(const RunResult& r) {
 }
 
 std::string stepsCsv(const RunResult& r) {
-  std::string out = "time_s,step_size_s,newton_convergence_failures,error_test_failures\n";
+  std::string out = "time_s,step_size_s,newton_convergence_failures,error_test_failures,wall_s\n";
   for (const StepRecord& s : r.step_log)
-    out += fmt::format("{:.15g},{:.6g},{},{}\n", s.t, s.h, s.newton_conv_fails, s.err_test_fails);
+    out += fmt::format("{:.15g},{:.6g},{},{},{:.6g}\n", s.t, s.h, s.newton_conv_fails, s.err_test_fails, s.wall_s);
   return out;
 }
 
@@ -171,6 +172,7 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
               {"force_drift_N_per_s", c.rig.force_drift_N_per_s},
               {"final_deflection_m", r.samples.empty() ? 0.0 : r.samples.back().m.rig_deflection_m}};
   const Timers& t = r.timers;
+  const ProcessUsage usage = processUsage();  // of the process so far (includes building the agglomerate)
   j["time_s"] = {{"wall", r.wall_s},
                  {"rhs", t.rhs},
                  {"jacobian_assembly", t.jacobian},
@@ -179,7 +181,32 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
                  {"root_functions", t.roots},
                  {"event_handling", t.events},
                  {"klu_share_of_wall", (t.klu_setup + t.klu_solve) / r.wall_s},
-                 {"integrator_klu_factorizations", t.klu_factorizations}};
+                 {"integrator_klu_factorizations", t.klu_factorizations},
+                 {"cpu_user", usage.cpu_user_s},
+                 {"cpu_system", usage.cpu_system_s}};
+  // The integrator's KLU factor (the event relaxations factorise the same pattern; not counted here).
+  j["klu_factor"] = {{"lu_nnz_max", t.klu_lu_nnz_max},
+                     {"offdiagonal_nnz_max", t.klu_offdiagonal_nnz_max},
+                     {"fill_over_jacobian_nnz", double(t.klu_lu_nnz_max + t.klu_offdiagonal_nnz_max) /
+                                                    double(std::max<long>(1, sys.pattern().nnz()))}};
+  j["memory"] = {{"peak_rss_bytes", usage.peak_rss_bytes}};
+  {  // the wall-time budget (ibond run --wall-time-limit-s)
+    const bool stopped = !std::isnan(r.stopped_at_s);
+    const double t_end = stopped ? r.stopped_at_s : (r.samples.empty() ? 0.0 : r.samples.back().t);
+    const double d_end = r.samples.empty() ? 0.0 : r.samples.back().displacement;
+    const double t0 = segs.empty() ? 0.0 : segs.front().t_start;
+    const auto finite = [](double x) { return std::isfinite(x) ? json(x) : json(nullptr); };
+    j["wall_time_limit"] = {
+        {"limit_s", finite(r.wall_time_limit_s)},
+        {"stopped", stopped},
+        {"reached_time_s", t_end},
+        {"reached_plate_displacement_m", d_end},
+        {"protocol_end_s", finite(r.protocol_end_s)},
+        {"protocol_max_plate_displacement_m", finite(r.protocol_max_displacement_m)},
+        {"protocol_time_fraction_reached",
+         std::isfinite(r.protocol_end_s) && r.protocol_end_s > t0 ? finite((t_end - t0) / (r.protocol_end_s - t0))
+                                                                   : json(nullptr)}};
+  }
   if (!r.samples.empty()) {
     const Sample& e = r.samples.back();
     const EnergyBalance b = energyBalance(e);

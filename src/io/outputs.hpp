@@ -6,6 +6,9 @@
 //                           (crosshead minus rig deflection: the true compression between pin face and plate),
 //                           rig_deflection_m (C_m F, 0 for a rigid rig), intact_bonds, contacts,
 //                           energy columns [J] (stored incl. rig_energy_J, dissipated, plate work, balance error)
+//   steps.csv               every accepted step (every 100th of an explicit run): time_s, step_size_s, the
+//                           cumulative newton_convergence_failures and error_test_failures, wall_s (wall time
+//                           since the start of the run)
 //   events.csv              every root event: time_s, plate_displacement_m, kind, id_a, id_b, target,
 //                           tensile_stress_Pa, shear_stress_Pa, cascade_generation
 //   solver_stats.json       CVODE counters (summed over re-initialisations), step sizes vs the explicit critical
@@ -13,7 +16,13 @@
 //                           components limited the step size (largest weighted local error per step); with the
 //                           explicit integrator an "explicit" block (steps, critical steps, wall time per step);
 //                           "non_physical": overrides such as --mass-scaling (also a "# non-physical:" first line
-//                           of force_displacement.csv)
+//                           of force_displacement.csv); "klu_factor": the largest KLU factor of the integrator
+//                           (lu_nnz_max = KLU's lnz + unz, offdiagonal_nnz_max = nzoff, their sum over
+//                           jacobian_nnz); "memory": peak_rss_bytes of the process; time_s.cpu_user /
+//                           cpu_system: CPU time of the process [s]; "wall_time_limit": the budget of
+//                           `ibond run --wall-time-limit-s` (limit_s, null without one), whether it stopped the run
+//                           and the protocol time / plate displacement reached against the whole protocol's
+//                           end time and largest commanded displacement (the outputs cover what was reached)
 //   final_particles.csv     id, x_m, y_m, z_m, radius_m (readable as particles.csv)
 //   final_bonds.csv         i, j, radius_m, broken, break_time_s, break_mode
 #pragma once

@@ -1,7 +1,8 @@
 // From a checked case to a finished run, shared by `ibond run`, `ibond compare` and the tests:
 //   agglomerate (io/agglomerate_input.hpp) -> Setup (io/setup.hpp) -> System -> settled inertial start under a
 //   preload (settle.hpp) -> runSimulation, optionally only up to until_s (the protocol cut there: a capped run
-//   whose cost is extrapolated, `ibond compare --explicit-until-s`).
+//   whose cost is extrapolated, `ibond compare --explicit-until-s`), or until a wall-time budget is spent (`ibond run
+//   --wall-time-limit-s`: the protocol is then cut at the time reached).
 #pragma once
 #include <limits>
 #include <memory>
@@ -31,6 +32,11 @@ struct CaseRun {
 std::vector<Segment> cutProtocol(const std::vector<Segment>& segments, double until_s);
 
 /// Builds and runs case c (progress on stderr unless quiet); until_s: stop there (inf: the whole protocol).
-CaseRun runCase(const Case& c, bool quiet, double until_s = std::numeric_limits<double>::infinity());
+/// wall_time_limit_s: a wall-time budget counted from wall_start_s (a wallClock() value; NaN: this call), which
+/// includes building the agglomerate and the system; once spent, the run stops cleanly after the current step
+/// (RunSettings::wall_deadline), the protocol is cut at the time reached and the result says so (stopped_at_s).
+CaseRun runCase(const Case& c, bool quiet, double until_s = std::numeric_limits<double>::infinity(),
+                double wall_time_limit_s = std::numeric_limits<double>::infinity(),
+                double wall_start_s = std::numeric_limits<double>::quiet_NaN());
 
 }  // namespace ibond

@@ -70,6 +70,7 @@ class Runner {
 
   RunResult run() {
     const double w0 = wallClock();
+    run_wall0_ = w0;
     double t = segs_[0].t_start;
     if (relaxer_ && sys_.plate().displacement(t) > 0) settle(t);
     if (!s_.start_state.empty()) initial_energy_ = storedEnergy(t, y_.data());
@@ -82,6 +83,7 @@ class Runner {
         reinit(t, restartStep(integ_->lastStep()));
       }
       runSegment(k, t);
+      if (!std::isnan(R_.stopped_at_s)) break;  // the wall-time budget is spent
     }
     closePending();
     R_.final_state = y_;
@@ -206,7 +208,17 @@ class Runner {
       }
       progress(t);
       if (status == Integrator::Status::StopTime) return;
+      if (wallClock() >= s_.wall_deadline) return stopAtDeadline(t);
     }
+  }
+
+  /// The wall-time budget is spent at protocol time t (after an accepted step): the state reached becomes the last
+  /// sample and the run ends there (RunSettings::wall_deadline).
+  void stopAtDeadline(double t) {
+    integ_->interpolateQuadratures(t, q_.data());
+    if (R_.samples.empty() || R_.samples.back().t < t) record(t, y_.data(), q_.data());
+    R_.stopped_at_s = t;
+    if (s_.progress) std::fprintf(stderr, "ibond: wall-time budget spent: stopped at t = %.6g s\n", t);
   }
 
   void noteStep(double t) {
@@ -219,9 +231,9 @@ class Runner {
       throw SolverError("more than solver.max_steps = " + std::to_string(s_.solver.max_steps) + " integrator steps");
     const double h = integ_->lastStep();
     if (explicit_) {  // no error estimate to attribute; a thinned step log
-      if (nst % kExplicitStepLogStride == 0) R_.step_log.push_back({t, h, 0, 0});
+      if (nst % kExplicitStepLogStride == 0) R_.step_log.push_back({t, h, 0, 0, wallClock() - run_wall0_});
     } else {
-      R_.step_log.push_back({t, h, st.newton_conv_fails, st.err_test_fails});
+      R_.step_log.push_back({t, h, st.newton_conv_fails, st.err_test_fails, wallClock() - run_wall0_});
       noteLimiter();
     }
     if (pending_) {
@@ -574,6 +586,7 @@ class Runner {
   long last_nst_ = 0;
   std::optional<EventCost> pending_;
   double pending_h_ = 0, pending_wall0_ = 0, last_progress_ = 0, start_wall_ = 0;
+  double run_wall0_ = 0;  // wallClock() at the start of run() (steps.csv wall_s)
 };
 
 }  // namespace

@@ -90,10 +90,12 @@ struct StepLimiters {
   std::vector<long> per_particle;  ///< counts by particle index (position/rotation/velocity components)
 };
 
-/// One accepted step: the time reached, its size and the failure counters so far (steps.csv).
+/// One accepted step: the time reached, its size, the failure counters so far and the wall time since the start of
+/// the run (steps.csv; the cost along the protocol, e.g. for scripts/bench's scaling variant).
 struct StepRecord {
   double t = 0, h = 0;
   long newton_conv_fails = 0, err_test_fails = 0;
+  double wall_s = 0;
 };
 
 struct RunResult {
@@ -121,6 +123,14 @@ struct RunResult {
   long neighbour_restarts = 0;  ///< of which changed the candidates (new layout, integrator re-created)
   long pair_candidates_initial = 0, pair_candidates_final = 0, pair_candidates_max = 0;  ///< sphere–sphere candidates
   StepLimiters limiters;
+  /// Wall-time budget (RunSettings::wall_deadline): the protocol time at which the run stopped because the budget
+  /// was spent (NaN: the protocol was run to its end). The outputs then cover [t0, stopped_at_s].
+  double stopped_at_s = std::numeric_limits<double>::quiet_NaN();
+  double wall_time_limit_s = std::numeric_limits<double>::infinity();  ///< the budget given (inf: none) [s]
+  /// The whole protocol (case_run.cpp; for the fraction reached when stopped): its end time [s] and the largest
+  /// commanded plate displacement [m].
+  double protocol_end_s = std::numeric_limits<double>::quiet_NaN();
+  double protocol_max_displacement_m = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct RunSettings {
@@ -129,6 +139,10 @@ struct RunSettings {
   bool progress = false;  ///< progress lines on stderr
   /// Start state (settle.hpp: the inertial mode under a preload); empty: System::initialState.
   std::vector<double> start_state;
+  /// Wall-clock time (wallClock(), sundials_handles.hpp) after which the run stops cleanly: checked after every
+  /// accepted integrator step (an event relaxation in progress finishes first); the state reached is recorded as
+  /// the last sample and RunResult::stopped_at_s is set. inf: no budget.
+  double wall_deadline = std::numeric_limits<double>::infinity();
 };
 
 RunResult runSimulation(System& sys, const std::vector<Segment>& segments, const RunSettings& s);

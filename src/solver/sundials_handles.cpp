@@ -69,9 +69,17 @@ SUNLinearSolver_ID tId(SUNLinearSolver S) { return SUNLinSolGetID(timed(S)->inne
 int tInit(SUNLinearSolver S) { return SUNLinSolInitialize(timed(S)->inner); }
 int tSetup(SUNLinearSolver S, SUNMatrix A) {
   const double t0 = wallClock();
-  const int r = SUNLinSolSetup(timed(S)->inner, A);
-  timed(S)->t->klu_setup += wallClock() - t0;
-  ++timed(S)->t->klu_factorizations;
+  SUNLinearSolver inner = timed(S)->inner;
+  const int r = SUNLinSolSetup(inner, A);
+  Timers& t = *timed(S)->t;
+  t.klu_setup += wallClock() - t0;
+  ++t.klu_factorizations;
+  if (r == 0 && SUNLinSolGetID(inner) == SUNLINEARSOLVER_KLU) {  // the factor's size (Timers)
+    if (const sun_klu_numeric* num = SUNLinSol_KLUGetNumeric(inner)) {
+      t.klu_lu_nnz_max = std::max<long>(t.klu_lu_nnz_max, long(num->lnz) + long(num->unz));
+      t.klu_offdiagonal_nnz_max = std::max<long>(t.klu_offdiagonal_nnz_max, long(num->nzoff));
+    }
+  }
   return r;
 }
 int tSolve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype tol) {

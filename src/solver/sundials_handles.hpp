@@ -6,6 +6,7 @@
 #include <sundials/sundials_linearsolver.h>
 #include <sundials/sundials_matrix.h>
 
+#include <algorithm>
 #include <memory>
 #include <string>
 
@@ -44,12 +45,18 @@ void check(int flag, const char* what, const std::string& detail = "", FlagNameF
 double wallClock();
 
 /// Wall-clock time accumulated per category [s] (used for the time split in solver_stats.json).
+/// Also the size of the largest KLU factorisation of the timed solver (KLU's numeric object after a setup): lnz + unz
+/// (KLU's counts of L and U of the diagonal blocks, each including the diagonal) and nzoff (the entries of the
+/// off-diagonal blocks of its block-triangular form), largest over the run (operator+= keeps the larger).
 struct Timers {
   double rhs = 0, jacobian = 0, klu_setup = 0, klu_solve = 0, roots = 0, events = 0;
   long klu_factorizations = 0;
+  long klu_lu_nnz_max = 0, klu_offdiagonal_nnz_max = 0;
   Timers& operator+=(const Timers& o) {
     rhs += o.rhs, jacobian += o.jacobian, klu_setup += o.klu_setup, klu_solve += o.klu_solve, roots += o.roots;
     events += o.events, klu_factorizations += o.klu_factorizations;
+    klu_lu_nnz_max = std::max(klu_lu_nnz_max, o.klu_lu_nnz_max);
+    klu_offdiagonal_nnz_max = std::max(klu_offdiagonal_nnz_max, o.klu_offdiagonal_nnz_max);
     return *this;
   }
 };
