@@ -6,7 +6,8 @@ Per size: particles, bonds, equations, Jacobian nnz, KLU factor nnz (L+U and off
 time, CPU time, peak RSS, integrator steps, Newton iterations and failures, bonds broken, steps needed after a
 breakage to regain the step size (median and mean over the breakage events: steps until h is back to half its
 value before the event), the share of the run's wall time in RHS / Jacobian assembly / KLU factorisation / KLU solve
-/ root functions / event handling, and how far the run got (protocol time and plate displacement reached over the
+/ root functions / event handling / before the first step (the settling under the preload, whose relaxation no
+timer books), and how far the run got (protocol time and plate displacement reached over the
 whole protocol, the strain reached). A run stopped by its wall-time budget has `extrapolated_process_wall_s` =
 setup + (run wall time) / (protocol time fraction reached): the cost per protocol time of the part measured, held
 constant (labelled extrapolated; the runs of the case library got more expensive after the first breakage, so this
@@ -139,6 +140,11 @@ def size_row(d, height_fraction):
         "strain_reached": height_fraction * frac_d,
         "stopped_by_budget": stopped,
     })
+    with open(os.path.join(run_dir, "steps.csv")) as f:
+        first = next(csv.DictReader(f), None)
+    # Wall time before the first accepted step: the settling under the preload (a relaxation, not in the timers).
+    row["wall_s_before_first_step"] = float(first["wall_s"]) if first else run_wall
+    row["share_before_first_step"] = row["wall_s_before_first_step"] / run_wall
     if stopped:
         row["status"] = "stopped"
         if frac_t and frac_t > 0:
@@ -259,6 +265,7 @@ ROWS = [("status", "status_text"), ("particles", "particles"), ("bonds", "bonds"
         ("— KLU factorisation", "share_klu_factorization"), ("— KLU solve", "share_klu_solve"),
         ("— root functions", "share_root_functions"),
         ("— event handling (relaxations incl. their KLU)", "share_event_handling"),
+        ("— before the first step (settling under the preload, incl. the first step)", "share_before_first_step"),
         ("load average before / after (1 min)", "load")]
 
 
