@@ -25,27 +25,17 @@
 #include "models/registry.hpp"
 #include "solver/simulation.hpp"
 #include "solver/system.hpp"
+#include "tests/verification/sphere_between_walls.hpp"
 
 namespace ibond {
 namespace {
 
-constexpr double kR = 2.5e-6;  // sphere radius [m]
-constexpr double kEp = 2e9, kNup = 0.25, kRho = 3000;
-constexpr double kEw = 200e9, kNuw = 0.3;  // pin and plate: the same steel
+using namespace sphere_walls_test;
 
 SystemConfig config(DragFrame frame, double t_relax) {
-  SystemConfig c;
-  c.mode = SolverMode::QuasiStatic;
+  SystemConfig c = wallConfig();
   c.drag_frame = frame;
   c.relaxation_time_s = t_relax;
-  c.material.density_kg_m3 = kRho;
-  c.material.youngs_modulus_Pa = kEp;
-  c.material.poisson_ratio = kNup;
-  c.bond = resolveModelParams(*findModel("bond", "elastic"), {}, "test");
-  c.contact = resolveModelParams(*findModel("contact", "hertz"), {}, "test");
-  c.pin.radius_m = 40e-6;
-  c.pin.youngs_modulus_Pa = kEw, c.pin.poisson_ratio = kNuw;
-  c.plate.youngs_modulus_Pa = kEw, c.plate.poisson_ratio = kNuw;
   return c;
 }
 
@@ -100,8 +90,7 @@ Pressed press(DragFrame frame) {
   rs.solver.atol_angle_rad = 1e-12;
   rs.samples_per_segment = 100;
   const RunResult r = runSimulation(sys, {{"load", 0.0, d_max / v, 0.0, v}}, rs);
-  const double Estar = 1.0 / ((1 - kNup * kNup) / kEp + (1 - kNuw * kNuw) / kEw);
-  const double k = 4.0 / 3.0 * Estar * std::sqrt(kR);
+  const double k = 4.0 / 3.0 * estarWall() * std::sqrt(kR);
   Pressed p;
   p.c = dragCoefficient(sys, t_relax);
   const Sample& s = r.samples.back();

@@ -25,33 +25,14 @@
 #include "models/registry.hpp"
 #include "solver/simulation.hpp"
 #include "solver/system.hpp"
+#include "tests/verification/sphere_between_walls.hpp"
 
 namespace ibond {
 namespace {
 
-constexpr double kR = 2.5e-6;
-constexpr double kEp = 2e9, kNup = 0.25, kRho = 3000;
-constexpr double kEw = 200e9, kNuw = 0.3;  // pin and plate (steel)
+using namespace sphere_walls_test;
 
-double estarWall() { return 1.0 / ((1 - kNup * kNup) / kEp + (1 - kNuw * kNuw) / kEw); }
 double hertz(double delta) { return delta > 0 ? 4.0 / 3.0 * estarWall() * std::sqrt(kR) * std::pow(delta, 1.5) : 0; }
-
-SystemConfig wallConfig() {
-  SystemConfig c;
-  c.mode = SolverMode::QuasiStatic;
-  c.material.density_kg_m3 = kRho;
-  c.material.youngs_modulus_Pa = kEp;
-  c.material.poisson_ratio = kNup;
-  c.bond = resolveModelParams(*findModel("bond", "elastic"), {}, "test");
-  c.contact = resolveModelParams(*findModel("contact", "hertz"), {}, "test");
-  c.pin.radius_m = 40e-6;
-  c.pin.youngs_modulus_Pa = kEw;
-  c.pin.poisson_ratio = kNuw;
-  c.plate.youngs_modulus_Pa = kEw;
-  c.plate.poisson_ratio = kNuw;
-  c.walls = true;
-  return c;
-}
 
 RunSettings tightSettings() {
   RunSettings rs;

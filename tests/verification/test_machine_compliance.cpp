@@ -25,29 +25,17 @@
 #include "solver/relaxation.hpp"
 #include "solver/simulation.hpp"
 #include "solver/system.hpp"
+#include "tests/verification/sphere_between_walls.hpp"
 
 namespace ibond {
 namespace {
 
-constexpr double kR = 2.5e-6;
-constexpr double kEp = 2e9, kNup = 0.25, kRho = 3000;
-constexpr double kEw = 200e9, kNuw = 0.3;
-
-double estarWall() { return 1.0 / ((1 - kNup * kNup) / kEp + (1 - kNuw * kNuw) / kEw); }
+using namespace sphere_walls_test;
 
 SystemConfig baseConfig(double compliance) {
-  SystemConfig c;
-  c.mode = SolverMode::QuasiStatic;
+  SystemConfig c = wallConfig();
   c.relaxation_time_s = 1e-10;
-  c.material = {kRho, kEp, kNup};
   c.bond = resolveModelParams(*findModel("bond", "elastic"), {{"youngs_modulus_Pa", 2e9}}, "test");
-  c.contact = resolveModelParams(*findModel("contact", "hertz"), {}, "test");
-  c.pin.radius_m = 40e-6;
-  c.pin.youngs_modulus_Pa = kEw;
-  c.pin.poisson_ratio = kNuw;
-  c.plate.youngs_modulus_Pa = kEw;
-  c.plate.poisson_ratio = kNuw;
-  c.walls = true;
   c.rig_compliance_m_per_N = compliance;
   return c;
 }
