@@ -181,6 +181,7 @@ double System::backgroundStrainRate(double t) const {
 }
 
 Vec3 System::backgroundVelocity(double t, const Vec3& x) const {
+  if (!flow_) return Vec3::Zero();  // (and no pin face height may be set: walls = false)
   return Vec3(0, 0, backgroundStrainRate(t) * (x.z() - *pin_.top_z_m));
 }
 

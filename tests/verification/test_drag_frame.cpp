@@ -4,7 +4,7 @@
 // with c = m / t_d, t_d = explicitCriticalStep()^2 / relaxation_time_s, v = dd/dt the plate speed.
 // 1. The flow itself: a free sphere between pin face and plate, touching neither: dx/dt = v_bg exactly, and the
 //    Jacobian's (z, z) entry is dv_bg,z/dz = -v / (z_plate - z_pin) (both closed form; 1e-12 relative). Without the
-//    flow (rest) dx/dt = 0.
+//    flow (rest) dx/dt = 0; nor without pin and plate (walls = false).
 // 2. A free sphere (radius R) pressed between a pin face and a plate of the same material. By symmetry its centre
 //    stays at mid-gap and moves at dz/dt = -v / 2, which is the flow's value there (z - z_pin = (z_plate - z_pin)/2):
 //      affine: no drag, F_pin = F_plate = k (d / 2)^{3/2}, k = 4/3 E* sqrt(R), for any relaxation time;
@@ -71,6 +71,22 @@ TEST(DragFrame, TheAffineFlowAndItsJacobian) {
     EXPECT_NEAR(vals[sys.pattern().slot(2, 2)], dvz, 1e-12 * v / gap);
     EXPECT_NEAR(sys.backgroundVelocity(t, Vec3(0, 0, 0)).z(), vz, 1e-12 * v);
   }
+}
+
+TEST(DragFrame, NoFlowWithoutTheWalls) {  // no pin face and plate: nothing defines the flow, dx/dt = F / c
+  SystemConfig c = config(DragFrame::Affine, 1e-7);
+  c.walls = false;
+  Agglomerate a;  // a bonded pair (one free sphere without walls or bonds has no stiffness scale for its drag)
+  a.particles = {{1, Vec3(0, 0, 0), kR}, {2, Vec3(0, 0, 2 * kR), kR}};
+  a.bonds = {{0, 1, 0.5 * kR}};
+  System sys(a, c);
+  sys.plate() = {0.0, 0.0, 1e-5};
+  std::vector<double> y(sys.size()), f(sys.size());
+  sys.initialState(y.data());
+  sys.rhs(0.1, y.data(), f.data());
+  EXPECT_EQ(f[2], 0.0);  // the bond is at its rest length: F = 0
+  EXPECT_EQ(f[8], 0.0);
+  EXPECT_EQ(sys.backgroundVelocity(0.1, Vec3(0, 0, 1e-6)).norm(), 0.0);
 }
 
 struct Pressed {
