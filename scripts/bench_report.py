@@ -1,19 +1,44 @@
-"""Tabulates runs of one case (solver_stats.json + force_displacement.csv + events.csv), one per solver variant,
-the last being the default (the reference of the ratios).
+"""The report of scripts/bench: bench/results.json and bench/results.md (written atomically), one section per benchmark
+run in this invocation, and a Targets section listing every target of issue 5 with its state and measured figure.
 
-Usage: bench_report.py CASE OUTDIR [--explicit COMPAREDIR] [--scaling SCALINGDIR] [NAME=RUNDIR ...]
---explicit: an `ibond compare --explicit-until-s` directory; its explicit steps, step size, wall time per step,
-extrapolated cost of the whole protocol and the ratio to the implicit run of that compare (measured in one run)
-become the "explicit" section.
---scaling: the directory of scripts/bench_scaling (one <N>/ per size, with run.json and run/); becomes the "scaling"
-section (scripts/bench_scaling_report.py: per size the measured quantities, the extrapolation of a run stopped by its
-budget, marked as such, the fitted exponent of wall time vs N, and the targets of issue 5).
-Rows: wall time [s], steps, Newton convergence failures, error-test failures, KLU factorisations (integrator +
-event relaxations), median step [s] and its ratio to the explicit critical step, steps and wall time per
-breakage event (median), bonds broken, peak force [N], energy balance error (fraction of the plate work), and the
-RMS difference [N] of each plate-force curve from the default's over the samples before the first breakage
-(where all follow the same path; after it the cascade is path dependent). Writes OUTDIR/results.json and
-OUTDIR/results.md atomically.
+Usage: bench_report.py CASE OUTDIR [--real-speed COMPAREDIR] [--equal-accuracy COMPAREDIR]
+                       [--peer NAME=RUNDIR=YADEDIR ...] [--scaling SCALINGDIR] [NAME=RUNDIR ...]
+Sections:
+- solver variants (NAME=RUNDIR, runs of CASE, the last being the default and the reference of the ratios). Rows:
+  wall time [s], steps, Newton convergence failures, error-test failures, KLU factorisations (integrator + event
+  relaxations), median step [s] and its ratio to the explicit critical step, steps and wall time per breakage event
+  (median), bonds broken, peak force [N], energy balance error (fraction of the plate work), and the RMS difference
+  of each plate-force curve from the default's over the samples before the first breakage (where all follow the same
+  path; after it the cascade is path dependent), over the default's peak force.
+- real_speed (--real-speed, issue 5 benchmark 1; also accepted as --explicit): an `ibond compare --explicit-until-s`
+  directory of the default case: the implicit run to the end (measured), the explicit run's steps, step size, wall
+  time per step, its steps and wall time of the whole protocol (extrapolated from the capped run, labelled so) and
+  the ratio explicit / implicit; plus the cost per Newton iteration of the implicit run (below).
+- equal_accuracy (--equal-accuracy, benchmark 2): an `ibond compare` directory with both runs to the end: RMS force
+  difference over the peak (compare.json: on the implicit samples, over the implicit peak; also over the explicit
+  peak), largest difference, broken bonds in the same order, wall times and their ratio explicit / implicit.
+- peer (--peer, benchmark 4): per peer-yade set an ibond run against Yade's recorded settings and cost (YADEDIR/
+  meta.json, curve.csv): ibond's run wall time, steps and wall time per step; Yade's to the displacement the ibond
+  run reached: measured (meta.json wall_s_protocol, steps_total) when ibond ran Yade's whole stroke, otherwise
+  derived: Yade's steps to that displacement (t = d / v at its constant plate speed, over its dt) times its measured
+  mean wall time per step (labelled derived); the initial stiffness and the pre-peak RMS difference of
+  scripts/peer_yade_compare.py (k_init: least-squares slope over d <= 2 um and d <= the displacement ibond reached,
+  for both codes).
+- scaling (--scaling, benchmark 3): scripts/bench_scaling_report.py.
+Each COMPAREDIR / RUNDIR made by scripts/bench holds run.json (GNU time of the whole process: wall, user and system
+CPU [s], peak RSS [bytes], load average before and after); the report carries it and flags runs taken under load
+(a 1-minute load average before or after the run above 1, the most the single-threaded bench accounts for itself).
+
+Cost per Newton iteration (issue 5: "<= 2x the KLU refactor + solve time"), from the implicit run's
+solver_stats.json: c = wall / newton_iterations (the whole run, event handling included, over the integrator's
+Newton iterations) against k = (klu_factorization + klu_solve) / newton_iterations, the KLU time the integrator
+actually spent per Newton iteration (its KLU factorisations, the preconditioner's on the GMRES path, and its KLU
+solves); the ratio c / k = wall / KLU time is the figure compared with 2. The event relaxations' own KLU work is
+inside event_handling, not inside the KLU timers, so the ratio is also given without the event handling
+((wall - event_handling) / KLU time, the integrator alone). For reference the mean time of one integrator
+factorisation (klu_factorization / integrator_klu_factorizations) and c over it: with factorisations kept over several
+Newton iterations an iteration can cost less than one refactorisation, so that reading of the target says little.
+Units: seconds, bytes, newtons, metres, N/m; counts are plain numbers; fractions are plain ratios.
 """
 import csv
 import json
@@ -22,6 +47,13 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import bench_scaling_report  # noqa: E402
+import peer_yade_compare  # noqa: E402
+
+# Issue 5, "Targets" (the thresholds are the issue's)
+REAL_SPEED_RATIO_MIN = 1e4
+EQUAL_ACCURACY_RMS_MAX = 0.01
+EQUAL_ACCURACY_RATIO_MIN = 10.0
+NEWTON_COST_OVER_KLU_MAX = 2.0
 
 
 def load(d):
@@ -63,75 +95,341 @@ def rms_before_break(a, b):
     return (sum(v * v for v in d) / len(d)) ** 0.5 if d else float("nan")
 
 
+def process(d):
+    """run.json of scripts/bench's GNU time wrapper (None if absent), with the CPU time and the load flag."""
+    f = os.path.join(d, "run.json")
+    if not os.path.exists(f):
+        return None
+    with open(f) as fh:
+        p = json.load(fh)
+    p["cpu_s"] = p["cpu_user_s"] + p["cpu_system_s"]
+    # ibond is single-threaded and scripts/bench runs one thing at a time, so the bench itself accounts for at most 1
+    # of the 1-minute load average (before a run: the previous one's; after it: its own); above that another job ran.
+    p["under_load"] = max(p["load_average_before"][0], p["load_average_after"][0]) > 1
+    p["cpu_over_wall"] = p["cpu_s"] / p["process_wall_s"] if p["process_wall_s"] > 0 else None
+    return p
+
+
+def newton_cost(s):
+    """Cost per Newton iteration against the KLU time (module docstring), from one run's solver_stats.json."""
+    t, c = s["time_s"], s["integrator_counters"]
+    it = c["newton_iterations"]
+    klu = t["klu_factorization"] + t["klu_solve"]
+    nf = t["integrator_klu_factorizations"]
+    out = {"wall_s": t["wall"], "newton_iterations": it, "klu_factorization_s": t["klu_factorization"],
+           "klu_solve_s": t["klu_solve"], "event_handling_s": t["event_handling"],
+           "integrator_klu_factorizations": nf, "steps": c["steps"],
+           "wall_s_per_newton_iteration": t["wall"] / it if it else None,
+           "klu_s_per_newton_iteration": klu / it if it else None,
+           "newton_cost_over_klu": t["wall"] / klu if klu > 0 else None,
+           "newton_cost_over_klu_without_event_handling": (t["wall"] - t["event_handling"]) / klu if klu > 0 else None,
+           "newton_iterations_per_factorization": it / nf if nf else None,
+           "factorizations_per_step": nf / c["steps"] if c["steps"] else None,
+           "klu_s_per_factorization": t["klu_factorization"] / nf if nf else None}
+    out["wall_s_per_newton_iteration_over_one_factorization"] = (
+        out["wall_s_per_newton_iteration"] / out["klu_s_per_factorization"]
+        if out["wall_s_per_newton_iteration"] and out["klu_s_per_factorization"] else None)
+    return out
+
+
+def compare_section(d):
+    with open(os.path.join(d, "compare.json")) as f:
+        c = json.load(f)
+    keys = {"implicit": ["integrator", "mode", "wall_s", "steps", "peak_force_N", "bonds_broken"],
+            "explicit": ["steps", "simulated_until_s", "wall_s", "protocol_end_s", "steps_whole_protocol",
+                         "wall_s_whole_protocol", "wall_s_whole_protocol_extrapolated", "peak_force_N",
+                         "bonds_broken"]}
+    out = {"case": c["case"]}
+    out.update({f"{side}_{k}": c[side][k] for side, ks in keys.items() for k in ks})
+    out.update({f"explicit_{k}": v for k, v in c["explicit"]["explicit"].items() if k != "scheme"})
+    out["wall_time_ratio_explicit_over_implicit"] = c["wall_time_ratio_explicit_over_implicit"]
+    out["extrapolated"] = c["wall_time_ratio_extrapolated"]
+    return c, out
+
+
+def real_speed_section(d):
+    _, out = compare_section(d)
+    with open(os.path.join(d, "implicit", "solver_stats.json")) as f:
+        out["implicit_newton_cost"] = newton_cost(json.load(f))
+    out["process"] = process(d)
+    return out
+
+
+def equal_accuracy_section(d):
+    c, out = compare_section(d)
+    diff = c["difference"]
+    out.update({"rms_force_difference_over_implicit_peak": diff["rms_force_over_implicit_peak"],
+                "rms_force_difference_over_explicit_peak":
+                    diff["rms_force_over_implicit_peak"] * c["implicit"]["peak_force_N"] / c["explicit"]["peak_force_N"],
+                "max_force_difference_over_implicit_peak": diff["max_force_over_implicit_peak"],
+                "compared_samples": diff["samples"], "compared_until_s": diff["compared_until_s"],
+                "broken_bonds_compared": diff["broken_bonds_first_k"],
+                "broken_bonds_same_order_prefix": diff["broken_bonds_same_order_prefix"]})
+    out["process"] = process(d)
+    return out
+
+
+def yade_cost_to(yade_dir, d_m):
+    """Yade's steps and loading wall time to plate displacement d_m: measured when d_m is its whole stroke, otherwise
+    derived from its constant plate speed, time step and measured mean wall time per step."""
+    with open(os.path.join(yade_dir, "meta.json")) as f:
+        m = json.load(f)
+    seg = m["protocol"]["segments"][0]
+    v, dt = seg["speed_m_s"], m["solver"]["dt_s"]
+    d_end = seg["end_displacement_m"]
+    out = {"yade_version": m["yade_version"], "threads": m["threads"], "dt_s": dt, "plate_speed_m_s": v,
+           "stroke_m": d_end, "steps_whole_stroke": m["steps_total"], "wall_s_whole_stroke": m["wall_s_protocol"],
+           "process_wall_s_whole_stroke": m["process_wall_s"], "wall_s_per_step": m["s_per_step"],
+           "peak_rss_bytes": 1024 * m["peak_rss_kB"], "command": m["command"]}
+    if d_m >= d_end * (1 - 1e-3):  # the whole stroke (the last ibond sample may stop a hair short of it)
+        out.update({"to_displacement_m": d_end, "steps": m["steps_total"], "wall_s": m["wall_s_protocol"],
+                    "derived": False})
+    else:
+        steps = d_m / v / dt
+        out.update({"to_displacement_m": d_m, "steps": steps, "wall_s": steps * m["s_per_step"], "derived": True})
+    return out
+
+
+def peer_section(spec):
+    name, run, yade = spec.split("=", 2)
+    with open(os.path.join(run, "solver_stats.json")) as f:
+        s = json.load(f)
+    y, yd, yF = peer_yade_compare.yade_numbers(yade)
+    n, d, _ = peer_yade_compare.ibond_numbers(run, yd, yF, y)
+    steps = s["integrator_counters"]["steps"]
+    wall = s["time_s"]["wall"]
+    # Yade's initial stiffness over the same window: its curve up to the displacement ibond reached (the short
+    # variants stop inside the 2 um window of scripts/peer_yade_compare.py).
+    y_reach = [(a, b) for a, b in zip(yd, yF) if a <= d[-1] * (1 + 1e-9)]
+    y_k = peer_yade_compare.key_numbers([a for a, _ in y_reach], [b for _, b in y_reach])["k_init_N_per_m"]
+    yc = yade_cost_to(yade, d[-1])
+    return {"set": name, "run_dir": run, "yade_dir": yade, "case": s["case"], "particles": s["particles"],
+            "bonds": s["bonds"], "integrator": s["integrator"], "mode": s["mode"],
+            "to_displacement_m": d[-1], "ibond_wall_s": wall, "ibond_steps": steps,
+            "ibond_wall_s_per_step": wall / steps if steps else None,
+            "ibond_initial_stiffness_N_per_m": n["k_init_N_per_m"],
+            "yade_initial_stiffness_N_per_m": y_k,
+            "rms_force_difference_pre_peak_over_yade_peak": n["rms_pre_peak_over_yade_peak"],
+            "yade": yc, "ibond_wall_over_yade_wall": wall / yc["wall_s"],
+            "ibond_steps_over_yade_steps": steps / yc["steps"],
+            "process": process(run)}
+
+
 def fmt(v):
+    if isinstance(v, bool):
+        return "yes" if v else "no"
+    if v is None:
+        return "—"
     return f"{v:.4g}" if isinstance(v, float) else str(v)
 
 
-def explicit_section(d):
-    with open(os.path.join(d, "compare.json")) as f:
-        c = json.load(f)
-    keys = {"implicit": ["integrator", "mode", "wall_s"],
-            "explicit": ["steps", "simulated_until_s", "wall_s", "protocol_end_s", "steps_whole_protocol",
-                         "wall_s_whole_protocol", "wall_s_whole_protocol_extrapolated"]}
-    out = {f"{side}_{k}": c[side][k] for side, ks in keys.items() for k in ks}
-    out.update({f"explicit_{k}": v for k, v in c["explicit"]["explicit"].items() if k != "scheme"})
-    out["real_speed_ratio_explicit_over_implicit"] = c["wall_time_ratio_explicit_over_implicit"]
-    out["extrapolated"] = c["wall_time_ratio_extrapolated"]
-    return out
+def process_text(p):
+    if not p:
+        return "no run.json (not run by scripts/bench)"
+    return (f"process (GNU time): {p['process_wall_s']:.4g} s wall, {p['cpu_user_s']:.4g} + {p['cpu_system_s']:.3g} s "
+            f"user + system CPU ({fmt(p['cpu_over_wall'])} of the wall time), peak RSS {p['max_rss_bytes'] / 2 ** 20:.0f} MiB, started {p['start_utc']}, "
+            f"load average {p['load_average_before'][0]} before / {p['load_average_after'][0]} after"
+            + (" — **taken under load** (another job shared the cores: the wall times are upper bounds, "
+               "the CPU time is the run's own)" if p["under_load"] else ""))
+
+
+def state(reached):
+    return {True: "reached", False: "not reached", None: "not run"}[reached]
+
+
+def targets(res):
+    """Every target of issue 5 with its state and the measured figure (module docstring for the definitions)."""
+    T = []
+    rs, ea, sc = res.get("real_speed"), res.get("equal_accuracy"), res.get("scaling")
+    t = {"target": f"real-speed default case >= {REAL_SPEED_RATIO_MIN:.0e}x faster than explicit on the same machine",
+         "benchmark": "real-speed"}
+    if rs:
+        r = rs["wall_time_ratio_explicit_over_implicit"]
+        ex = " (**extrapolated**: explicit run to " + f"{rs['explicit_simulated_until_s']:.3g} s of " \
+             f"{rs['explicit_protocol_end_s']:.3g} s)" if rs["extrapolated"] else " (measured)"
+        t.update(reached=r >= REAL_SPEED_RATIO_MIN, extrapolated=rs["extrapolated"], value=r,
+                 figure=f"{r:.3g}x{ex}: explicit {rs['explicit_wall_s_whole_protocol']:.3g} s for the whole protocol, "
+                        f"implicit {rs['implicit_wall_s']:.4g} s measured")
+    else:
+        t.update(reached=None, figure="real-speed not run in this invocation")
+    T.append(t)
+    t = {"target": f"equal accuracy: implicit curve within {100 * EQUAL_ACCURACY_RMS_MAX:g} % RMS of the peak of the "
+                   "explicit one", "benchmark": "equal-accuracy"}
+    t2 = {"target": f"at equal accuracy >= {EQUAL_ACCURACY_RATIO_MIN:g}x faster than explicit",
+          "benchmark": "equal-accuracy"}
+    if ea:
+        e = ea["rms_force_difference_over_explicit_peak"]
+        t.update(reached=e <= EQUAL_ACCURACY_RMS_MAX, value=e,
+                 figure=f"RMS {e:.2g} of the explicit peak (measured; {ea['broken_bonds_same_order_prefix']} of the "
+                        f"first {ea['broken_bonds_compared']} broken bonds in the same order)")
+        r = ea["wall_time_ratio_explicit_over_implicit"]
+        t2.update(reached=r >= EQUAL_ACCURACY_RATIO_MIN and e <= EQUAL_ACCURACY_RMS_MAX, value=r,
+                  figure=f"{r:.3g}x (measured: explicit {ea['explicit_wall_s']:.3g} s, implicit "
+                         f"{ea['implicit_integrator']} {ea['implicit_wall_s']:.3g} s)")
+    else:
+        t.update(reached=None, figure="equal-accuracy not run in this invocation")
+        t2.update(reached=None, figure="equal-accuracy not run in this invocation")
+    T += [t, t2]
+    if sc:
+        for st in sc["targets"]:
+            lim = f"<= {st['wall_s_max']:.0f} s" + (f" and <= {st['peak_rss_bytes_max'] / 2 ** 30:.0f} GiB"
+                                                   if st["peak_rss_bytes_max"] else "")
+            T.append({"target": f"N = {st['particles']} real-speed compression to {100 * sc['target_strain']:.3g} % "
+                                f"strain {lim}, on 2 cores", "benchmark": "scaling", "reached": st["reached"],
+                      "figure": st["figure"]})
+    else:
+        for n, lim in ((10000, "<= 120 s"), (100000, "<= 1800 s and <= 8 GiB")):
+            T.append({"target": f"N = {n} real-speed compression to 20 % strain {lim}, on 2 cores",
+                      "benchmark": "scaling", "reached": None, "figure": "scaling not run in this invocation"})
+    t = {"target": f"cost per Newton iteration <= {NEWTON_COST_OVER_KLU_MAX:g}x the KLU refactor + solve time "
+                   "(default case, implicit run of real-speed)", "benchmark": "real-speed"}
+    if rs:
+        nc = rs["implicit_newton_cost"]
+        q = nc["newton_cost_over_klu"]
+        t.update(reached=q is not None and q <= NEWTON_COST_OVER_KLU_MAX, value=q,
+                 figure=f"{fmt(q)}x (measured: {1e3 * nc['wall_s_per_newton_iteration']:.3g} ms of wall time per "
+                        f"Newton iteration against {1e3 * nc['klu_s_per_newton_iteration']:.3g} ms of KLU factorisation "
+                        f"+ solve per iteration; {fmt(nc['newton_cost_over_klu_without_event_handling'])}x without the "
+                        "event handling, whose relaxations' KLU the KLU timers do not count; one factorisation "
+                        f"{1e3 * nc['klu_s_per_factorization']:.3g} ms, kept over "
+                        f"{nc['newton_iterations_per_factorization']:.3g} Newton iterations on average)")
+    else:
+        t.update(reached=None, figure="real-speed not run in this invocation")
+    T.append(t)
+    t = {"target": "Jacobian evaluations / factorisations as few as the integrator's heuristics allow (msbp/dgmax "
+                   "tuned, symbolic analysis reused)", "benchmark": "real-speed", "reached": None,
+         "state": "partly: symbolic analysis reused between neighbour-list rebuilds; the GMRES path keeps its KLU "
+                  "preconditioner while c_j stays within x100 (README 'Linear algebra'); msbp/dgmax (CVODES' "
+                  "heuristics) not tuned; no numeric target to mark"}
+    if rs:
+        nc = rs["implicit_newton_cost"]
+        t["figure"] = (f"{nc['integrator_klu_factorizations']} integrator factorisations for {nc['steps']} steps and "
+                       f"{nc['newton_iterations']} Newton iterations (measured)")
+    else:
+        t["figure"] = "real-speed not run in this invocation"
+    T.append(t)
+    for what, st in (
+            ("KLU with AMD ordering", "used (every direct factorisation)"),
+            ("supernodal CHOLMOD / UMFPACK with METIS nested dissection behind a custom SUNLinearSolver",
+             "not tried as a SUNLinearSolver (one factorisation of the N = 1000 matrix timed offline, README "
+             "'Linear algebra')"),
+            ("Newton system reduced to the position/rotation block (Schur complement)", "not tried"),
+            ("Jacobian / factorisation reuse across steps", "implemented (the GMRES path keeps its KLU factorisation)"),
+            ("SPGMR with a preconditioner", "implemented with the kept KLU factorisation as the preconditioner "
+                                            "(linear_solver gmres; auto from 10^4 equations)"),
+            ("block-Jacobi, incomplete-factorisation or algebraic-multigrid (hypre) preconditioner", "not tried"),
+            ("threads for RHS / Jacobian assembly", "not tried (single-threaded)")):
+        T.append({"target": f"factorisation floor: {what}", "benchmark": None, "reached": None, "state": st,
+                  "figure": ""})
+    for t in T:
+        t.setdefault("state", state(t["reached"]) + (" (extrapolated)" if t.get("extrapolated") else ""))
+    return T
+
+
+def markdown_targets(T):
+    md = ["## Targets (issue 5)", ""]
+    for t in T:
+        md.append(f"- {t['target']}: **{t['state']}**" + (f" — {t['figure']}" if t.get("figure") else ""))
+    md.append("")
+    return md
 
 
 def main():
     case_file, out = sys.argv[1:3]
     args = sys.argv[3:]
-    explicit = scaling = None
-    explicit_dir = None
-    while args[:1] in (["--explicit"], ["--scaling"]):
-        if args[0] == "--explicit":
-            explicit_dir = args[1]
-            explicit = explicit_section(explicit_dir)
+    res = {"machine": bench_scaling_report.machine()}
+    peers = []
+    opts = ("--explicit", "--real-speed", "--equal-accuracy", "--peer", "--scaling")
+    while args[:1] and args[0] in opts:
+        if len(args) < 2:
+            sys.exit(f"bench_report: {args[0]} needs a value")
+        o, v = args[:2]
+        if o in ("--explicit", "--real-speed"):
+            res["real_speed"] = real_speed_section(v)
+        elif o == "--equal-accuracy":
+            res["equal_accuracy"] = equal_accuracy_section(v)
+        elif o == "--peer":
+            peers.append(peer_section(v))
         else:
-            scaling = bench_scaling_report.section(args[1])
+            res["scaling"] = bench_scaling_report.section(v)
         args = args[2:]
+    if peers:
+        res["peer"] = peers
+    m = res["machine"]
+    md = ["# Benchmark (scripts/bench)", "",
+          f"Machine: {m['nproc']} cores (`nproc`), CPU {m['cpu_model']} (/proc/cpuinfo), kernel {m['kernel']}.", ""]
     runs = [arg.split("=", 1) for arg in args]
-    if not runs and explicit_dir:  # the explicit section only: the compare's implicit run is the reference
-        runs = [["implicit", os.path.join(explicit_dir, "implicit")]]
-    if not runs:  # the scaling section only
-        res = {"scaling": scaling}
-        md = ["# Benchmark (scripts/bench)", ""] + bench_scaling_report.markdown(scaling)
-        write(out, res, md)
-        return
-    loaded = {name: load(d) for name, d in runs}
-    names = [name for name, _ in runs]
-    ref = names[-1]
-    rows = {n: row(loaded[n][0]) for n in names}
-    R = rows[ref]
-    for n in names:
-        rows[n]["wall_time_ratio_over_default"] = rows[n]["wall_s"] / R["wall_s"]
-        rows[n]["step_ratio_over_default"] = rows[n]["steps"] / R["steps"]
-        rms = rms_before_break(loaded[n], loaded[ref])
-        rows[n]["pre_breakage_rms_force_difference_over_peak"] = rms / max(R["peak_force_N"], 1e-300)
-    res = {"case": case_file, "default": ref, "runs": rows}
-    if explicit:
-        res["explicit"] = explicit
-    keys = list(R.keys())
-    md = [f"# Quasi-static solver benchmark: {case_file}", "",
-          "Variants (scripts/bench): cvode = CVODES, all components under the error test; ida-no-chord = IDAS with "
-          "the slaved coordinates out of the error test, one factorisation per event-relaxation iteration; "
-          "ida-gmres = IDAS with KLU-preconditioned GMRES (factorisations kept across steps); ida = IDAS with KLU "
-          f"at every linear setup and chord steps in the event relaxation. Ratios are against `{ref}`.", "",
-          "| quantity | " + " | ".join(names) + " |", "|---" * (len(names) + 1) + "|"]
-    md += [f"| {k} | " + " | ".join(fmt(rows[n][k]) for n in names) + " |" for k in keys]
-    md.append("")
-    if explicit:
-        md += ["## Explicit integrator at the real speed (`ibond compare --explicit-until-s`)", "",
-               "Measured in one run with the case's implicit integrator; the explicit cost of the whole protocol is "
-               + ("**extrapolated** from the capped run." if explicit["extrapolated"] else "measured."), "",
-               "| quantity | value |", "|---|---|"]
-        md += [f"| {k} | {fmt(v)} |" for k, v in explicit.items()]
+    if runs:
+        loaded = {name: load(d) for name, d in runs}
+        names = [name for name, _ in runs]
+        ref = names[-1]
+        rows = {n: row(loaded[n][0]) for n in names}
+        R = rows[ref]
+        for n in names:
+            rows[n]["wall_time_ratio_over_default"] = rows[n]["wall_s"] / R["wall_s"]
+            rows[n]["step_ratio_over_default"] = rows[n]["steps"] / R["steps"]
+            rms = rms_before_break(loaded[n], loaded[ref])
+            rows[n]["pre_breakage_rms_force_difference_over_peak"] = rms / max(R["peak_force_N"], 1e-300)
+        res.update({"case": case_file, "default": ref, "runs": rows})
+        keys = list(R.keys())
+        md += [f"## Quasi-static solver variants: {case_file}", "",
+               "Variants (scripts/bench): cvode = CVODES, all components under the error test; ida-no-chord = IDAS "
+               "with the slaved coordinates out of the error test, one factorisation per event-relaxation iteration; "
+               "ida-gmres = IDAS with KLU-preconditioned GMRES (factorisations kept across steps); ida = IDAS with KLU "
+               f"at every linear setup and chord steps in the event relaxation. Ratios are against `{ref}`.", "",
+               "| quantity | " + " | ".join(names) + " |", "|---" * (len(names) + 1) + "|"]
+        md += [f"| {k} | " + " | ".join(fmt(rows[n][k]) for n in names) + " |" for k in keys]
         md.append("")
-    if scaling:
-        res["scaling"] = scaling
-        md += bench_scaling_report.markdown(scaling)
+    rs = res.get("real_speed")
+    if rs:
+        md += [f"## Real speed (benchmark 1): `ibond compare {rs['case']} --explicit-until-s`", "",
+               "The implicit run goes to the end of the protocol (measured); the explicit cost of the whole protocol "
+               "is " + ("**extrapolated** from the capped explicit run." if rs["extrapolated"] else "measured."),
+               process_text(rs["process"]) + ".", "", "| quantity | value |", "|---|---|"]
+        md += [f"| {k} | {fmt(v)} |" for k, v in rs.items() if k not in ("implicit_newton_cost", "process")]
+        md += [f"| newton_cost.{k} | {fmt(v)} |" for k, v in rs["implicit_newton_cost"].items()]
+        md.append("")
+    ea = res.get("equal_accuracy")
+    if ea:
+        md += [f"## Equal accuracy (benchmark 2): `ibond compare {ea['case']}`", "",
+               "Both integrators to the end (measured). " + process_text(ea["process"]) + ".", "",
+               "| quantity | value |", "|---|---|"]
+        md += [f"| {k} | {fmt(v)} |" for k, v in ea.items() if k != "process"]
+        md.append("")
+    if peers:
+        md += ["## Peer (benchmark 4): the peer-yade sets against Yade's recorded cost", "",
+               "ibond runs the cases' own integrator (explicit, inertial, Yade's plate speed). Yade's cost is its "
+               "recorded loading wall time (meta.json `wall_s_protocol`, 1 thread, the same machine class) when ibond "
+               "ran its whole stroke; otherwise **derived**: its steps to the same displacement times its measured "
+               "mean wall time per step. `n1000_short` is the **short variant** of n1000 (loaded to 1.5 µm).", "",
+               "| quantity | " + " | ".join(p["set"] for p in peers) + " |", "|---" * (len(peers) + 1) + "|"]
+        prow = [("particles / bonds", lambda p: f"{p['particles']} / {p['bonds']}"),
+                ("loaded to displacement [m]", lambda p: fmt(p["to_displacement_m"])),
+                ("ibond integrator (mode)", lambda p: f"{p['integrator']} ({p['mode']})"),
+                ("ibond wall time [s] / steps / wall per step [s]",
+                 lambda p: f"{fmt(p['ibond_wall_s'])} / {p['ibond_steps']} / {fmt(p['ibond_wall_s_per_step'])}"),
+                ("ibond process CPU user + system [s]",
+                 lambda p: f"{fmt(p['process']['cpu_s'])}" if p["process"] else "—"),
+                ("ibond run under load", lambda p: fmt(p["process"]["under_load"]) if p["process"] else "—"),
+                ("Yade wall time [s] / steps to the same displacement",
+                 lambda p: f"{fmt(p['yade']['wall_s'])} / {fmt(float(p['yade']['steps']))}"
+                           + (" (**derived**)" if p["yade"]["derived"] else " (measured)")),
+                ("Yade wall per step [s] (measured mean) / whole stroke wall [s] (measured)",
+                 lambda p: f"{fmt(p['yade']['wall_s_per_step'])} / {fmt(p['yade']['wall_s_whole_stroke'])}"),
+                ("wall time ibond / Yade", lambda p: fmt(p["ibond_wall_over_yade_wall"])),
+                ("steps ibond / Yade", lambda p: fmt(p["ibond_steps_over_yade_steps"])),
+                ("initial stiffness ibond / Yade [N/m] (slope over d <= min(2 um, reached))",
+                 lambda p: f"{p['ibond_initial_stiffness_N_per_m']:.0f} / {p['yade_initial_stiffness_N_per_m']:.0f}"),
+                ("RMS force difference to Yade's peak (or the end) / Yade peak",
+                 lambda p: fmt(p["rms_force_difference_pre_peak_over_yade_peak"])),
+                ("Yade data", lambda p: p["yade_dir"])]
+        md += [f"| {label} | " + " | ".join(f(p) for p in peers) + " |" for label, f in prow]
+        md.append("")
+    sc = res.get("scaling")
+    if sc:
+        md += bench_scaling_report.markdown(sc)
+    res["targets"] = targets(res)
+    md += markdown_targets(res["targets"])
     write(out, res, md)
 
 
