@@ -309,7 +309,10 @@ def targets(res):
         t["figure"] = "real-speed not run in this invocation"
     T.append(t)
     for what, st in (
-            ("KLU with AMD ordering", "used (every direct factorisation)"),
+            ("KLU with AMD ordering", "used (the default klu_ordering)"),
+            ("KLU with METIS nested dissection (klu_ordering = metis, CHOLMOD's cholmod_l_metis as KLU's user "
+             "ordering)", "implemented, an option: measured at N = 1000 0.41 s instead of 0.62 s per factorisation, "
+                          "L+U -9 % (README 'Linear algebra')"),
             ("supernodal CHOLMOD / UMFPACK with METIS nested dissection behind a custom SUNLinearSolver",
              "not tried as a SUNLinearSolver (one factorisation of the N = 1000 matrix timed offline, README "
              "'Linear algebra')"),

@@ -115,7 +115,7 @@ std::vector<Field> solverFields(SolverInput& s) {
       integer("max_newton_iterations", closed(0, 100), s.max_newton_iterations),
       boolean("relax_at_events", s.relax_at_events),
       boolean("relaxation_chord_steps", s.relaxation_chord_steps),
-      choice<std::string>("klu_ordering", {{"amd", "amd"}, {"colamd", "colamd"}, {"natural", "natural"}},
+      choice<std::string>("klu_ordering", {{"amd", "amd"}, {"colamd", "colamd"}, {"natural", "natural"}, {"metis", "metis"}},
                           s.klu_ordering),
       choice<std::string>("linear_solver", {{"auto", "auto"}, {"klu", "klu"}, {"gmres", "gmres"}}, s.linear_solver),
       real("neighbour_skin_ratio", "1", leftOpen(0, 100), s.neighbour_skin_ratio),

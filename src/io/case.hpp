@@ -110,7 +110,7 @@ struct SolverInput {
   int max_newton_iterations = 0;           ///< per step attempt; 0: the SUNDIALS default (CVODES 3, IDAS 4), 20 on the quasi-static IDAS GMRES path
   bool relax_at_events = true;             ///< quasi-static mode: Newton relaxation after breakage
   bool relaxation_chord_steps = true;      ///< the relaxation keeps its factorisation while it converges fast
-  std::string klu_ordering = "amd";       ///< amd | colamd | natural
+  std::string klu_ordering = "amd";       ///< amd | colamd | natural | metis (nested dissection, sundials_handles.cpp)
   /// klu (direct) | gmres (KLU-preconditioned GMRES with the factorisation kept; IDAS only) | auto (gmres from
   /// kGmresAutoEquations equations on under IDAS, klu otherwise)
   std::string linear_solver = "auto";

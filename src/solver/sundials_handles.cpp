@@ -7,6 +7,10 @@
 
 #include <algorithm>
 #include <chrono>
+#include <vector>
+
+#include <cholmod.h>
+#include <klu.h>
 
 namespace ibond {
 
@@ -36,10 +40,57 @@ MatrixPtr makeSparseMatrix(const SparsePattern& p, SUNContext ctx) {
   return MatrixPtr(A);
 }
 
+namespace {
+
+// KLU's user ordering (klu_l_common::ordering = 3) by METIS nested dissection of the symmetrised pattern of each
+// BTF block, through CHOLMOD (cholmod_l_metis, postordered): KLU passes the block's pattern C (n, Cp, Ci) and takes
+// the fill-reducing permutation in Perm. Returns 0 on failure (KLU then reports KLU_INVALID), otherwise a positive
+// estimate of nnz(L) that KLU only uses to size its first allocation.
+SuiteSparse_long metisOrder(SuiteSparse_long n, SuiteSparse_long* Cp, SuiteSparse_long* Ci, SuiteSparse_long* Perm,
+                            klu_l_common*) {
+  // upper triangle of C + C' without the diagonal, column by column (sorted, duplicates removed)
+  std::vector<std::vector<SuiteSparse_long>> cols(n);
+  for (SuiteSparse_long j = 0; j < n; ++j)
+    for (SuiteSparse_long k = Cp[j]; k < Cp[j + 1]; ++k)
+      if (Ci[k] != j) cols[std::max(Ci[k], j)].push_back(std::min(Ci[k], j));
+  SuiteSparse_long nz = 0;
+  for (auto& c : cols) {
+    std::sort(c.begin(), c.end());
+    c.erase(std::unique(c.begin(), c.end()), c.end());
+    nz += SuiteSparse_long(c.size());
+  }
+  cholmod_common cc;
+  cholmod_l_start(&cc);
+  cc.print = 0;
+  cholmod_sparse* S = cholmod_l_allocate_sparse(n, n, nz, /*sorted=*/1, /*packed=*/1, /*stype=*/1, CHOLMOD_PATTERN, &cc);
+  bool ok = S != nullptr;
+  if (ok) {
+    auto* p = static_cast<SuiteSparse_long*>(S->p);
+    auto* i = static_cast<SuiteSparse_long*>(S->i);
+    p[0] = 0;
+    for (SuiteSparse_long j = 0; j < n; ++j) {
+      std::copy(cols[j].begin(), cols[j].end(), i + p[j]);
+      p[j + 1] = p[j] + SuiteSparse_long(cols[j].size());
+    }
+    ok = cholmod_l_metis(S, nullptr, 0, /*postorder=*/1, Perm, &cc) != 0;
+    cholmod_l_free_sparse(&S, &cc);
+  }
+  cholmod_l_finish(&cc);
+  return ok ? std::max<SuiteSparse_long>(1, n + 2 * nz) : 0;
+}
+
+}  // namespace
+
 LinSolPtr makeKlu(N_Vector y, SUNMatrix A, const std::string& ordering, SUNContext ctx) {
   SUNLinearSolver LS = SUNLinSol_KLU(y, A, ctx);
   if (!LS) throw SolverError("SUNLinSol_KLU failed");
   LinSolPtr owner(LS);
+  if (ordering == "metis") {  // KLU's user-function ordering; SUNLinSol_KLUSetOrdering accepts only 0-2
+    sun_klu_common* common = SUNLinSol_KLUGetCommon(LS);
+    common->ordering = 3;
+    common->user_order = metisOrder;
+    return owner;
+  }
   const int ord = ordering == "amd" ? 0 : ordering == "colamd" ? 1 : 2;  // KLU: 0 AMD, 1 COLAMD, 2 natural
   check(SUNLinSol_KLUSetOrdering(LS, ord), "SUNLinSol_KLUSetOrdering");
   return owner;
