@@ -1,4 +1,6 @@
-// Fragments at the end of a run (fragments.hpp): union-find over the intact bonds.
+// Fragments at the end of a run (fragments.hpp): union-find over the intact bonds; the contacts between fragments
+// by a backward sweep over the events, which puts each bond broken after a contact's time back before the contact
+// is looked at (bonds only break, so the fragments at time t are the components over the bonds intact at t).
 #include "io/fragments.hpp"
 
 #include <algorithm>
@@ -8,32 +10,55 @@
 #include "solver/system.hpp"
 
 namespace ibond {
+namespace {
+
+struct UnionFind {
+  std::vector<int> root;
+  explicit UnionFind(int n) : root(n) { std::iota(root.begin(), root.end(), 0); }
+  int find(int p) {
+    while (root[p] != p) p = root[p] = root[root[p]];  // path halving
+    return p;
+  }
+  void join(int a, int b) { root[find(a)] = find(b); }
+};
+
+bool isBreakage(const EventRecord& e) { return e.kind == "bond_tensile" || e.kind == "bond_shear" || e.kind == "bond_plastic"; }
+
+}  // namespace
 
 FragmentSummary fragmentSummary(const System& sys, const std::vector<EventRecord>& events) {
   const int np = sys.numParticles();
-  std::vector<int> root(np);
-  std::iota(root.begin(), root.end(), 0);
-  auto find = [&](int p) {
-    while (root[p] != p) p = root[p] = root[root[p]];  // path halving
-    return p;
-  };
+  UnionFind uf(np);
   for (int b = 0; b < sys.numBonds(); ++b)
-    if (sys.bondAlive(b)) {
-      const auto [i, j] = sys.bondEnds(b);
-      root[find(i)] = find(j);
-    }
+    if (sys.bondAlive(b)) uf.join(sys.bondEnds(b).first, sys.bondEnds(b).second);
   std::vector<int> size(np, 0);
-  for (int p = 0; p < np; ++p) ++size[find(p)];
+  for (int p = 0; p < np; ++p) ++size[uf.find(p)];
   FragmentSummary f;
   for (int p = 0; p < np; ++p)
-    if (size[p] > 0) ++f.count, f.largest_particles = std::max(f.largest_particles, size[p]), f.single_particles += size[p] == 1;
+    if (size[p] > 0) {
+      ++f.count;
+      f.largest_particles = std::max(f.largest_particles, size[p]);
+      f.single_particles += size[p] == 1;
+    }
   std::unordered_map<long, int> index;
   const std::vector<long>& ids = sys.particleIds();
   for (int p = 0; p < np; ++p) index[ids[p]] = p;
-  for (const EventRecord& e : events) {
-    if (e.kind != "contact_on" || e.target != "particle") continue;
-    const auto a = index.find(e.id_a), b = index.find(e.id_b);
-    if (a != index.end() && b != index.end() && find(a->second) != find(b->second)) ++f.contacts_between_fragments;
+  // Backward in time; at equal times the contacts first (a contact logged with a breakage came after it).
+  std::vector<std::size_t> order(events.size());
+  std::iota(order.begin(), order.end(), std::size_t(0));
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    if (events[a].t != events[b].t) return events[a].t > events[b].t;
+    return !isBreakage(events[a]) && isBreakage(events[b]);
+  });
+  for (const std::size_t k : order) {
+    const EventRecord& e = events[k];
+    if (isBreakage(e) && e.id_a >= 0 && e.id_a < sys.numBonds()) {
+      uf.join(sys.bondEnds(int(e.id_a)).first, sys.bondEnds(int(e.id_a)).second);  // intact before its breakage
+    } else if (e.kind == "contact_on" && e.target == "particle") {
+      const auto a = index.find(e.id_a), b = index.find(e.id_b);
+      if (a != index.end() && b != index.end() && uf.find(a->second) != uf.find(b->second))
+        ++f.contacts_between_fragments;
+    }
   }
   return f;
 }

@@ -1,7 +1,9 @@
 // Fragments at the end of a run (io/fragments.hpp), against a hand count: a chain 0-1-2-3 (ids 10..13) plus a
-// lone particle 4, bond 1-2 broken, gives the fragments {0, 1}, {2, 3}, {4}: 3 fragments, the largest of 2
-// particles, 1 single. Of the contact_on events, only those between different fragments count (1-2 and 3-4 here;
-// 0-1 lies within a fragment, contact_off and wall contacts are not sphere-sphere contacts made).
+// lone particle 4, bond 1 (particles 1-2) broken at t = 2, gives the fragments {0, 1}, {2, 3}, {4}: 3 fragments,
+// the largest of 2 particles, 1 single. A contact_on counts when its particles were in different fragments at its
+// time: 1-2 at t = 3 (after the breakage) and 3-4 at t = 1 (never bonded) count; 1-2 at t = 1 (still bonded through
+// bond 1) and 0-1 (same fragment) do not, nor contact_off or wall contacts. A contact logged at the breakage's own
+// time comes after it (the cascade's contacts).
 #include <gtest/gtest.h>
 
 #include "io/fragments.hpp"
@@ -25,25 +27,29 @@ TEST(Fragments, ComponentsOverIntactBondsAndContactsBetweenThem) {
   c.walls = false;
   System sys(a, c);
   sys.breakBond(1);
-  auto contact = [](const char* kind, long i, long j, const char* target) {
+  auto event = [](double t, const char* kind, long i, long j, const char* target) {
     EventRecord e;
-    e.kind = kind, e.id_a = i, e.id_b = j, e.target = target;
+    e.t = t, e.kind = kind, e.id_a = i, e.id_b = j, e.target = target;
     return e;
   };
-  const std::vector<EventRecord> events = {contact("contact_on", 11, 12, "particle"),
-                                           contact("contact_on", 10, 11, "particle"),
-                                           contact("contact_off", 11, 12, "particle"),
-                                           contact("contact_on", 13, 14, "particle"),
-                                           contact("contact_on", 12, -1, "pin")};
+  const std::vector<EventRecord> events = {event(1, "contact_on", 11, 12, "particle"),  // bonded then: no
+                                           event(1, "contact_on", 13, 14, "particle"),  // never bonded: yes
+                                           event(2, "bond_tensile", 1, -1, "bond"),
+                                           event(2, "contact_on", 11, 12, "particle"),  // with the breakage: yes
+                                           event(3, "contact_on", 10, 11, "particle"),  // same fragment: no
+                                           event(3, "contact_off", 11, 12, "particle"),
+                                           event(3, "contact_on", 11, 12, "particle"),  // after it: yes
+                                           event(3, "contact_on", 12, -1, "pin")};
   const FragmentSummary f = fragmentSummary(sys, events);
   EXPECT_EQ(f.count, 3);
   EXPECT_EQ(f.largest_particles, 2);
   EXPECT_EQ(f.single_particles, 1);
-  EXPECT_EQ(f.contacts_between_fragments, 2);
-  const FragmentSummary none = fragmentSummary(System(a, c), events);  // all bonds intact
-  EXPECT_EQ(none.count, 2);
-  EXPECT_EQ(none.largest_particles, 4);
-  EXPECT_EQ(none.contacts_between_fragments, 1);  // 13-14 only
+  EXPECT_EQ(f.contacts_between_fragments, 3);
+  const std::vector<EventRecord> none_broken = {events[0], events[1]};
+  const FragmentSummary whole = fragmentSummary(System(a, c), none_broken);  // all bonds intact
+  EXPECT_EQ(whole.count, 2);
+  EXPECT_EQ(whole.largest_particles, 4);
+  EXPECT_EQ(whole.contacts_between_fragments, 1);  // 13-14 only
 }
 
 }  // namespace
