@@ -14,7 +14,8 @@
 //    (the pin overlap grows at v/2 - e'/2, e = delta_plate - delta_pin = (c v / 2) / k' ~ 1.7 % of delta falls as
 //    delta^-1/2, so e' ~ -0.9 % of v). In the affine frame the drag loss (F . dx/dt summed over particles, F = 0
 //    here) vanishes (1e-6 of the plate work). Energy balance (plate work = contact energy + drag loss) in both
-//    frames within 1e-2 of the plate work: the quadratures run at quadrature_rtol = 1e-4 per step (integrator.hpp).
+//    frames within 1e-2 of the plate work: the quadratures' absolute tolerance (quadrature_atol = 1e-18 J,
+//    integrator.hpp) is coarse for the 6e-14 J of plate work here (measured 0.57 %; 0.043 % with 1e-24 J).
 #include <gtest/gtest.h>
 
 #include <cmath>
