@@ -8,14 +8,26 @@
 
 namespace ibond {
 
-long settleUnderPreload(Relaxer& relaxer, double t, double* y, double h_ref) {
-  const RelaxationStats rs = relaxer.relax(t, y, h_ref, 1e-2, 200);
+RelaxationStats settleOnce(Relaxer& relaxer, double t, double* y, double h_ref) {
+  return relaxer.relax(t, y, h_ref, 1e-2, 200);
+}
+
+void checkSettled(const RelaxationStats& rs) {
+  if (rs.needs_rebuild)
+    throw SolverError("settling under the preload moved a particle by half the neighbour-list skin " +
+                      std::string("(solver.neighbour_skin_ratio) more often than the list can be rebuilt; residual ") +
+                      std::to_string(rs.residual) + " after " + std::to_string(rs.iterations) + " iterations");
   // Not converged to 1e-2 but below 1: what still moves is a slow mechanism (e.g. a frictional contact creeping at
   // its cone, or a spin about the line of two point contacts) that moves no component by one error weight within
   // h_ref — the integrator resolves it like any slow drift.
   if (!rs.converged && !(rs.residual < 1.0))
     throw SolverError("settling under the preload did not converge (residual " + std::to_string(rs.residual) +
                       " after " + std::to_string(rs.iterations) + " iterations)");
+}
+
+long settleUnderPreload(Relaxer& relaxer, double t, double* y, double h_ref) {
+  const RelaxationStats rs = settleOnce(relaxer, t, y, h_ref);
+  checkSettled(rs);
   return rs.factorizations;
 }
 

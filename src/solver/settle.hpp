@@ -14,6 +14,7 @@
 
 #include "core/types.hpp"
 #include "io/case.hpp"
+#include "solver/relaxation.hpp"
 #include "solver/simulation.hpp"
 #include "solver/system.hpp"
 
@@ -21,8 +22,17 @@ namespace ibond {
 
 class Relaxer;
 
-/// Relaxes y in place to equilibrium at t under the plate position at t (both modes' settling); returns the
-/// KLU factorisations used. Throws SolverError when the relaxation does not converge.
+/// One settling relaxation of y in place to equilibrium at t under the plate position at t (tolerance 1e-2, at most
+/// 200 iterations). It stops early with needs_rebuild when a particle reaches the neighbour list's validity radius
+/// (relaxation.hpp): the quasi-static run then rebuilds the list there and settles on (Simulation's settle).
+RelaxationStats settleOnce(Relaxer& relaxer, double t, double* y, double h_ref);
+
+/// Throws SolverError when a settling did not converge: not to 1e-2 and not below 1 either (below 1 what still
+/// moves is a slow mechanism the integrator resolves), or still asking for a neighbour-list rebuild.
+void checkSettled(const RelaxationStats& rs);
+
+/// settleOnce + checkSettled without rebuilds (the inertial twin below, whose layout must stay the target's);
+/// returns the KLU factorisations used.
 long settleUnderPreload(Relaxer& relaxer, double t, double* y, double h_ref);
 
 /// State vector in the layout of `target` (the inertial system built from agglomerate and inertial_config) at

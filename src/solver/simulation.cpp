@@ -98,9 +98,18 @@ class Runner {
   }
 
  private:
-  /// Settling under the preload before t0: relax, book the settled energy as the reference of the balance.
+  /// Settling under the preload before t0: relax (rebuilding the neighbour list whenever a particle reaches its
+  /// validity radius, as at an event), book the settled energy as the reference of the balance. (The energy
+  /// released while settling is not part of the balance: it starts from the settled state.)
   void settle(double t) {
-    R_.relax_factorizations += settleUnderPreload(*relaxer_, t, y_.data(), s_.solver.max_step_s);
+    RelaxationStats rs;
+    for (int rebuilds = 0;; ++rebuilds) {
+      rs = settleOnce(*relaxer_, t, y_.data(), s_.solver.max_step_s);
+      R_.relax_factorizations += rs.factorizations;
+      if (!rs.needs_rebuild || rebuilds == kMaxRelaxationRebuilds) break;
+      rebuildNeighbours(t);
+    }
+    checkSettled(rs);
     initial_energy_ = storedEnergy(t, y_.data());
     reinit(t, 0.0);
   }

@@ -175,3 +175,39 @@ TEST(NeighbourRebuild, ContactFoundOnlyByRebuildsEqualsAnIndependentRunHertzMind
 
 }  // namespace
 }  // namespace ibond
+
+namespace ibond {
+namespace {
+
+// 3. Settling under a preload that moves a particle past the list's validity radius: the column of test 2 (A
+//    prescribed, B free 0.45 r above it, the plate 0.05 r above B), but the plate starts lowered by the preload
+//    0.51 r and the protocol only holds. The settling carries B 0.45 r down onto A, through several validity radii
+//    (skin 0.2 r: h = 0.1 r); each time the relaxation stops there, the list is rebuilt and the settling goes on
+//    (Simulation's settle; before, the run stopped with "settling under the preload did not converge"). Settled,
+//    the two Hertz contacts in series carry the analytic force of test 2 at d = 0.51 r (tolerance 1e-6: the
+//    settling converges to 1e-2 of the position weights, here 1e-18 m).
+TEST(NeighbourRebuild, SettlingUnderAPreloadRebuildsTheListOnTheWay) {
+  Agglomerate a;
+  const double gap_ab = 0.45 * kR, gap_plate = 0.05 * kR, d0 = 0.51 * kR;
+  a.particles = {{10, Vec3(0, 0, 0), kR}, {11, Vec3(0, 0, 2 * kR + gap_ab), kR}};
+  SystemConfig c = baseConfig("hertz", 0.2);
+  c.pin.top_z_m = -10 * kR;
+  c.plate_z0_m = 3 * kR + gap_ab + gap_plate;
+  c.prescribed = {1, 0};
+  c.prescribed_velocity = {Vec3::Zero(), Vec3::Zero()};
+  System sys(a, c);
+  const RunResult r = runSimulation(sys, {{"hold", 0.0, 1.0, d0, 0.0}}, tightSettings(1e-1));
+  const double Ew = effectiveModulus(kEp, kNup, kEw, kNuw), Epp = effectiveModulus(kEp, kNup, kEp, kNup);
+  const double k1 = 4.0 / 3.0 * Ew * std::sqrt(kR), k2 = 4.0 / 3.0 * Epp * std::sqrt(0.5 * kR);
+  const double s = d0 - gap_ab - gap_plate, d2 = s / (1 + std::pow(k2 / k1, 2.0 / 3.0)), F = k2 * std::pow(d2, 1.5);
+  const double F0 = r.samples.front().m.plate_force_N;
+  std::cout << "[neighbour rebuild] settling: " << r.neighbour_rebuilds << " rebuilds, plate force " << F0
+            << " N vs series Hertz " << F << " N (relative " << F0 / F - 1 << ")\n";
+  EXPECT_GE(r.neighbour_rebuilds, 2);
+  EXPECT_EQ(r.pair_candidates_final, 1);
+  EXPECT_NEAR(F0, F, 1e-6 * F);
+  EXPECT_NEAR(r.samples.back().m.plate_force_N, F, 1e-6 * F);
+}
+
+}  // namespace
+}  // namespace ibond
