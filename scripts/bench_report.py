@@ -215,6 +215,53 @@ def peer_section(spec):
             "process": process(run)}
 
 
+def kernels_section(d):
+    """Google Benchmark's JSON (tests/benchmarks/kernels.cpp) as a table per N, with UMFPACK / KLU ratios."""
+    with open(os.path.join(d, "kernels.json")) as f:
+        gb = json.load(f)
+    scale = {"ns": 1e-9, "us": 1e-6, "ms": 1e-3, "s": 1.0}
+    by_n = {}
+    for b in gb["benchmarks"]:
+        if b.get("error_occurred"):
+            sys.exit(f"bench_report: kernel {b['name']} reported an error: {b.get('error_message')}")
+        *kernel, n = b["name"].split("/")
+        e = by_n.setdefault(int(n), {"particles": int(b["particles"]), "equations": int(b["equations"]),
+                                     "jacobian_nnz": int(b["jacobian_nnz"])})
+        e["_".join(kernel) + "_s"] = b["real_time"] * scale[b["time_unit"]]
+        if "lu_nnz" in b:
+            e["_".join(kernel) + "_lu_nnz"] = int(b["lu_nnz"])
+    for e in by_n.values():
+        for k in ("Factorise", "Solve"):
+            u, kl = e.get(f"{k}_umfpack_s"), e.get(f"{k}_klu_s")
+            e[f"{k}_umfpack_over_klu"] = u / kl if u and kl else None
+        e["Jacobian_over_Rhs"] = e["Jacobian_s"] / e["Rhs_s"] if e.get("Rhs_s") else None
+        m, u = e.get("Factorise_umfpack_mmap_s"), e.get("Factorise_umfpack_s")
+        e["Factorise_umfpack_mmap_over_umfpack"] = m / u if m and u else None
+    ctx = gb.get("context", {})
+    return {"dir": d, "date": ctx.get("date"), "num_cpus": ctx.get("num_cpus"),
+            "library_build_type": ctx.get("library_build_type"), "by_particles": by_n,
+            "process": process(d)}
+
+
+def kernels_markdown(k):
+    ns = sorted(k["by_particles"])
+    md = ["## Kernels (Google Benchmark, `tests/benchmarks/kernels.cpp`)", "",
+          "One run of `build/tests/ibond_kernels` on the scaling template's start state (wall time per call; "
+          "factorisation = one refactorisation of M = J - c_j I with the kept symbolic analysis, c_j = 1e4 1/s; "
+          "umfpack_mmap = UMFPACK with glibc's default allocator settings, i.e. without keepLargeBlocksInTheHeap; "
+          f"ratios from this run). {process_text(k['process'])}.", "",
+          "| quantity | " + " | ".join(f"N = {n}" for n in ns) + " |", "|---" * (len(ns) + 1) + "|"]
+    keys = ["particles", "equations", "jacobian_nnz", "Rhs_s", "Jacobian_s", "Jacobian_over_Rhs",
+            "Factorise_klu_s", "Factorise_umfpack_s", "Factorise_umfpack_over_klu", "Factorise_umfpack_mmap_s",
+            "Factorise_umfpack_mmap_over_umfpack", "Factorise_klu_lu_nnz",
+            "Factorise_umfpack_lu_nnz", "Solve_klu_s", "Solve_umfpack_s", "Solve_umfpack_over_klu"]
+    for key in keys:
+        md.append(f"| {key} | " + " | ".join(fmt(k["by_particles"][n].get(key)) if k["by_particles"][n].get(key)
+                                             is not None else "—" for n in ns) + " |")
+    md.append("")
+    return md
+
+
 def fmt(v):
     if isinstance(v, bool):
         return "yes" if v else "no"
@@ -309,13 +356,15 @@ def targets(res):
         t["figure"] = "real-speed not run in this invocation"
     T.append(t)
     for what, st in (
-            ("KLU with AMD ordering", "used (the default klu_ordering)"),
+            ("KLU with AMD ordering", "used below 10^3 equations (sparse_lu = auto), and wherever sparse_lu = klu"),
             ("KLU with METIS nested dissection (klu_ordering = metis, CHOLMOD's cholmod_l_metis as KLU's user "
              "ordering)", "implemented, an option: measured at N = 1000 0.41 s instead of 0.62 s per factorisation, "
                           "L+U -9 % (README 'Linear algebra')"),
             ("supernodal CHOLMOD / UMFPACK with METIS nested dissection behind a custom SUNLinearSolver",
-             "not tried as a SUNLinearSolver (one factorisation of the N = 1000 matrix timed offline, README "
-             "'Linear algebra')"),
+             "UMFPACK implemented (sparse_lu = umfpack; auto from 10^3 equations; OpenBLAS; the factor's memory kept "
+             "in the heap): kernel benchmark 0.84x KLU's refactorisation time at N = 150, 0.19x at N = 1000, 12.4 s "
+             "at N = 10^4 where one KLU factorisation did not end in 6 min (README 'Linear algebra'; the kernels "
+             "variant measures it in its own run); CHOLMOD not tried (the Newton matrices are not symmetric)"),
             ("Newton system reduced to the position/rotation block (Schur complement)", "not tried"),
             ("Jacobian / factorisation reuse across steps", "implemented (the GMRES path keeps its KLU factorisation)"),
             ("SPGMR with a preconditioner", "implemented with the kept KLU factorisation as the preconditioner "
@@ -342,7 +391,7 @@ def main():
     args = sys.argv[3:]
     res = {"machine": bench_scaling_report.machine()}
     peers = []
-    opts = ("--explicit", "--real-speed", "--equal-accuracy", "--peer", "--scaling")
+    opts = ("--explicit", "--real-speed", "--equal-accuracy", "--peer", "--kernels", "--scaling")
     while args[:1] and args[0] in opts:
         if len(args) < 2:
             sys.exit(f"bench_report: {args[0]} needs a value")
@@ -353,6 +402,8 @@ def main():
             res["equal_accuracy"] = equal_accuracy_section(v)
         elif o == "--peer":
             peers.append(peer_section(v))
+        elif o == "--kernels":
+            res["kernels"] = kernels_section(v)
         else:
             res["scaling"] = bench_scaling_report.section(v)
         args = args[2:]
@@ -428,6 +479,8 @@ def main():
                 ("Yade data", lambda p: p["yade_dir"])]
         md += [f"| {label} | " + " | ".join(f(p) for p in peers) + " |" for label, f in prow]
         md.append("")
+    if res.get("kernels"):
+        md += kernels_markdown(res["kernels"])
     sc = res.get("scaling")
     if sc:
         md += bench_scaling_report.markdown(sc)

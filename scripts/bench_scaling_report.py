@@ -117,6 +117,7 @@ def size_row(d, height_fraction):
     stopped = bool(wl["stopped"])
     row.update({
         "particles": s["particles"], "bonds": s["bonds"], "equations": s["equations"],
+        "sparse_lu": "{package} ({ordering})".format(**s["sparse_lu"]) if "sparse_lu" in s else "klu (before the key)",
         "jacobian_nnz": s["jacobian_nnz"],
         "klu_factor_lu_nnz_max": kf["lu_nnz_max"], "klu_factor_offdiagonal_nnz_max": kf["offdiagonal_nnz_max"],
         "klu_fill_over_jacobian_nnz": kf["fill_over_jacobian_nnz"],
@@ -253,6 +254,7 @@ ROWS = [("status", "status_text"), ("particles", "particles"), ("bonds", "bonds"
         ("integrator steps", "steps"), ("Newton iterations", "newton_iterations"),
         ("Newton convergence failures", "newton_convergence_failures"),
         ("GMRES iterations", "linear_iterations"),
+        ("sparse LU (solver.sparse_lu resolved; the KLU rows below count its factorisations and factor)", "sparse_lu"),
         ("KLU factorisations (integrator + event relaxations)",
          ("klu_factorizations_integrator", "klu_factorizations_event_relaxation")),
         ("Jacobian nnz", "jacobian_nnz"), ("KLU factor nnz L+U (largest)", "klu_factor_lu_nnz_max"),

@@ -6,8 +6,20 @@ target_link_libraries(ibond_tests PRIVATE ibond_lib GTest::gtest_main)
 target_compile_definitions(ibond_tests PRIVATE IBOND_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 gtest_discover_tests(ibond_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800)
 
+# Google Benchmark kernels (tests/benchmarks/kernels.cpp; scripts/bench variant "kernels"). CTest runs them once
+# each at N = 150 (bench.kernels_smoke): a run that errors (a failed factorisation, a solve residual above 1e-8)
+# fails the test; no time is asserted.
+find_package(benchmark REQUIRED)
+add_executable(ibond_kernels benchmarks/kernels.cpp)
+target_link_libraries(ibond_kernels PRIVATE ibond_lib benchmark::benchmark)
+target_compile_definitions(ibond_kernels PRIVATE IBOND_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+
 # Further CTest tests (bad input, case regressions) are added by the files below.
 file(GLOB IBOND_TEST_CMAKE CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cmake)
 foreach(f ${IBOND_TEST_CMAKE})
   include(${f})
 endforeach()
+add_test(NAME bench.kernels_smoke
+         COMMAND ibond_kernels --benchmark_filter=/150$ --benchmark_min_time=0.01)
+set_tests_properties(bench.kernels_smoke PROPERTIES TIMEOUT 300 FAIL_REGULAR_EXPRESSION "ERROR OCCURRED"
+                     PASS_REGULAR_EXPRESSION "Solve/umfpack/150")

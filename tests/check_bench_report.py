@@ -4,7 +4,8 @@ each with the run.json of scripts/bench's GNU time wrapper), then checks the ari
 results.json and results.md against values computed here from the same inputs: the real-speed ratio and its
 extrapolation label, the cost per Newton iteration over the KLU time, the equal-accuracy RMS and ratio, Yade's cost
 measured for a whole stroke and derived (steps to d = d / v / dt times its wall time per step) for a shorter one,
-the under-load flag, and the state of every target. Usage: check_bench_report.py BENCH_REPORT_PY"""
+the under-load flag, the kernels section (Google Benchmark JSON: times per call in their units, the UMFPACK / KLU
+ratios per N, a size with UMFPACK only), and the state of every target. Usage: check_bench_report.py BENCH_REPORT_PY"""
 import csv
 import json
 import math
@@ -91,10 +92,21 @@ def main():
                     f.write(f"{d},{1100 * d},{20 - k // 10}\n")
             run_json(p, 11.0, 10.5, 2.0)
             peers += ["--peer", f"{name}={p}={yade}"]
+        kd = os.path.join(T, "kernels")
+        counters = {"particles": 150, "equations": 3456, "jacobian_nnz": 112716}
+        gb = [("Rhs/150", 60.0, "us", {}), ("Jacobian/150", 1.8, "ms", {}),
+              ("Factorise/klu/150", 8.0, "ms", {"lu_nnz": 250000}), ("Factorise/umfpack/150", 32.0, "ms",
+                                                                    {"lu_nnz": 200000}),
+              ("Solve/klu/150", 0.2, "ms", {"lu_nnz": 250000}), ("Solve/umfpack/150", 0.1, "ms", {"lu_nnz": 200000}),
+              ("Factorise/umfpack/10000", 10.0, "s", {"lu_nnz": 9e7}),
+              ("Factorise/umfpack_mmap/150", 96.0, "ms", {"lu_nnz": 200000})]
+        dump(os.path.join(kd, "kernels.json"), {"context": {"date": "made up", "num_cpus": 2}, "benchmarks": [
+            dict(counters, name=n, real_time=t, time_unit=u, **c) for n, t, u, c in gb]})
+        run_json(kd, 100.0, 99.0, 0.5)
         out = os.path.join(T, "out")
         os.makedirs(out)
-        subprocess.run([sys.executable, report, "none", out, "--real-speed", rs, "--equal-accuracy", ea] + peers,
-                       check=True)
+        subprocess.run([sys.executable, report, "none", out, "--real-speed", rs, "--equal-accuracy", ea,
+                        "--kernels", kd] + peers, check=True)
         res = json.load(open(os.path.join(out, "results.json")))
         md = open(os.path.join(out, "results.md")).read()
 
@@ -124,6 +136,14 @@ def main():
     near(short["ibond_wall_over_yade_wall"], 10.0 / 4.0, "ibond / Yade wall")
     near(whole["yade_initial_stiffness_N_per_m"], 1000.0, "Yade k_init", rel=1e-6)
     near(whole["ibond_initial_stiffness_N_per_m"], 1100.0, "ibond k_init", rel=1e-6)
+    k150 = res["kernels"]["by_particles"]["150"]
+    near(k150["Factorise_umfpack_over_klu"], 4.0, "kernels: factorise umfpack / klu")
+    near(k150["Solve_umfpack_over_klu"], 0.5, "kernels: solve umfpack / klu")
+    near(k150["Jacobian_over_Rhs"], 1.8e-3 / 60e-6, "kernels: Jacobian / RHS")
+    near(k150["Factorise_umfpack_mmap_over_umfpack"], 3.0, "kernels: umfpack with mmap / without")
+    near(res["kernels"]["by_particles"]["10000"]["Factorise_umfpack_s"], 10.0, "kernels: seconds kept")
+    if res["kernels"]["by_particles"]["10000"]["Factorise_umfpack_over_klu"] is not None:
+        problems.append("kernels: a ratio without a KLU time")
     states = {t["target"].split(":")[0].split(" (")[0]: t["state"] for t in res["targets"]}
     want = {"real-speed default case >= 1e+04x faster than explicit on the same machine": "not reached (extrapolated)",
             "equal accuracy": "reached", "at equal accuracy >= 10x faster than explicit": "reached",
@@ -135,12 +155,13 @@ def main():
             problems.append(f"target '{k}': {states.get(k)}, expected {v}")
     if not any(t["state"] == "not tried" and "Schur" in t["target"] for t in res["targets"]):
         problems.append("the Schur reduction not listed as not tried")
-    for s in ("**extrapolated**", "**derived**", "short variant", "taken under load", "## Targets (issue 5)"):
+    for s in ("**extrapolated**", "**derived**", "short variant", "taken under load", "## Targets (issue 5)",
+              "## Kernels (Google Benchmark"):
         if s not in md:
             problems.append(f"results.md lacks '{s}'")
     if problems:
         sys.exit("check_bench_report: " + "; ".join(problems))
-    print(f"check_bench_report: {len(res['targets'])} targets, sections real_speed, equal_accuracy, peer checked")
+    print(f"check_bench_report: {len(res['targets'])} targets, sections real_speed, equal_accuracy, peer, kernels checked")
 
 
 if __name__ == "__main__":

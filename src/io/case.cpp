@@ -118,6 +118,7 @@ std::vector<Field> solverFields(SolverInput& s) {
       choice<std::string>("klu_ordering", {{"amd", "amd"}, {"colamd", "colamd"}, {"natural", "natural"}, {"metis", "metis"}},
                           s.klu_ordering),
       choice<std::string>("linear_solver", {{"auto", "auto"}, {"klu", "klu"}, {"gmres", "gmres"}}, s.linear_solver),
+      choice<std::string>("sparse_lu", {{"auto", "auto"}, {"klu", "klu"}, {"umfpack", "umfpack"}}, s.sparse_lu),
       real("neighbour_skin_ratio", "1", leftOpen(0, 100), s.neighbour_skin_ratio),
       integer("max_steps", closed(1, 1e12), s.max_steps),
       real("explicit_safety_factor", "1", leftOpen(0, 2), s.explicit_safety_factor),
@@ -304,7 +305,7 @@ void readProtocol(const Source& src, const toml::array& segments, std::vector<Se
 }
 
 /// solver.integrator = "explicit" needs the inertial mode; solver.linear_solver = "gmres" exists for the IDAS
-/// integrator only (ida_integrator.cpp).
+/// integrator only (ida_integrator.cpp); UMFPACK (solver.sparse_lu) takes the orderings amd and metis only.
 void checkSolverChoices(const Source& src, const toml::table& t, const SolverInput& s) {
   const bool ida = s.integrator == IntegratorChoice::Ida ||
                    (s.integrator == IntegratorChoice::Auto && s.mode == SolverMode::QuasiStatic);
@@ -316,6 +317,10 @@ void checkSolverChoices(const Source& src, const toml::table& t, const SolverInp
     src.fail(lineOf(*t.get("linear_solver")), "solver.linear_solver",
              "\"gmres\" needs the IDAS integrator",
              "auto, klu, or gmres with integrator = ida (or auto in the quasi-static mode)");
+  if (s.sparse_lu == "umfpack" && s.klu_ordering != "amd" && s.klu_ordering != "metis")
+    src.fail(lineOf(*t.get("klu_ordering")), "solver.klu_ordering",
+             fmt::format("\"{}\" is a KLU-only ordering, but solver.sparse_lu is \"umfpack\"", s.klu_ordering),
+             "amd, metis with sparse_lu = \"umfpack\"");
 }
 
 Case readCaseTable(Case c, const toml::table& root, const Source& src);

@@ -20,6 +20,7 @@
 #include "core/packing.hpp"
 #include "core/placement.hpp"
 #include "models/registry.hpp"
+#include "solver/sparse_lu.hpp"
 
 namespace ibond {
 
@@ -111,6 +112,10 @@ struct SolverInput {
   bool relax_at_events = true;             ///< quasi-static mode: Newton relaxation after breakage
   bool relaxation_chord_steps = true;      ///< the relaxation keeps its factorisation while it converges fast
   std::string klu_ordering = "amd";       ///< amd | colamd | natural | metis (nested dissection, sundials_handles.cpp)
+  /// klu | umfpack | auto (umfpack from kUmfpackAutoEquations equations on): the sparse LU of every factorisation
+  /// (solver/sparse_lu.hpp); umfpack takes klu_ordering amd | metis
+  std::string sparse_lu = "auto";
+  SparseLu sparseLu(long equations) const { return chooseSparseLu(sparse_lu, klu_ordering, equations); }
   /// klu (direct) | gmres (KLU-preconditioned GMRES with the factorisation kept; IDAS only) | auto (gmres from
   /// kGmresAutoEquations equations on under IDAS, klu otherwise)
   std::string linear_solver = "auto";

@@ -102,6 +102,7 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
   j["title"] = c.title;
   j["mode"] = sys.mode() == SolverMode::QuasiStatic ? "quasi-static" : "inertial";
   j["integrator"] = r.integrator;
+  j["sparse_lu"] = {{"package", r.sparse_lu.package}, {"ordering", r.sparse_lu.ordering}};
   j["particles"] = sys.numParticles();
   j["bonds"] = sys.numBonds();
   j["equations"] = sys.size();
@@ -200,6 +201,7 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
     j["wall_time_limit"] = {
         {"limit_s", finite(r.wall_time_limit_s)},
         {"stopped", stopped},
+        {"stopped_inside_event", r.stopped_inside_event},
         {"reached_time_s", t_end},
         {"reached_plate_displacement_m", d_end},
         {"protocol_end_s", finite(r.protocol_end_s)},

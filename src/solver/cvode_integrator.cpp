@@ -29,7 +29,7 @@ class CvodeIntegrator final : public Integrator {
     call(CVodeSetMaxNumSteps(mem_, opt_.max_steps), "CVodeSetMaxNumSteps");
     if (opt_.max_step > 0) call(CVodeSetMaxStep(mem_, opt_.max_step), "CVodeSetMaxStep");
     A_ = makeSparseMatrix(pattern_, ctx_.get());
-    ls_ = makeTimedSolver(makeKlu(y_.get(), A_.get(), opt_.klu_ordering, ctx_.get()), &timers_, ctx_.get());
+    ls_ = makeTimedSolver(makeSparseLu(y_.get(), A_.get(), opt_.sparse_lu, ctx_.get()), &timers_, ctx_.get());
     call(CVodeSetLinearSolver(mem_, ls_.get(), A_.get()), "CVodeSetLinearSolver");
     call(CVodeSetJacFn(mem_, jacC), "CVodeSetJacFn");
     if (opt_.max_newton_iterations > 0)

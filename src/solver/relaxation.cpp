@@ -26,7 +26,7 @@ constexpr double kKrylovTol = 1e-8;
 constexpr int kKrylovRefactorIters = 12;
 }  // namespace
 
-Relaxer::Relaxer(System& sys, double rtol, std::vector<double> atol, const std::string& klu_ordering,
+Relaxer::Relaxer(System& sys, double rtol, std::vector<double> atol, const SparseLu& sparse_lu,
                  bool chord_steps, bool krylov)
     : sys_(sys), rtol_(rtol), atol_(std::move(atol)), ns_(sys.fastComponents()), tmax_(sys.fastTimeScales()),
       ctx_(makeContext()), chord_steps_(chord_steps), krylov_(krylov) {
@@ -34,7 +34,7 @@ Relaxer::Relaxer(System& sys, double rtol, std::vector<double> atol, const std::
   x_ = makeVector(n, ctx_.get());
   b_ = makeVector(n, ctx_.get());
   A_ = makeSparseMatrix(sys.pattern(), ctx_.get());
-  ls_ = makeKlu(x_.get(), A_.get(), klu_ordering, ctx_.get());
+  ls_ = makeSparseLu(x_.get(), A_.get(), sparse_lu, ctx_.get());
   check(SUNLinSolInitialize(ls_.get()), "SUNLinSolInitialize (relaxation)");
   jac_.resize(sys.pattern().nnz());
   f_.resize(n);
@@ -122,7 +122,7 @@ void Relaxer::factor(double t, const double* y, double dtau, bool jacobian_curre
   double* a = SUNSparseMatrix_Data(A_.get());
   for (Index c = 0; c < sys_.size(); ++c)
     for (Index k = cp[c]; k < cp[c + 1]; ++k) a[k] = -dtau * jac_[k] + (ri[k] == c ? 1.0 : 0.0);
-  check(SUNLinSolSetup(ls_.get(), A_.get()), "SUNLinSolSetup (relaxation KLU factorisation)");
+  check(SUNLinSolSetup(ls_.get(), A_.get()), "SUNLinSolSetup (relaxation factorisation, solver.sparse_lu)");
   dtau_ = dtau;
   have_factor_ = true;
   stale_factor_ = false;
@@ -147,6 +147,10 @@ RelaxationStats Relaxer::relax(double t, double* y, double h_ref, double tol, in
   while (st.iterations < max_iter) {
     if (res < tol) {
       st.converged = true;
+      break;
+    }
+    if (wallClock() >= deadline_) {
+      st.interrupted = true;
       break;
     }
     ++st.iterations;

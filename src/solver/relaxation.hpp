@@ -26,6 +26,7 @@
 // w'). The state is shifted by J_ss^-1 (ydot_s - v_bg - f_s) so that the rate v_bg + f_s(y0) equals that drift: the
 // BDF first predictor is then right and BDF restarts at a large step instead of climbing back from ~t_relax.
 #pragma once
+#include <cmath>
 #include <vector>
 
 #include "solver/sundials_handles.hpp"
@@ -42,6 +43,8 @@ struct RelaxationStats {
   /// caller rebuilds the list and relaxes on. The last step was shortened to end there, so that no particle
   /// passes through a pair the list does not hold.
   bool needs_rebuild = false;
+  /// Stopped because the wall clock passed the relaxer's deadline (setDeadline; the run's wall-time budget).
+  bool interrupted = false;
   double residual = 0;  ///< final || h_ref f_s ||_WRMS
 };
 
@@ -49,8 +52,10 @@ class Relaxer {
  public:
   /// chord_steps: keep the factorisation while it converges fast (false: one factorisation per iteration).
   /// krylov: fresh steps by preconditioned GMRES before refactorising (see above).
-  Relaxer(System& sys, double rtol, std::vector<double> atol, const std::string& klu_ordering,
+  Relaxer(System& sys, double rtol, std::vector<double> atol, const SparseLu& sparse_lu,
           bool chord_steps = true, bool krylov = false);
+  /// From the wall-clock time `wall_s` (wallClock()) on, relax() stops before its next iteration (interrupted).
+  void setDeadline(double wall_s) { deadline_ = wall_s; }
   /// Relaxes y in place to equilibrium at time t (plate at its position at t).
   RelaxationStats relax(double t, double* y, double h_ref, double tol = 1e-2, int max_iter = 200);
   /// Shifts the (relaxed) y onto the slow manifold of the running plate (see header comment). Returns false and
@@ -80,6 +85,7 @@ class Relaxer {
   LinSolPtr ls_;
   std::vector<double> jac_, f_, ytry_, ftry_;
   double dtau_ = 0;
+  double deadline_ = HUGE_VAL;
   bool chord_steps_ = true;
   bool krylov_ = false;
   bool have_factor_ = false;

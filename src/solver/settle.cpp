@@ -13,6 +13,10 @@ RelaxationStats settleOnce(Relaxer& relaxer, double t, double* y, double h_ref) 
 }
 
 void checkSettled(const RelaxationStats& rs) {
+  if (rs.interrupted)
+    throw SolverError("the wall-time budget (--wall-time-limit-s) was spent while settling under the preload, "
+                      "before t = 0: no results (residual " + std::to_string(rs.residual) + " after " +
+                      std::to_string(rs.iterations) + " iterations)");
   if (rs.needs_rebuild)
     throw SolverError("settling under the preload moved a particle by half the neighbour-list skin " +
                       std::string("(solver.neighbour_skin_ratio) more often than the list can be rebuilt; residual ") +
@@ -41,7 +45,7 @@ std::vector<double> settledInertialStart(const Agglomerate& agglomerate, const S
   twin.initialState(yq.data());
   target.initialState(y.data());
   twin.absoluteTolerances(solver, atol.data());
-  Relaxer relaxer(twin, solver.rtol, atol, solver.klu_ordering, solver.relaxation_chord_steps);
+  Relaxer relaxer(twin, solver.rtol, atol, solver.sparseLu(twin.size()), solver.relaxation_chord_steps);
   settleUnderPreload(relaxer, first.t_start, yq.data(), solver.max_step_s);
   const int Dq = twin.dofs(), Dt = target.dofs();
   for (int p = 0; p < twin.numParticles(); ++p)

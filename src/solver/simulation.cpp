@@ -58,6 +58,8 @@ class Runner {
     if (!explicit_ && useKrylov(s.solver.linear_solver, kind_, sys.size()) && kind_ != IntegratorKind::Ida)
       throw InputError("solver.linear_solver = \"gmres\" needs the IDAS integrator (solver.integrator = \"ida\", or "
                        "\"auto\" in the quasi-static mode)");
+    sparse_lu_ = s.solver.sparseLu(sys.size());  // decided once: a rebuild does not switch it
+    R_.sparse_lu = sparse_lu_;
     createSolvers(segs[0].t_start);
     R_.integrator = explicit_ ? "explicit" : kind_ == IntegratorKind::Ida ? "idas" : "cvodes";
     relax_at_events_ = relaxer_ && s.solver.relax_at_events;
@@ -106,7 +108,7 @@ class Runner {
     for (int rebuilds = 0;; ++rebuilds) {
       rs = settleOnce(*relaxer_, t, y_.data(), s_.solver.max_step_s);
       R_.relax_factorizations += rs.factorizations;
-      if (!rs.needs_rebuild || rebuilds == kMaxRelaxationRebuilds) break;
+      if (!rs.needs_rebuild || rs.interrupted || rebuilds == kMaxRelaxationRebuilds) break;
       rebuildNeighbours(t);
     }
     checkSettled(rs);
@@ -144,7 +146,7 @@ class Runner {
       // t_relax << h): out of the local error test, converged by Newton at every step (see simulation.hpp).
       o.error_controlled = sys_.slavedCoordinatesMask();
     }
-    o.klu_ordering = s_.solver.klu_ordering;
+    o.sparse_lu = sparse_lu_;
     // decided once (on the start size) so that a rebuild does not switch the linear solver
     if (!integ_) krylov_ = !explicit_ && useKrylov(s_.solver.linear_solver, kind_, sys_.size());
     o.krylov = krylov_;
@@ -164,7 +166,8 @@ class Runner {
     // Quasi-static mode: the relaxer settles the preloaded start and (relax_at_events) relaxes breakage events.
     // The inertial mode starts from s.start_state, settled on a quasi-static twin (settle.hpp).
     if (sys_.mode() == SolverMode::QuasiStatic)
-      relaxer_.emplace(sys_, s_.solver.rtol, atol, s_.solver.klu_ordering, s_.solver.relaxation_chord_steps, krylov_);
+      relaxer_.emplace(sys_, s_.solver.rtol, atol, sparse_lu_, s_.solver.relaxation_chord_steps, krylov_);
+    if (relaxer_) relaxer_->setDeadline(s_.wall_deadline);
   }
 
   /// Counters of every integrator of the run (one per neighbour-list layout).
@@ -211,8 +214,10 @@ class Runner {
         record(ts, ys_.data(), qs_.data());
       }
       if (status == Integrator::Status::Root) handleRoots(t);
+      if (R_.stopped_inside_event) return stopAtDeadline(t);
       if (status == Integrator::Status::ConvergenceFailure) {
         recover(t);
+        if (R_.stopped_inside_event) return stopAtDeadline(t);
         continue;
       }
       progress(t);
@@ -227,7 +232,10 @@ class Runner {
     integ_->interpolateQuadratures(t, q_.data());
     if (R_.samples.empty() || R_.samples.back().t < t) record(t, y_.data(), q_.data());
     R_.stopped_at_s = t;
-    if (s_.progress) std::fprintf(stderr, "ibond: wall-time budget spent: stopped at t = %.6g s\n", t);
+    if (s_.progress)
+      std::fprintf(stderr, "ibond: wall-time budget spent: stopped at t = %.6g s%s\n", t,
+                   R_.stopped_inside_event ? ", inside an event (its last sample is the event's state unresolved)"
+                                             : "");
   }
 
   void noteStep(double t) {
@@ -430,12 +438,17 @@ class Runner {
         // A particle reached the list's validity radius: book the relaxation so far, rebuild the list there
         // (which re-creates the relaxer on the new pattern) and relax on, in the same generation. The stored
         // energy at y_ is unchanged by the rebuild: no unlisted pair was within the contact range.
-        while (rs.needs_rebuild && ++rebuilds <= kMaxRelaxationRebuilds) {
+        while (rs.needs_rebuild && !rs.interrupted && ++rebuilds <= kMaxRelaxationRebuilds) {
           e = storedEnergy(t, y_.data());
           event_loss_ += e0 - e;
           e0 = e;
           rebuildNeighbours(t);
           rs = relaxOnce();
+        }
+        if (rs.interrupted) {  // the wall-time budget is spent: keep the unrelaxed state, the run stops here
+          y_ = y_before;
+          R_.stopped_inside_event = true;
+          break;
         }
         if (!rs.converged) {  // keep the unrelaxed state: the integrator resolves the transient
           y_ = y_before;
@@ -451,6 +464,12 @@ class Runner {
         ++cost.bonds;
         progressCascade(t, cost);
         relaxed = false;
+        // The wall-time budget ends inside a cascade (a large one can take minutes): stop resolving it; the run
+        // stops after this event (runSegment) with the cascade's state so far as its last sample.
+        if (wallClock() >= s_.wall_deadline) {
+          R_.stopped_inside_event = true;
+          break;
+        }
       }
       if (relaxed && !broke.empty()) {
         relaxed = relaxer_->startOnSlowManifold(t, y_.data(), h_ref);
@@ -575,6 +594,7 @@ class Runner {
   Integrator::Callbacks cb_;
   IntegratorKind kind_ = IntegratorKind::Ida;
   bool krylov_ = false;
+  SparseLu sparse_lu_;  // solver.sparse_lu resolved on the start size
   std::size_t seg_ = 0;                 // current protocol segment
   bool rebuild_requested_ = false;      // the NeighbourRebuild root fired
   IntegratorStats carried_stats_;       // of the integrators replaced at rebuilds

@@ -109,6 +109,7 @@ struct RunResult {
   std::vector<double> start_state;  ///< the state at t0 after the settling under the preload (placement.json)
   IntegratorStats stats;
   std::string integrator;  ///< "cvodes" or "idas"
+  SparseLu sparse_lu;      ///< the sparse LU of the run's factorisations (solver.sparse_lu resolved)
   Timers timers;
   double wall_s = 0;
   double explicit_step_s = 0;
@@ -126,6 +127,9 @@ struct RunResult {
   /// Wall-time budget (RunSettings::wall_deadline): the protocol time at which the run stopped because the budget
   /// was spent (NaN: the protocol was run to its end). The outputs then cover [t0, stopped_at_s].
   double stopped_at_s = std::numeric_limits<double>::quiet_NaN();
+  /// ... and it was spent inside an event at stopped_at_s (an event relaxation or a breakage cascade): the event
+  /// was left unresolved there (the relaxation in progress undone, the bonds broken so far kept).
+  bool stopped_inside_event = false;
   double wall_time_limit_s = std::numeric_limits<double>::infinity();  ///< the budget given (inf: none) [s]
   /// The whole protocol (case_run.cpp; for the fraction reached when stopped): its end time [s] and the largest
   /// commanded plate displacement [m].

@@ -1,6 +1,8 @@
 // RAII helpers for SUNDIALS objects, KLU construction and a timing decorator for linear solvers.
 #include "solver/sundials_handles.hpp"
 
+#include "solver/umfpack_solver.hpp"
+
 #include <cvodes/cvodes.h>
 #include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_sparse.h>
@@ -96,12 +98,37 @@ LinSolPtr makeKlu(N_Vector y, SUNMatrix A, const std::string& ordering, SUNConte
   return owner;
 }
 
+LinSolPtr makeSparseLu(N_Vector y, SUNMatrix A, const SparseLu& lu, SUNContext ctx) {
+  if (lu.package == "umfpack") return makeUmfpack(A, lu.ordering, ctx);
+  if (lu.package != "klu") throw SolverError("sparse LU package '" + lu.package + "' is not one of klu, umfpack");
+  return makeKlu(y, A, lu.ordering, ctx);
+}
+
+namespace {
+/// The SUNLinearSolver return codes (sundials_linearsolver.h) that the packages' flag-name functions do not know.
+const char* linearSolverFlagName(int flag) {
+  switch (flag) {
+    case SUNLS_MEM_NULL: return "SUNLS_MEM_NULL";
+    case SUNLS_ILL_INPUT: return "SUNLS_ILL_INPUT";
+    case SUNLS_MEM_FAIL: return "SUNLS_MEM_FAIL (out of memory)";
+    case SUNLS_PSET_FAIL_UNREC: return "SUNLS_PSET_FAIL_UNREC";
+    case SUNLS_PSOLVE_FAIL_UNREC: return "SUNLS_PSOLVE_FAIL_UNREC";
+    case SUNLS_PACKAGE_FAIL_UNREC: return "SUNLS_PACKAGE_FAIL_UNREC (the sparse LU failed)";
+    default: return nullptr;
+  }
+}
+}  // namespace
+
 void check(int flag, const char* what, const std::string& detail, FlagNameFn names) {
   if (flag >= 0) return;
   std::string msg = std::string(what) + " failed: ";
-  const char* name = (names ? names : CVodeGetReturnFlagName)(flag);
-  msg += name ? name : "flag";
-  free(const_cast<char*>(name));
+  if (const char* ls = linearSolverFlagName(flag)) {
+    msg += ls;
+  } else {
+    const char* name = (names ? names : CVodeGetReturnFlagName)(flag);
+    msg += name ? name : "flag";
+    free(const_cast<char*>(name));
+  }
   msg += " (" + std::to_string(flag) + ")";
   if (!detail.empty()) msg += ": " + detail;
   throw SolverError(msg);
@@ -130,6 +157,8 @@ int tSetup(SUNLinearSolver S, SUNMatrix A) {
       t.klu_lu_nnz_max = std::max<long>(t.klu_lu_nnz_max, long(num->lnz) + long(num->unz));
       t.klu_offdiagonal_nnz_max = std::max<long>(t.klu_offdiagonal_nnz_max, long(num->nzoff));
     }
+  } else if (const long lu = r == 0 ? umfpackFactorNonzeros(inner) : -1; lu >= 0) {
+    t.klu_lu_nnz_max = std::max(t.klu_lu_nnz_max, lu);
   }
   return r;
 }

@@ -11,6 +11,7 @@
 #include <string>
 
 #include "core/errors.hpp"
+#include "solver/sparse_lu.hpp"
 #include "solver/sparse_pattern.hpp"
 
 namespace ibond {
@@ -31,8 +32,10 @@ VectorPtr makeVector(Index n, SUNContext ctx);
 MatrixPtr makeSparseMatrix(const SparsePattern& p, SUNContext ctx);
 /// Copies the pattern's index arrays into A (SUNMatZero clears them).
 void copyPattern(const SparsePattern& p, SUNMatrix A);
-/// KLU on A with the given ordering ("amd", "colamd", "natural").
+/// KLU on A with the given ordering ("amd", "colamd", "natural", "metis").
 LinSolPtr makeKlu(N_Vector y, SUNMatrix A, const std::string& ordering, SUNContext ctx);
+/// The chosen sparse direct solver on A: KLU (makeKlu) or UMFPACK (makeUmfpack).
+LinSolPtr makeSparseLu(N_Vector y, SUNMatrix A, const SparseLu& lu, SUNContext ctx);
 
 /// The package's flag-name function (CVodeGetReturnFlagName, IDAGetReturnFlagName): a malloc'ed string.
 using FlagNameFn = char* (*)(long int);

@@ -1,9 +1,13 @@
-// KLU orderings (solver/sundials_handles.cpp, solver.klu_ordering): every ordering must solve the same system.
+// The sparse LU choices (solver/sundials_handles.cpp, solver/umfpack_solver.cpp; solver.sparse_lu and
+// solver.klu_ordering): every package and ordering must solve the same system.
 // A 3D grid of 8 x 8 x 8 nodes with a 3 x 3 block per node (the shape of the particles' position blocks), the
 // matrix M = I + L (x) B with L the grid graph Laplacian (7-point) and B a fixed non-symmetric 3 x 3 block, so M is
-// non-symmetric with a symmetric pattern, like the Newton matrices. For amd, colamd, natural and metis (METIS nested
-// dissection through CHOLMOD as KLU's user ordering): the solution of M x = b equals the amd solution to 1e-10
-// relative, and its residual is below 1e-10 of |b|. The factor sizes (KLU lnz + unz) are printed, not asserted.
+// non-symmetric with a symmetric pattern, like the Newton matrices. For KLU with amd, colamd, natural and metis
+// (METIS nested dissection through CHOLMOD as KLU's user ordering) and UMFPACK with amd and metis: the solution of
+// M x = b equals KLU-amd's to 1e-10 relative, and its residual is below 1e-10 of |b|. The factor sizes (lnz + unz)
+// are printed, not asserted. UMFPACK's own behaviour as a SUNLinearSolver: a refactorisation with new values reuses
+// the symbolic analysis and solves the new system; a matrix of another pattern is analysed afresh; x may be b; a
+// singular matrix is a recoverable setup failure (SUNLS_LUFACT_FAIL, as KLU's).
 #include <gtest/gtest.h>
 
 #include <sunlinsol/sunlinsol_klu.h>
@@ -17,6 +21,7 @@
 
 #include "solver/sparse_pattern.hpp"
 #include "solver/sundials_handles.hpp"
+#include "solver/umfpack_solver.hpp"
 
 namespace ibond {
 namespace {
@@ -44,9 +49,16 @@ struct Solved {
   long lu_nnz = 0;
 };
 
-Solved solveWith(const std::string& ordering) {
+/// The grid matrix M above (shift: added to the diagonal), its pattern p and values.
+struct GridSystem {
+  SparsePattern p{kN};
+  std::vector<double> vals;
+};
+
+GridSystem gridSystem(double shift = 1.0) {
+  GridSystem g;
+  SparsePattern& p = g.p;
   const auto edges = gridEdges();
-  SparsePattern p(kN);
   for (int v = 0; v < kG * kG * kG; ++v) p.addBlock(Index(v) * kB, kB, Index(v) * kB, kB);
   for (const auto& [a, b] : edges) p.addBlock(Index(a) * kB, kB, Index(b) * kB, kB), p.addBlock(Index(b) * kB, kB, Index(a) * kB, kB);
   p.finalize();
@@ -60,45 +72,122 @@ Solved solveWith(const std::string& ordering) {
   };
   for (int v = 0; v < kG * kG * kG; ++v) add(v, v, degree[v]);
   for (const auto& [a, b] : edges) add(a, b, -1.0), add(b, a, -1.0);
-  for (Index d = 0; d < kN; ++d) vals[p.slot(d, d)] += 1.0;
+  for (Index d = 0; d < kN; ++d) vals[p.slot(d, d)] += shift;
+  g.vals = std::move(vals);
+  return g;
+}
 
+/// |b - M x| / |b|
+double relativeResidual(const GridSystem& g, const double* x, const double* b) {
+  std::vector<double> r(b, b + kN);
+  double bnorm = 0, rnorm = 0;
+  for (Index c = 0; c < kN; ++c)
+    for (Index q = g.p.colPtr()[c]; q < g.p.colPtr()[c + 1]; ++q) r[g.p.rowIdx()[q]] -= g.vals[q] * x[c];
+  for (Index k = 0; k < kN; ++k) bnorm += b[k] * b[k], rnorm += r[k] * r[k];
+  return std::sqrt(rnorm / bnorm);
+}
+
+void fillRhs(N_Vector b) {
+  double* bb = N_VGetArrayPointer(b);
+  for (Index k = 0; k < kN; ++k) bb[k] = std::sin(0.37 * double(k)) + 0.1;
+}
+
+Solved solveWith(const SparseLu& lu) {
+  const GridSystem g = gridSystem();
+  const SparsePattern& p = g.p;
+  const std::vector<double>& vals = g.vals;
   ContextPtr ctx = makeContext();
   MatrixPtr A = makeSparseMatrix(p, ctx.get());
   std::copy(vals.begin(), vals.end(), SUNSparseMatrix_Data(A.get()));
   VectorPtr x = makeVector(kN, ctx.get()), b = makeVector(kN, ctx.get());
-  double* bb = N_VGetArrayPointer(b.get());
-  for (Index k = 0; k < kN; ++k) bb[k] = std::sin(0.37 * double(k)) + 0.1;
-  LinSolPtr ls = makeKlu(x.get(), A.get(), ordering, ctx.get());
+  fillRhs(b.get());
+  const double* bb = N_VGetArrayPointer(b.get());
+  LinSolPtr ls = makeSparseLu(x.get(), A.get(), lu, ctx.get());
   check(SUNLinSolInitialize(ls.get()), "SUNLinSolInitialize");
   check(SUNLinSolSetup(ls.get(), A.get()), "SUNLinSolSetup");
   check(SUNLinSolSolve(ls.get(), A.get(), x.get(), b.get(), 0.0), "SUNLinSolSolve");
   Solved s;
   const double* xx = N_VGetArrayPointer(x.get());
   s.x.assign(xx, xx + kN);
-  std::vector<double> r(bb, bb + kN);
-  double bnorm = 0, rnorm = 0;
-  for (Index c = 0; c < kN; ++c)
-    for (Index q = p.colPtr()[c]; q < p.colPtr()[c + 1]; ++q) r[p.rowIdx()[q]] -= vals[q] * xx[c];
-  for (Index k = 0; k < kN; ++k) bnorm += bb[k] * bb[k], rnorm += r[k] * r[k];
-  s.residual = std::sqrt(rnorm / bnorm);
-  const sun_klu_numeric* num = SUNLinSol_KLUGetNumeric(ls.get());
-  s.lu_nnz = num ? long(num->lnz + num->unz) : -1;
+  s.residual = relativeResidual(g, xx, bb);
+  if (lu.package == "klu") {
+    const sun_klu_numeric* num = SUNLinSol_KLUGetNumeric(ls.get());
+    s.lu_nnz = num ? long(num->lnz + num->unz) : -1;
+  } else {
+    s.lu_nnz = umfpackFactorNonzeros(ls.get());
+  }
   return s;
 }
 
 TEST(KluOrdering, EveryOrderingSolvesTheSameSystem) {
-  const Solved ref = solveWith("amd");
+  const Solved ref = solveWith({"klu", "amd"});
   EXPECT_LT(ref.residual, 1e-10);
-  for (const std::string o : {"amd", "colamd", "natural", "metis"}) {
-    const Solved s = solveWith(o);
+  for (const SparseLu lu : std::vector<SparseLu>{{"klu", "amd"}, {"klu", "colamd"}, {"klu", "natural"},
+                                                 {"klu", "metis"}, {"umfpack", "amd"}, {"umfpack", "metis"}}) {
+    const std::string name = lu.package + "/" + lu.ordering;
+    const Solved s = solveWith(lu);
     double diff = 0, norm = 0;
     for (Index k = 0; k < kN; ++k) diff += std::pow(s.x[k] - ref.x[k], 2), norm += ref.x[k] * ref.x[k];
-    std::cout << "[klu ordering] " << o << ": L+U nnz " << s.lu_nnz << ", residual " << s.residual
-              << ", |x - x_amd| / |x_amd| " << std::sqrt(diff / norm) << "\n";
-    EXPECT_LT(s.residual, 1e-10) << o;
-    EXPECT_LT(std::sqrt(diff / norm), 1e-10) << o;
-    EXPECT_GT(s.lu_nnz, 0) << o;
+    std::cout << "[sparse lu] " << name << ": L+U nnz " << s.lu_nnz << ", residual " << s.residual
+              << ", |x - x_klu_amd| / |x_klu_amd| " << std::sqrt(diff / norm) << "\n";
+    EXPECT_LT(s.residual, 1e-10) << name;
+    EXPECT_LT(std::sqrt(diff / norm), 1e-10) << name;
+    EXPECT_GT(s.lu_nnz, 0) << name;
   }
+  ContextPtr ctx = makeContext();
+  const GridSystem g = gridSystem();
+  MatrixPtr A = makeSparseMatrix(g.p, ctx.get());
+  EXPECT_THROW(makeSparseLu(nullptr, A.get(), {"umfpack", "colamd"}, ctx.get()), SolverError);
+  EXPECT_THROW(makeSparseLu(nullptr, A.get(), {"mumps", "amd"}, ctx.get()), SolverError);
+}
+
+TEST(Umfpack, RefactorisesNewValuesAndReanalysesANewPattern) {
+  ContextPtr ctx = makeContext();
+  VectorPtr x = makeVector(kN, ctx.get()), b = makeVector(kN, ctx.get());
+  fillRhs(b.get());
+  const double* bb = N_VGetArrayPointer(b.get());
+  const double* xx = N_VGetArrayPointer(x.get());
+  const GridSystem g1 = gridSystem(1.0), g2 = gridSystem(-0.5);  // the same pattern, other values
+  MatrixPtr A = makeSparseMatrix(g1.p, ctx.get());
+  Timers timers;
+  LinSolPtr ls = makeTimedSolver(makeUmfpack(A.get(), "amd", ctx.get()), &timers, ctx.get());
+  check(SUNLinSolInitialize(ls.get()), "SUNLinSolInitialize");
+  for (const GridSystem* g : {&g1, &g2}) {
+    std::copy(g->vals.begin(), g->vals.end(), SUNSparseMatrix_Data(A.get()));
+    check(SUNLinSolSetup(ls.get(), A.get()), "SUNLinSolSetup");
+    check(SUNLinSolSolve(ls.get(), A.get(), x.get(), b.get(), 0.0), "SUNLinSolSolve");
+    EXPECT_LT(relativeResidual(*g, xx, bb), 1e-10);
+  }
+  EXPECT_EQ(timers.klu_factorizations, 2);
+  EXPECT_GT(timers.klu_lu_nnz_max, long(g1.p.nnz()));  // the factor of a 3-D grid fills in
+
+  // x and b the same vector: the result is M^-1 b all the same
+  VectorPtr xb = makeVector(kN, ctx.get());
+  fillRhs(xb.get());
+  check(SUNLinSolSolve(ls.get(), A.get(), xb.get(), xb.get(), 0.0), "SUNLinSolSolve (x = b)");
+  for (Index k = 0; k < kN; ++k) ASSERT_EQ(N_VGetArrayPointer(xb.get())[k], xx[k]) << k;
+
+  // another pattern (the diagonal only) on the same solver: analysed afresh, x = b / 2
+  SparsePattern d(kN);
+  for (Index k = 0; k < kN; ++k) d.addBlock(k, 1, k, 1);
+  d.finalize();
+  MatrixPtr D = makeSparseMatrix(d, ctx.get());
+  std::fill(SUNSparseMatrix_Data(D.get()), SUNSparseMatrix_Data(D.get()) + d.nnz(), 2.0);
+  check(SUNLinSolSetup(ls.get(), D.get()), "SUNLinSolSetup (diagonal)");
+  check(SUNLinSolSolve(ls.get(), D.get(), x.get(), b.get(), 0.0), "SUNLinSolSolve (diagonal)");
+  for (Index k = 0; k < kN; ++k) ASSERT_DOUBLE_EQ(xx[k], bb[k] / 2) << k;
+}
+
+TEST(Umfpack, ASingularMatrixIsARecoverableSetupFailure) {
+  ContextPtr ctx = makeContext();
+  GridSystem g = gridSystem();
+  for (Index q = g.p.colPtr()[5]; q < g.p.colPtr()[6]; ++q) g.vals[q] = 0.0;  // column 5 zero
+  MatrixPtr A = makeSparseMatrix(g.p, ctx.get());
+  std::copy(g.vals.begin(), g.vals.end(), SUNSparseMatrix_Data(A.get()));
+  LinSolPtr ls = makeUmfpack(A.get(), "metis", ctx.get());
+  check(SUNLinSolInitialize(ls.get()), "SUNLinSolInitialize");
+  EXPECT_EQ(SUNLinSolSetup(ls.get(), A.get()), SUNLS_LUFACT_FAIL);
+  EXPECT_EQ(umfpackFactorNonzeros(ls.get()), -1);  // no factorisation kept
 }
 
 }  // namespace

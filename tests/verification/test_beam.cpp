@@ -93,7 +93,7 @@ Solved solveStatic(const Chain& c, RelaxVariant v) {
   si.atol_angle_rad = 1e-14 / kR;
   std::vector<double> atol(sys.size());
   sys.absoluteTolerances(si, atol.data());
-  Relaxer relaxer(sys, si.rtol, atol, "amd", v != RelaxVariant::Plain, v == RelaxVariant::ChordGmres);
+  Relaxer relaxer(sys, si.rtol, atol, SparseLu{}, v != RelaxVariant::Plain, v == RelaxVariant::ChordGmres);
   s.st = relaxer.relax(0.0, s.y.data(), /*h_ref=*/1e-2, /*tol=*/1e-2, /*max_iter=*/60);
   return s;
 }

@@ -7,6 +7,9 @@
 // the peak force at every sample, the accuracy asked of the quasi-static formulation itself
 // (test_qs_vs_inertial.cpp; measured here: 7e-5, printed), and the gmres run must factorise less often than
 // there are steps (the point of it; measured 16 factorisations for 103 steps, against 32 for 126 with klu).
+// The sparse LU (solver.sparse_lu): UMFPACK in place of KLU, on both paths, factorises the same matrices, so the
+// run may differ only by round-off and its consequences on the step sequence: the same 1e-3 of the peak (measured:
+// 9.4e-6 on the klu path, 9.6e-5 on the gmres path), and the run records the package it used.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,9 +25,10 @@
 namespace ibond {
 namespace {
 
-RunResult runWith(const std::string& linear_solver) {
+RunResult runWith(const std::string& linear_solver, const std::string& sparse_lu = "auto") {
   Case c = readCase(std::filesystem::path(IBOND_SOURCE_DIR) / "tests" / "input" / "qs_vs_inertial.toml");
   c.solver.linear_solver = linear_solver;
+  c.solver.sparse_lu = sparse_lu;
   const Agglomerate a = loadAgglomerate(c);
   const ibond::Setup setup = makeSetup(c, a);
   System sys(a, setup.config);
@@ -48,6 +52,31 @@ TEST(LinearSolvers, GmresMatchesKlu) {
   EXPECT_LT(worst, 1e-3 * peak);
   EXPECT_GT(g.stats.linear_iters, 0);
   EXPECT_LT(g.timers.klu_factorizations, g.stats.steps);
+}
+
+/// The largest plate-force difference of two runs with the same samples, over the peak of the first.
+double worstOverPeak(const RunResult& a, const RunResult& b) {
+  EXPECT_EQ(a.samples.size(), b.samples.size());
+  double peak = 0, worst = 0;
+  for (const Sample& s : a.samples) peak = std::max(peak, s.m.plate_force_N);
+  for (std::size_t i = 0; i < std::min(a.samples.size(), b.samples.size()); ++i)
+    worst = std::max(worst, std::abs(a.samples[i].m.plate_force_N - b.samples[i].m.plate_force_N));
+  return worst / peak;
+}
+
+TEST(LinearSolvers, UmfpackMatchesKlu) {
+  for (const std::string ls : {"klu", "gmres"}) {
+    const RunResult k = runWith(ls, "klu"), u = runWith(ls, "umfpack");
+    EXPECT_EQ(k.sparse_lu.package, "klu");
+    EXPECT_EQ(u.sparse_lu.package, "umfpack");
+    const double d = worstOverPeak(k, u);
+    std::cout << "[linear solvers] " << ls << ": umfpack vs klu worst plate-force difference " << d
+              << " of the peak; steps " << k.stats.steps << " / " << u.stats.steps << "\n";
+    EXPECT_LT(d, 1e-3) << ls;
+    EXPECT_GT(u.timers.klu_lu_nnz_max, 0) << ls;  // UMFPACK's factor size is booked like KLU's
+  }
+  // auto: below kUmfpackAutoEquations equations, KLU
+  EXPECT_EQ(runWith("klu").sparse_lu.package, "klu");
 }
 
 TEST(LinearSolvers, GmresNeedsIdas) {

@@ -13,10 +13,13 @@
 //     relaxed z_B must match to 1e-9 of r (the relaxation stops at || h_ref f ||_WRMS < 1e-2 with position
 //     weights rtol |x| + atol ~ 1e-12 m: measured 1.4e-15 r). With weights of 1e-14 m the iteration stagnated
 //     at 1.3 times its tolerance (the force balance then asks for ~1e-19 N on forces of 2e-5 N).
+// The run's wall-time budget reaches into the relaxation (Relaxer::setDeadline): with a deadline already past,
+// relax() returns interrupted before its first iteration and leaves the state as it was.
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <iostream>
+#include <memory>
 #include <numbers>
 #include <vector>
 
@@ -29,7 +32,8 @@ namespace {
 
 constexpr double kR = 2.5e-6, kRb = 0.5 * kR, kEb = 2e6, kE = 2e9, kNu = 0.25, kZA = 4.6 * kR;
 
-TEST(RelaxationNeighbours, AFragmentPulledPastAnUnlistedSphereStopsOnIt) {
+/// The set-up above: B pulled up above A, the list built there; y its state.
+std::unique_ptr<System> pulledPastA(std::vector<double>& y) {
   Agglomerate a;
   a.particles = {{0, Vec3(0, 0, 0), kR}, {1, Vec3(0, 0, 2 * kR), kR}, {2, Vec3(0, 0, kZA), kR}};
   a.bonds = {{0, 1, kRb}};
@@ -46,22 +50,34 @@ TEST(RelaxationNeighbours, AFragmentPulledPastAnUnlistedSphereStopsOnIt) {
   c.neighbour_skin_ratio = 0.2;
   c.prescribed = {1, 0, 1};
   c.prescribed_velocity = {Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
-  System sys(a, c);
-  const int D = sys.dofs();
-  std::vector<double> y(sys.size()), y_new;
-  sys.initialState(y.data());
-  y[D + 2] = 7 * kR;  // B pulled up above A
-  if (sys.rebuildNeighbours(y.data(), y_new)) y = y_new;
-  ASSERT_EQ(sys.numPairCandidates(), 1);  // the bonded pair C-B only
+  auto sys = std::make_unique<System>(a, c);
+  std::vector<double> y_new;
+  y.assign(sys->size(), 0.0);
+  sys->initialState(y.data());
+  y[sys->dofs() + 2] = 7 * kR;  // B pulled up above A
+  if (sys->rebuildNeighbours(y.data(), y_new)) y = y_new;
+  return sys;
+}
 
+SolverInput tightTolerances() {
   SolverInput si;
   si.rtol = 1e-8;
   si.atol_position_m = 1e-12;
   si.atol_angle_rad = 1e-12 / kR;
+  return si;
+}
+
+TEST(RelaxationNeighbours, AFragmentPulledPastAnUnlistedSphereStopsOnIt) {
+  std::vector<double> y, y_new;
+  std::unique_ptr<System> owner = pulledPastA(y);
+  System& sys = *owner;
+  const int D = sys.dofs();
+  ASSERT_EQ(sys.numPairCandidates(), 1);  // the bonded pair C-B only
+  const SolverInput si = tightTolerances();
   const auto relaxOnce = [&](RelaxationStats& st) {
     std::vector<double> atol(sys.size());
     sys.absoluteTolerances(si, atol.data());
-    Relaxer relaxer(sys, si.rtol, atol, "amd");
+    Relaxer relaxer(sys, si.rtol, atol, SparseLu{});
     st = relaxer.relax(0.0, y.data(), /*h_ref=*/1e-2, /*tol=*/1e-2, /*max_iter=*/200);
   };
   RelaxationStats st;
@@ -94,6 +110,26 @@ TEST(RelaxationNeighbours, AFragmentPulledPastAnUnlistedSphereStopsOnIt) {
   EXPECT_GE(rebuilds, 2);
   EXPECT_NEAR(zB, lo, 1e-9 * kR);
   EXPECT_LT(std::hypot(y[D], y[D + 1]), 1e-12 * kR);
+}
+
+TEST(RelaxationNeighbours, APassedDeadlineInterruptsBeforeTheFirstIteration) {
+  std::vector<double> y;
+  std::unique_ptr<System> sys = pulledPastA(y);
+  const std::vector<double> y0 = y;
+  std::vector<double> atol(sys->size());
+  sys->absoluteTolerances(tightTolerances(), atol.data());
+  Relaxer relaxer(*sys, 1e-8, atol, SparseLu{});
+  relaxer.setDeadline(wallClock() - 1.0);
+  const RelaxationStats st = relaxer.relax(0.0, y.data(), 1e-2, 1e-2, 200);
+  EXPECT_TRUE(st.interrupted);
+  EXPECT_FALSE(st.converged);
+  EXPECT_EQ(st.iterations, 0);
+  EXPECT_EQ(y, y0);
+  relaxer.setDeadline(HUGE_VAL);  // and without it, the same relaxer moves B (to the list's validity radius)
+  const RelaxationStats free = relaxer.relax(0.0, y.data(), 1e-2, 1e-2, 200);
+  EXPECT_FALSE(free.interrupted);
+  EXPECT_GT(free.iterations, 0);
+  EXPECT_NE(y, y0);
 }
 
 }  // namespace

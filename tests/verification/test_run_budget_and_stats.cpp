@@ -76,6 +76,7 @@ TEST(RunBudget, ASpentBudgetStopsCleanlyAfterTheFirstStep) {
   const nlohmann::json s = runSummary(cut.c, *cut.sys, cut.segments, r);
   const nlohmann::json& w = s["wall_time_limit"];
   EXPECT_TRUE(w["stopped"].get<bool>());
+  EXPECT_FALSE(w["stopped_inside_event"].get<bool>());  // valid_small's first step has no breakage
   EXPECT_DOUBLE_EQ(w["limit_s"].get<double>(), 1e-9);
   EXPECT_DOUBLE_EQ(w["reached_time_s"].get<double>(), r.stopped_at_s);
   EXPECT_DOUBLE_EQ(w["protocol_end_s"].get<double>(), full.segments.back().t_end);

@@ -1,0 +1,192 @@
+// Google Benchmark kernels of the implicit solver (issue 5: "Google Benchmark for kernels"), each on the scaling
+// template's agglomerate (scripts/bench_scaling.toml: the default case's materials and models, N primary particles,
+// agglomerate radius 50 um (N/150)^(1/3), rig scaled with it) at its generated start state:
+//   Rhs/N            System::rhs, the quasi-static right-hand side f(t, y)
+//   Jacobian/N       System::jacobian, the analytic sparse Jacobian J = df/dy (CSC values)
+//   Factorise/P/N    one factorisation of the IDAS Newton matrix M = J - c_j I (c_j = 1e4 1/s: order 1 at h = 1e-4 s,
+//                    the default case's median step) by the sparse LU P (solver.sparse_lu: klu, umfpack), after a
+//                    first factorisation outside the timing: KLU's refactorisation with its kept pivots (and its
+//                    rcond check), UMFPACK's numeric factorisation with its kept symbolic analysis, i.e. what the
+//                    integrator pays per linear setup. Counter lu_nnz = nnz(L) + nnz(U).
+//   Factorise/umfpack_mmap/N   the same with glibc's default allocator settings (blocks above its mmap threshold
+//                    mapped and unmapped at every factorisation), i.e. before keepLargeBlocksInTheHeap: the
+//                    before/after of that setting from one run.
+//   Solve/P/N        one solve M x = b with that factorisation; its normwise backward error
+//                    |b - M x|_inf / (|M|_inf |x|_inf + |b|_inf) must be below 1e-12 (a backward-stable LU gives a
+//                    few times 1e-16), or the benchmark reports an error (so the CTest smoke run checks the
+//                    solution, not a time).
+// N = 150 (the default case's agglomerate), 1000 and 10^4 (UMFPACK only: one KLU factorisation of the N = 10^4
+// matrix did not end within 6 minutes, README "Linear algebra"). OPENBLAS_NUM_THREADS sets UMFPACK's BLAS threads.
+// scripts/bench (variant kernels) runs this and reports the ratios umfpack / klu per N from one run.
+#include <benchmark/benchmark.h>
+#include <fmt/core.h>
+
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include <cmath>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "io/agglomerate_input.hpp"
+#include "io/case.hpp"
+#include "io/setup.hpp"
+#include "solver/sundials_handles.hpp"
+#include "solver/system.hpp"
+#include "solver/umfpack_solver.hpp"
+
+namespace ibond {
+namespace {
+
+constexpr double kCj = 1e4;  // 1/s
+
+/// The scaling template with N particles, its system and start state (built once per N).
+struct Fixture {
+  Agglomerate agglomerate;
+  std::unique_ptr<System> sys;
+  double t0 = 0;
+  std::vector<double> y, f, jac;
+};
+
+Fixture& fixture(int n) {
+  static std::map<int, std::unique_ptr<Fixture>> cache;
+  auto& slot = cache[n];
+  if (slot) return *slot;
+  const double s = std::cbrt(n / 150.0);
+  const std::vector<CaseOverride> o = {{"agglomerate.generate.count", double(n), "kernels"},
+                                       {"agglomerate.generate.radius_m", 50e-6 * s, "kernels"},
+                                       {"pin.radius_m", 30e-6 * s, "kernels"},
+                                       {"plate.preload_displacement_m", 0.05e-6 * s, "kernels"}};
+  const Case c = readCase(std::filesystem::path(IBOND_SOURCE_DIR) / "scripts" / "bench_scaling.toml", o);
+  auto fx = std::make_unique<Fixture>();
+  fx->agglomerate = loadAgglomerate(c);
+  const Setup setup = makeSetup(c, fx->agglomerate);
+  fx->sys = std::make_unique<System>(fx->agglomerate, setup.config);
+  const Segment& first = setup.segments.front();
+  fx->t0 = first.t_start;
+  fx->sys->plate() = {first.t_start, first.d_start, first.v};  // the plate at the preload, as Simulation sets it
+  fx->y.resize(fx->sys->size());
+  fx->f.resize(fx->sys->size());
+  fx->jac.resize(fx->sys->pattern().nnz());
+  fx->sys->initialState(fx->y.data());
+  slot = std::move(fx);
+  return *slot;
+}
+
+void setCounters(benchmark::State& st, const Fixture& fx) {
+  st.counters["particles"] = double(fx.sys->numParticles());
+  st.counters["equations"] = double(fx.sys->size());
+  st.counters["jacobian_nnz"] = double(fx.sys->pattern().nnz());
+}
+
+void Rhs(benchmark::State& st) {
+  Fixture& fx = fixture(int(st.range(0)));
+  for (auto _ : st) {
+    fx.sys->rhs(fx.t0, fx.y.data(), fx.f.data());
+    benchmark::DoNotOptimize(fx.f.data());
+  }
+  setCounters(st, fx);
+}
+
+void Jacobian(benchmark::State& st) {
+  Fixture& fx = fixture(int(st.range(0)));
+  for (auto _ : st) {
+    fx.sys->jacobian(fx.t0, fx.y.data(), fx.jac.data());
+    benchmark::DoNotOptimize(fx.jac.data());
+  }
+  setCounters(st, fx);
+}
+
+/// The Newton matrix M = J - c_j I of the fixture, its sparse LU (factorised once) and a right-hand side.
+struct Factored {
+  Timers timers;  // the timed solver books into it (it must outlive the solver)
+  ContextPtr ctx = makeContext();
+  MatrixPtr A;
+  VectorPtr x, b;
+  LinSolPtr ls;
+  long lu_nnz = -1;
+};
+
+std::unique_ptr<Factored> factored(Fixture& fx, const std::string& package, benchmark::State& st) {
+  auto F = std::make_unique<Factored>();
+  const SparsePattern& p = fx.sys->pattern();
+  fx.sys->jacobian(fx.t0, fx.y.data(), fx.jac.data());
+  F->A = makeSparseMatrix(p, F->ctx.get());
+  double* v = SUNSparseMatrix_Data(F->A.get());
+  std::copy(fx.jac.begin(), fx.jac.end(), v);
+  for (Index c = 0; c < p.size(); ++c) v[p.slot(c, c)] -= kCj;
+  F->x = makeVector(p.size(), F->ctx.get());
+  F->b = makeVector(p.size(), F->ctx.get());
+  double* bb = N_VGetArrayPointer(F->b.get());
+  for (Index k = 0; k < p.size(); ++k) bb[k] = std::sin(0.37 * double(k)) + 0.1;
+  F->ls = makeTimedSolver(makeSparseLu(F->x.get(), F->A.get(), {package, "amd"}, F->ctx.get()), &F->timers,
+                          F->ctx.get());
+  if (SUNLinSolInitialize(F->ls.get()) != 0 || SUNLinSolSetup(F->ls.get(), F->A.get()) != 0) {
+    st.SkipWithError("the first factorisation failed");
+    return nullptr;
+  }
+  F->lu_nnz = F->timers.klu_lu_nnz_max;
+  return F;
+}
+
+/// The normwise backward error |b - M x|_inf / (|M|_inf |x|_inf + |b|_inf) of the solve in F.
+double backwardError(const Factored& F) {
+  const SUNMatrix A = F.A.get();
+  const Index n = SUNSparseMatrix_Columns(A);
+  const sunindextype* cp = SUNSparseMatrix_IndexPointers(A);
+  const sunindextype* ri = SUNSparseMatrix_IndexValues(A);
+  const double* v = SUNSparseMatrix_Data(A);
+  const double* x = N_VGetArrayPointer(F.x.get());
+  const double* b = N_VGetArrayPointer(F.b.get());
+  std::vector<double> r(b, b + n), row_sum(n, 0.0);
+  for (Index c = 0; c < n; ++c)
+    for (sunindextype k = cp[c]; k < cp[c + 1]; ++k) r[ri[k]] -= v[k] * x[c], row_sum[ri[k]] += std::abs(v[k]);
+  double rn = 0, mn = 0, xn = 0, bn = 0;
+  for (Index k = 0; k < n; ++k)
+    rn = std::max(rn, std::abs(r[k])), mn = std::max(mn, row_sum[k]), xn = std::max(xn, std::abs(x[k])),
+    bn = std::max(bn, std::abs(b[k]));
+  return rn / (mn * xn + bn);
+}
+
+void Factorise(benchmark::State& st, const std::string& package) {
+  Fixture& fx = fixture(int(st.range(0)));
+  const bool mmap = package == "umfpack_mmap";
+  auto F = factored(fx, mmap ? "umfpack" : package, st);
+  if (!F) return;
+  if (mmap) keepLargeBlocksInTheHeap(false);  // glibc's defaults for this variant (makeUmfpack set the heap)
+  for (auto _ : st)
+    if (SUNLinSolSetup(F->ls.get(), F->A.get()) != 0) st.SkipWithError("factorisation failed");
+  if (mmap) keepLargeBlocksInTheHeap(true);
+  setCounters(st, fx);
+  st.counters["lu_nnz"] = double(F->lu_nnz);
+}
+
+void Solve(benchmark::State& st, const std::string& package) {
+  Fixture& fx = fixture(int(st.range(0)));
+  auto F = factored(fx, package, st);
+  if (!F) return;
+  for (auto _ : st)
+    if (SUNLinSolSolve(F->ls.get(), F->A.get(), F->x.get(), F->b.get(), 0.0) != 0) st.SkipWithError("solve failed");
+  const double r = backwardError(*F);
+  if (!(r < 1e-12)) st.SkipWithError(("backward error " + fmt::format("{:.3g}", r) + " above 1e-12").c_str());
+  setCounters(st, fx);
+  st.counters["lu_nnz"] = double(F->lu_nnz);
+  st.counters["backward_error"] = r;
+}
+
+BENCHMARK(Rhs)->Arg(150)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK(Jacobian)->Arg(150)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Factorise, klu, std::string("klu"))->Arg(150)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Factorise, umfpack, std::string("umfpack"))
+    ->Arg(150)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Factorise, umfpack_mmap, std::string("umfpack_mmap"))->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Solve, klu, std::string("klu"))->Arg(150)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Solve, umfpack, std::string("umfpack"))
+    ->Arg(150)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+
+}  // namespace
+}  // namespace ibond
+
+BENCHMARK_MAIN();
