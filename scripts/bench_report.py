@@ -356,12 +356,12 @@ def targets(res):
         t["figure"] = "real-speed not run in this invocation"
     T.append(t)
     for what, st in (
-            ("KLU with AMD ordering", "used below 10^3 equations (sparse_lu = auto), and wherever sparse_lu = klu"),
+            ("KLU with AMD ordering", "used below 10^4 equations (sparse_lu = auto), and wherever sparse_lu = klu"),
             ("KLU with METIS nested dissection (klu_ordering = metis, CHOLMOD's cholmod_l_metis as KLU's user "
              "ordering)", "implemented, an option: measured at N = 1000 0.41 s instead of 0.62 s per factorisation, "
                           "L+U -9 % (README 'Linear algebra')"),
             ("supernodal CHOLMOD / UMFPACK with METIS nested dissection behind a custom SUNLinearSolver",
-             "UMFPACK implemented (sparse_lu = umfpack; auto from 10^3 equations; OpenBLAS; the factor's memory kept "
+             "UMFPACK implemented (sparse_lu = umfpack; auto from 10^4 equations; OpenBLAS; the factor's memory kept "
              "in the heap): kernel benchmark 0.84x KLU's refactorisation time at N = 150, 0.19x at N = 1000, 12.4 s "
              "at N = 10^4 where one KLU factorisation did not end in 6 min (README 'Linear algebra'; the kernels "
              "variant measures it in its own run); CHOLMOD not tried (the Newton matrices are not symmetric)"),

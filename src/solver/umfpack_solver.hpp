@@ -16,7 +16,7 @@
 // process, mallopt(M_MMAP_MAX, 0) and M_TRIM_THRESHOLD -1: large blocks come from the heap and freed memory stays
 // there for reuse, never trimmed (the process keeps its peak memory until it ends).
 // Threads: OpenBLAS starts one thread per core, and its idle threads spin. Measured at N = 10^4 two threads gained
-// 8 % per factorisation; on the default case's agglomerate beside another job they doubled the factorisation time
+// 8 % per factorisation; on the default case's agglomerate beside other jobs they made it 1.7x slower
 // (22 ms against 12.8 ms, 8x the system time). makeUmfpack therefore sets OpenBLAS to one thread
 // (openblas_set_num_threads, found with dlsym) unless OPENBLAS_NUM_THREADS is set in the environment.
 #pragma once
