@@ -22,15 +22,16 @@ struct UnionFind {
   void join(int a, int b) { root[find(a)] = find(b); }
 };
 
-bool isBreakage(const EventRecord& e) { return e.kind == "bond_tensile" || e.kind == "bond_shear" || e.kind == "bond_plastic"; }
-
 }  // namespace
 
 FragmentSummary fragmentSummary(const System& sys, const std::vector<EventRecord>& events) {
   const int np = sys.numParticles();
   UnionFind uf(np);
   for (int b = 0; b < sys.numBonds(); ++b)
-    if (sys.bondAlive(b)) uf.join(sys.bondEnds(b).first, sys.bondEnds(b).second);
+    if (sys.bondAlive(b)) {
+      const auto [i, j] = sys.bondEnds(b);
+      uf.join(i, j);
+    }
   std::vector<int> size(np, 0);
   for (int p = 0; p < np; ++p) ++size[uf.find(p)];
   FragmentSummary f;
@@ -48,12 +49,13 @@ FragmentSummary fragmentSummary(const System& sys, const std::vector<EventRecord
   std::iota(order.begin(), order.end(), std::size_t(0));
   std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
     if (events[a].t != events[b].t) return events[a].t > events[b].t;
-    return !isBreakage(events[a]) && isBreakage(events[b]);
+    return !events[a].isBondBreakage() && events[b].isBondBreakage();
   });
   for (const std::size_t k : order) {
     const EventRecord& e = events[k];
-    if (isBreakage(e) && e.id_a >= 0 && e.id_a < sys.numBonds()) {
-      uf.join(sys.bondEnds(int(e.id_a)).first, sys.bondEnds(int(e.id_a)).second);  // intact before its breakage
+    if (e.isBondBreakage() && e.id_a >= 0 && e.id_a < sys.numBonds()) {
+      const auto [i, j] = sys.bondEnds(int(e.id_a));
+      uf.join(i, j);  // intact before its breakage
     } else if (e.kind == "contact_on" && e.target == "particle") {
       const auto a = index.find(e.id_a), b = index.find(e.id_b);
       if (a != index.end() && b != index.end() && uf.find(a->second) != uf.find(b->second))

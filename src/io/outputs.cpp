@@ -252,9 +252,8 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
                                  {"contacts_between_fragments", fr.contacts_between_fragments}};
     // The first breakage and the largest force before it: the deterministic part of the curve (after it, the
     // cascades depend on the path of the event relaxation; the global peak may come from reloaded fragments).
-    const auto first = std::find_if(r.events.begin(), r.events.end(), [](const EventRecord& ev) {
-      return ev.kind == "bond_tensile" || ev.kind == "bond_shear" || ev.kind == "bond_plastic";
-    });
+    const auto first = std::find_if(r.events.begin(), r.events.end(),
+                                    [](const EventRecord& ev) { return ev.isBondBreakage(); });
     if (first != r.events.end()) {
       double pre = 0;
       for (const Sample& s : r.samples)

@@ -214,17 +214,16 @@ class Runner {
         record(ts, ys_.data(), qs_.data());
       }
       if (status == Integrator::Status::Root) handleRoots(t);
+      if (status == Integrator::Status::ConvergenceFailure) recover(t);
       if (R_.stopped_inside_event) return stopAtDeadline(t);
-      if (status == Integrator::Status::ConvergenceFailure) {
-        recover(t);
-        if (R_.stopped_inside_event) return stopAtDeadline(t);
-        continue;
-      }
+      if (status == Integrator::Status::ConvergenceFailure) continue;
       progress(t);
       if (status == Integrator::Status::StopTime) return;
-      if (wallClock() >= s_.wall_deadline) return stopAtDeadline(t);
+      if (budgetSpent()) return stopAtDeadline(t);
     }
   }
+
+  bool budgetSpent() const { return wallClock() >= s_.wall_deadline; }
 
   /// The wall-time budget is spent at protocol time t (after an accepted step): the state reached becomes the last
   /// sample and the run ends there (RunSettings::wall_deadline).
@@ -466,7 +465,7 @@ class Runner {
         relaxed = false;
         // The wall-time budget ends inside a cascade (a large one can take minutes): stop resolving it; the run
         // stops after this event (runSegment) with the cascade's state so far as its last sample.
-        if (wallClock() >= s_.wall_deadline) {
+        if (budgetSpent()) {
           R_.stopped_inside_event = true;
           break;
         }

@@ -73,6 +73,7 @@ struct EventRecord {
   std::string target;         ///< pin, plate, particle, bond
   double sigma = 0, tau = 0;  ///< stresses at breakage [Pa]
   int generation = 0;         ///< 0: located by CVODE, k > 0: k-th bond of the cascade in the relaxation
+  bool isBondBreakage() const { return kind == "bond_tensile" || kind == "bond_shear" || kind == "bond_plastic"; }
 };
 
 struct EventCost {
