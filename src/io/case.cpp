@@ -115,6 +115,7 @@ std::vector<Field> solverFields(SolverInput& s) {
       integer("max_newton_iterations", closed(0, 100), s.max_newton_iterations),
       boolean("relax_at_events", s.relax_at_events),
       boolean("relaxation_chord_steps", s.relaxation_chord_steps),
+      boolean("remove_loose_particles", s.remove_loose_particles),
       choice<std::string>("klu_ordering", {{"amd", "amd"}, {"colamd", "colamd"}, {"natural", "natural"}, {"metis", "metis"}},
                           s.klu_ordering),
       choice<std::string>("linear_solver", {{"auto", "auto"}, {"klu", "klu"}, {"gmres", "gmres"}}, s.linear_solver),
@@ -323,6 +324,19 @@ void checkSolverChoices(const Source& src, const toml::table& t, const SolverInp
              "amd, metis with sparse_lu = \"umfpack\"");
 }
 
+/// solver.remove_loose_particles needs bonds (a multisphere clump is one body without any) and a contact model
+/// without per-contact slip states (not hertz_mindlin; system_loose.cpp).
+void checkLooseParticleRemoval(const Source& src, const toml::table& root, const Case& c) {
+  if (!c.solver.remove_loose_particles) return;
+  const toml::node* n = root.at_path("solver.remove_loose_particles").node();
+  const int line = n ? lineOf(*n) : 1;
+  const char* allowed = "false, or true with the bonded representation and a contact model other than hertz_mindlin";
+  if (c.agglomerate.representation == Representation::Multisphere)
+    src.fail(line, "solver.remove_loose_particles", "a multisphere clump has no bonds to lose", allowed);
+  if (c.contact.model == "hertz_mindlin")
+    src.fail(line, "solver.remove_loose_particles", "not available with contact.model = \"hertz_mindlin\" yet", allowed);
+}
+
 Case readCaseTable(Case c, const toml::table& root, const Source& src);
 
 /// Applies the overrides to the parsed file (see CaseOverride). A model switch drops the keys of the section that
@@ -377,7 +391,10 @@ void applyOverrides(const Source& src, toml::table& root, const std::vector<Case
             drop.emplace_back(k.str());
         for (const std::string& k : drop) t->erase(k);
       }
-      t->insert_or_assign(key, *str);
+      if (*str == "true" || *str == "false")  // a boolean key (e.g. solver.remove_loose_particles); no string key
+        t->insert_or_assign(key, *str == "true");  // takes these words
+      else
+        t->insert_or_assign(key, *str);
     } else {
       // An integral value goes in as a TOML integer: integer keys (e.g. solver.max_newton_iterations) need one,
       // and every floating-point key also accepts an integer.
@@ -446,6 +463,7 @@ Case readCaseTable(Case c, const toml::table& root, const Source& src) {
             });
   if (!have_contact) c.contact = resolveModelParams(*findModel("contact", "hertz"), {}, src.file + ": contact");
   checkRig(src, root, c);
+  checkLooseParticleRemoval(src, root, c);
   if (c.agglomerate.placement && c.agglomerate.placement->rest_on_pin && !(c.plate.preload_displacement_m > 0)) {
     const toml::node* n = root.at_path("agglomerate.placement.rest_on_pin").node();
     src.fail(n ? lineOf(*n) : 1, "agglomerate.placement.rest_on_pin",

@@ -111,6 +111,9 @@ struct SolverInput {
   int max_newton_iterations = 0;           ///< per step attempt; 0: the SUNDIALS default (CVODES 3, IDAS 4), 20 on the quasi-static IDAS GMRES path
   bool relax_at_events = true;             ///< quasi-static mode: Newton relaxation after breakage
   bool relaxation_chord_steps = true;      ///< the relaxation keeps its factorisation while it converges fast
+  /// A particle without an intact bond (a rattler at the start, or freed by a breakage) leaves the simulation
+  /// (system_loose.cpp); bonded representation, frictionless contact models only
+  bool remove_loose_particles = false;
   std::string klu_ordering = "amd";       ///< amd | colamd | natural | metis (nested dissection, sundials_handles.cpp)
   /// klu | umfpack | auto (umfpack from kUmfpackAutoEquations equations on): the sparse LU of every factorisation
   /// (solver/sparse_lu.hpp); umfpack takes klu_ordering amd | metis

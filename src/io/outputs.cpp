@@ -49,16 +49,16 @@ std::string forceDisplacementCsv(const RunResult& r, const Case& c) {
       "time_s,plate_displacement_m,plate_force_N,pin_force_N,plate_force_true_N,pin_force_true_N,"
       "specimen_displacement_m,rig_deflection_m,intact_bonds,contacts,bond_energy_J,contact_energy_J,rig_energy_J,"
       "kinetic_energy_J,plate_work_J,drag_loss_J,maxwell_loss_J,damping_loss_J,friction_loss_J,event_relaxation_loss_J,"
-      "broken_bond_energy_J,energy_balance_error_J\n";
+      "broken_bond_energy_J,removed_particle_energy_J,energy_balance_error_J\n";
   for (const Sample& s : r.samples)
     out += fmt::format("{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{},{},{:.12g},{:.12g},"
-                       "{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.6g}\n",
+                       "{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.12g},{:.6g}\n",
                        s.t, s.displacement, loadCellReading(rig, s.m.plate_force_N, s.t),
                        loadCellReading(rig, s.m.pin_force_N, s.t), s.m.plate_force_N, s.m.pin_force_N,
                        s.displacement - s.m.rig_deflection_m, s.m.rig_deflection_m, s.m.intact_bonds, s.m.contacts,
                        s.m.bond_energy_J, s.m.contact_energy_J, s.m.rig_energy_J, s.m.kinetic_energy_J, s.plate_work,
                        s.drag_loss, s.maxwell_loss, s.damping_loss, s.friction_loss, s.event_loss, s.broken_energy,
-                       energyBalance(s).error);
+                       s.removed_energy, energyBalance(s).error);
   return out;
 }
 
@@ -140,7 +140,8 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
                  {"relaxation_krylov_iterations", r.relax_krylov_iterations},
                  {"relaxation_failures", r.relax_failures},
                  {"slow_manifold_starts", r.slow_manifold_starts},
-                 {"integrator_recoveries", r.recoveries}};
+                 {"integrator_recoveries", r.recoveries},
+                 {"loose_particles_removed", r.removed_particles}};
   j["neighbour_list"] = {{"skin_m", sys.neighbourSkin()},
                          {"rebuilds", r.neighbour_rebuilds},
                          {"rebuilds_with_new_candidates", r.neighbour_restarts},
@@ -226,6 +227,7 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
                      {"friction_loss", e.friction_loss},
                      {"event_relaxation_loss", e.event_loss},
                      {"broken_bond_energy", e.broken_energy},
+                     {"removed_particle_energy", e.removed_energy},
                      {"balance_error", b.error},
                      {"max_plate_work", wmax},
                      {"balance_error_relative_to_max_plate_work", wmax > 0 ? b.error / wmax : 0.0}};
@@ -301,12 +303,12 @@ void writeOutputs(const std::filesystem::path& dir, const Case& c, const Agglome
   nlohmann::json summary = runSummary(c, sys, segs, r);
   if (!a.clumps.empty()) summary["clump"] = clumpSummary(c, a);
   writeFileAtomic(dir / "solver_stats.json", summary.dump(2) + "\n");
-  std::string parts = "id,x_m,y_m,z_m,radius_m\n";
+  std::string parts = "id,x_m,y_m,z_m,radius_m,removed\n";
   const int D = sys.dofs();
   for (int p = 0; p < sys.numParticles(); ++p) {
     const double* y = r.final_state.data() + Index(p) * D;
-    parts += fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g}\n", sys.particleIds()[p], y[0], y[1], y[2],
-                         sys.radius(p));
+    parts += fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g},{}\n", sys.particleIds()[p], y[0], y[1], y[2],
+                         sys.radius(p), sys.isRemoved(p) ? 1 : 0);
   }
   writeFileAtomic(dir / "final_particles.csv", parts);
   std::string bonds = "i,j,radius_m,broken,break_time_s,break_mode\n";

@@ -43,6 +43,7 @@ std::vector<double> settledInertialStart(const Agglomerate& agglomerate, const S
   twin.plate() = {first.t_start, first.d_start, first.v};
   std::vector<double> yq(twin.size()), atol(twin.size()), y(target.size());
   twin.initialState(yq.data());
+  if (solver.remove_loose_particles) removeLooseParticles(twin, first.t_start, yq.data());  // as the run does
   target.initialState(y.data());
   twin.absoluteTolerances(solver, atol.data());
   Relaxer relaxer(twin, solver.rtol, atol, solver.sparseLu(twin.size()), solver.relaxation_chord_steps);

@@ -49,6 +49,11 @@ class Runner {
     }
     setSegment(0);
     sys.syncContacts(segs[0].t_start, y_.data());  // touching flags of the start state (not events)
+    // Rattlers (particles without a bond) leave before the settling: logged, their energy is not in the balance,
+    // which starts from the settled state (settledInertialStart removes the same ones from its twin).
+    if (s.solver.remove_loose_particles)
+      for (int p : sys.looseUnloadedParticles(segs[0].t_start, y_.data()))
+        logRemoval(segs[0].t_start, p, sys.removeParticle(p));
     cb_.rhs = [&sys](double t, const double* y, double* f) { sys.rhs(t, y, f); };
     cb_.jacobian = [&sys](double t, const double* y, double* v) { sys.jacobian(t, y, v); };
     cb_.roots = [&sys](double t, const double* y, double* g) { sys.roots(t, y, g); };
@@ -217,6 +222,9 @@ class Runner {
       if (status == Integrator::Status::ConvergenceFailure) recover(t);
       if (R_.stopped_inside_event) return stopAtDeadline(t);
       if (status == Integrator::Status::ConvergenceFailure) continue;
+      // A loose particle the step left unloaded without a contact release (pushed out to delta ~ 0+, grazing): a
+      // re-initialisation as at a force jump (its remaining force is ~0)
+      if (status != Integrator::Status::Root && removeLooseNow(t)) reinit(t, restartStep(integ_->lastStep()));
       progress(t);
       if (status == Integrator::Status::StopTime) return;
       if (budgetSpent()) return stopAtDeadline(t);
@@ -287,6 +295,7 @@ class Runner {
     s.m = sys_.measure(t, y);
     s.plate_work = q[kPlateWork], s.drag_loss = q[kDragLoss], s.maxwell_loss = q[kMaxwellLoss];
     s.damping_loss = q[kDampingLoss], s.event_loss = event_loss_, s.broken_energy = broken_energy_;
+    s.removed_energy = removed_energy_;
     s.friction_loss = q[kFrictionLoss];
     s.initial_energy = initial_energy_;
     R_.samples.push_back(s);
@@ -314,7 +323,41 @@ class Runner {
     EventRecord e{t, sys_.plate().displacement(t), std::string("bond_") + kModes[mode], b, -1, "bond",
                   st[0], st[1], generation};
     R_.events.push_back(e);
+    return removeLoose(t, e_after);
+  }
+
+  /// solver.remove_loose_particles: removes the loose, unloaded particles (System::looseUnloadedParticles) at the
+  /// current state, at rest, the stored energy they take booked as removed; e_before is the stored energy now,
+  /// the one after is returned.
+  double removeLoose(double t, double e_before) {
+    if (!s_.solver.remove_loose_particles) return e_before;
+    const std::vector<int> loose = sys_.looseUnloadedParticles(t, y_.data());
+    if (loose.empty()) return e_before;
+    for (int p : loose) {
+      logRemoval(t, p, sys_.removeParticle(p));
+      if (sys_.dofs() == 12)  // inertial: it leaves at rest, its kinetic energy with it
+        std::fill(y_.begin() + Index(p) * 12 + 6, y_.begin() + Index(p + 1) * 12, 0.0);
+    }
+    const double e_after = storedEnergy(t, y_.data());
+    removed_energy_ += e_before - e_after;
     return e_after;
+  }
+
+  /// removeLoose where the stored energy is not at hand (a contact release, a re-initialisation); true when it
+  /// removed a particle.
+  bool removeLooseNow(double t) {
+    if (!s_.solver.remove_loose_particles || sys_.looseUnloadedParticles(t, y_.data()).empty()) return false;
+    removeLoose(t, storedEnergy(t, y_.data()));  // (the stored energy is a load pass: only when one leaves)
+    return true;
+  }
+
+  /// Logs the removal of loose particle p (solver.remove_loose_particles, system_loose.cpp) and the contacts it
+  /// ended.
+  void logRemoval(double t, int p, const std::vector<RootId>& ended) {
+    for (const RootId& r : ended) logContact(t, r, false);
+    R_.events.push_back({t, sys_.plate().displacement(t), "particle_removed", sys_.particleIds()[p], -1, "loose", 0,
+                         0, 0});
+    ++R_.removed_particles;
   }
 
   /// The most overloaded intact bond (root value < 0), or -1.
@@ -338,6 +381,7 @@ class Runner {
     std::vector<std::pair<int, int>> broke;
     bool rebase = false, jump = false;  // jump: a contact force is discontinuous at this event (re-initialise)
     std::optional<double> e_before;  // stored energy before the first contact-state toggle (its jump is booked)
+    bool released = false;           // a contact was released here
     for (int k = 0; k < static_cast<int>(found.size()); ++k) {
       if (!found[k]) continue;
       const RootId& r = sys_.rootId(k);
@@ -355,10 +399,13 @@ class Runner {
           break;
         case RootKind::PinContact:
         case RootKind::PlateContact:
-        case RootKind::PairContact:
+        case RootKind::PairContact: {
           jump = jump || sys_.contactOnsetDiscontinuous();
-          logContact(t, r, sys_.toggleContact(r));
+          const bool touching = sys_.toggleContact(r);
+          logContact(t, r, touching);
+          released = released || !touching;  // may leave a loose particle unloaded (removeLooseNow below)
           break;
+        }
         case RootKind::Rebase:
           rebase = true;
           break;
@@ -389,6 +436,8 @@ class Runner {
     // A toggled contact state may change the stored energy at fixed y (jkr snap-in / detachment, the plastic work
     // of a thornton_ning loading, bridge formation): booked as an event loss.
     if (e_before) event_loss_ += *e_before - storedEnergy(t, y_.data());
+    // A removal takes the particle's (small) remaining contact force away: restart as at a force jump.
+    if (released && removeLooseNow(t)) jump = true;
     if (broke.empty()) {
       const double h = integ_->lastStep();
       bool restart = jump || rebase;  // a force jump restarts like a forcing change; a rebase keeps the step
@@ -512,6 +561,7 @@ class Runner {
     sys_.rebase(y_.data());
     if (rebuild_requested_ || sys_.neighbourRoot(y_.data()) <= 0) rebuildNeighbours(t);
     for (const auto& [r, touching] : sys_.syncContacts(t, y_.data())) logContact(t, r, touching);
+    removeLooseNow(t);  // e.g. a sphere an event relaxation pushed out of its cradle
     const double e_before = storedEnergy(t, y_.data());
     const auto switched = sys_.syncContactStates(t, y_.data());
     if (!switched.empty()) event_loss_ += e_before - storedEnergy(t, y_.data());
@@ -610,7 +660,7 @@ class Runner {
   static constexpr int kMaxRelaxationRebuilds = 50;
   int recoveries_in_a_row_ = 0;
   RunResult R_;
-  double event_loss_ = 0, broken_energy_ = 0, event_wall_ = 0, initial_energy_ = 0;
+  double event_loss_ = 0, broken_energy_ = 0, removed_energy_ = 0, event_wall_ = 0, initial_energy_ = 0;
   long last_nst_ = 0;
   std::optional<EventCost> pending_;
   double pending_h_ = 0, pending_wall0_ = 0, last_progress_ = 0, start_wall_ = 0;

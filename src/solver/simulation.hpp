@@ -23,6 +23,10 @@
 //  - neighbour-list rebuild (a particle moved half the skin, system_neighbours.cpp): new sphere–sphere candidates,
 //    the state mapped into the new layout, the integrator and relaxer re-created on the new pattern (a new KLU
 //    symbolic analysis), first step = the step before, as at a rebase.
+//  - loose particles (solver.remove_loose_particles): a particle without an intact bond leaves the run once it
+//    carries no load (system_loose.cpp; at the start, after a breakage, a contact release, a re-initialisation or
+//    a step), logged as particle_removed, its stored energy booked as removed; a removal outside an event
+//    re-initialises as a force jump;
 // Between rebuilds the KLU symbolic analysis is kept: broken bonds keep their pattern entries as explicit zeros.
 #pragma once
 #include <functional>
@@ -49,17 +53,19 @@ struct Sample {
   Measures m;
   double plate_work = 0, drag_loss = 0, maxwell_loss = 0, damping_loss = 0, event_loss = 0, broken_energy = 0;
   double friction_loss = 0;  ///< slip work of the Hertz–Mindlin contacts [J]
+  double removed_energy = 0;  ///< stored energy the loose particles took with them (contacts; inertial: also kinetic) [J]
   double initial_energy = 0;  ///< stored energy of the settled start state (reference of the balance) [J]
 };
 
-/// Energy balance of a sample: W_plate + E_stored(0) = E_stored + dissipated + lost with broken bonds [J].
+/// Energy balance of a sample: W_plate + E_stored(0) = E_stored + dissipated + lost with broken bonds + removed with
+/// loose particles [J].
 struct EnergyBalance {
   double stored, dissipated, error;
 };
 inline EnergyBalance energyBalance(const Sample& s) {
   const double stored = s.m.bond_energy_J + s.m.contact_energy_J + s.m.kinetic_energy_J + s.m.rig_energy_J;
   const double diss = s.drag_loss + s.maxwell_loss + s.damping_loss + s.friction_loss + s.event_loss;
-  return {stored, diss, s.plate_work + s.initial_energy - stored - diss - s.broken_energy};
+  return {stored, diss, s.plate_work + s.initial_energy - stored - diss - s.broken_energy - s.removed_energy};
 }
 
 struct EventRecord {
@@ -68,7 +74,8 @@ struct EventRecord {
                      ///< stick, slip, rebase, integrator_recovery (yield: id_a = bond, target = mode group),
                      ///< attach, detach (jkr), unload, reload (thornton_ning), tail_on, tail_off (dmt),
                      ///< bridge_on, bridge_off (liquid bridge), neighbour_rebuild (id_a = number of
-                     ///< pair candidates after it, target = pairs)
+                     ///< pair candidates after it, target = pairs), particle_removed (id_a = particle
+                     ///< id, target = loose; solver.remove_loose_particles)
   long id_a = -1, id_b = -1;  ///< bond: bond index and -1; contact: particle ids (b = -1 for pin/plate)
   std::string target;         ///< pin, plate, particle, bond
   double sigma = 0, tau = 0;  ///< stresses at breakage [Pa]
@@ -120,6 +127,7 @@ struct RunResult {
   long slow_manifold_starts = 0;  ///< breakage events restarted on the slow manifold (relaxation.hpp)
   double first_break_plate_force = std::numeric_limits<double>::quiet_NaN();  ///< at the first breakage [N]
   long recoveries = 0;  ///< integrator convergence failures recovered by a relaxation (simulation.cpp)
+  long removed_particles = 0;  ///< loose particles removed (solver.remove_loose_particles)
   std::optional<ExplicitStats> explicit_stats;  ///< solver.integrator = "explicit" only
   long neighbour_rebuilds = 0;  ///< neighbour-list rebuilds (system_neighbours.cpp)
   long neighbour_restarts = 0;  ///< of which changed the candidates (new layout, integrator re-created)

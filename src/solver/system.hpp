@@ -182,6 +182,22 @@ class System {
   bool bondAlive(int b) const { return alive_[b] != 0; }
   /// True when particle p moves with a prescribed velocity (its rows are not force balances).
   bool isPrescribed(int p) const { return !prescribed_.empty() && prescribed_[p]; }
+  /// Loose-particle removal (solver.remove_loose_particles, simulation.cpp): particle p leaves the simulation. It
+  /// stays where it is, as a prescribed particle at rest (its rows dx/dt = 0, dg/dt = 0), and takes part in no
+  /// contact any more: its pin, plate and sphere–sphere contacts end (flags apart, contact states cleared) and the
+  /// neighbour list takes no new pair with it. Returns the contact roots that were touching (for the event log).
+  /// p must have no intact bond and not be prescribed; bonded representation, frictionless contact models only
+  /// (std::logic_error otherwise: hertz_mindlin keeps per-contact slip states, a clump is one body without bonds).
+  std::vector<RootId> removeParticle(int p);
+  bool isRemoved(int p) const { return !removed_.empty() && removed_[p]; }
+  /// Intact bonds of particle p.
+  int intactBonds(int p) const;
+  /// The particles that solver.remove_loose_particles takes out at state y (system_loose.cpp): not prescribed
+  /// (nor removed already), without an intact bond, and unloaded — at most one of their contacts (pin, plate,
+  /// sphere–sphere) overlaps by more than kLoadedOverlap of its length scale (radius, or sum of radii, as the
+  /// contact roots), since a frictionless contact alone holds no force in equilibrium.
+  std::vector<int> looseUnloadedParticles(double t, const double* y) const;
+  static constexpr double kLoadedOverlap = 1e-6;
   const BondLaw& bondLaw(int b) const { return law_[b]; }
   std::pair<int, int> bondEnds(int b) const { return {bi_[b], bj_[b]}; }
   /// Spring forces f^el of bond b (6) at state y.
@@ -374,6 +390,11 @@ class System {
   std::vector<char> pair_hold_, pin_hold_, plate_hold_;
   std::vector<char> touching_;  // per contact root (pin, plate per particle; pair candidates): flag of roots()
   double contactRoot(int slot, double delta_over_L) const;
+  /// Sphere–sphere candidate k exerts a contact force: its bond (if any) is broken and neither end is removed.
+  bool pairInteracts(int k) const {
+    return !(cbond_[k] >= 0 && alive_[cbond_[k]]) && !isRemoved(ci_[k]) && !isRemoved(cj_[k]);
+  }
+  std::vector<char> removed_;  // per particle (empty: none removed), removeParticle
   int contactSlot(const RootId& r) const;
   std::vector<Index> fslots_;            // friction slots (system_friction.cpp)
   // machine compliance (rig_ < 0: rigid)
@@ -399,5 +420,9 @@ class System {
   // scratch
   std::vector<Vec3> F_, T_;
 };
+
+/// Removes the loose, unloaded particles of sys at state y (System::looseUnloadedParticles; the rattlers of a
+/// packing before the run); returns them.
+std::vector<int> removeLooseParticles(System& sys, double t, const double* y);
 
 }  // namespace ibond

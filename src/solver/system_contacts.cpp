@@ -129,9 +129,10 @@ double System::maxContactStiffness(double t, const double* y) const {
     kmax = std::max(kmax, dF / (2 * e));
   };
   for (int k = 0; k < numPairCandidates(); ++k)
-    if (cbond_[k] < 0 || !alive_[cbond_[k]])
+    if (pairInteracts(k))
       stiffness({RootKind::PairSwitch, k}, pair_law_[k], pair_cs_[k], r_[ci_[k]] + r_[cj_[k]]);
   for (std::size_t p = 0; p < pin_law_.size(); ++p) {
+    if (isRemoved(wallBody(int(p)))) continue;
     stiffness({RootKind::PinSwitch, int(p)}, pin_law_[p], pin_cs_[p], r_[p]);
     stiffness({RootKind::PlateSwitch, int(p)}, plate_law_[p], plate_cs_[p], r_[p]);
   }
@@ -151,11 +152,12 @@ void System::contactRoots(double t, const double* y, double* g) const {
   const int nwc = numWallContacts();
   auto eachContact = [&](RootKind pair, RootKind pin, RootKind plate, auto&& fn) {
     for (int k = 0; k < numPairCandidates(); ++k) {
-      const bool bonded = cbond_[k] >= 0 && alive_[cbond_[k]];
-      *g++ = bonded ? 1.0 : fn(RootId{pair, k}, pair_law_[k], pair_cs_[k], r_[ci_[k]] + r_[cj_[k]]);
+      *g++ = !pairInteracts(k) ? 1.0 : fn(RootId{pair, k}, pair_law_[k], pair_cs_[k], r_[ci_[k]] + r_[cj_[k]]);
     }
-    for (int p = 0; p < nwc; ++p) *g++ = fn(RootId{pin, p}, pin_law_[p], pin_cs_[p], pin_law_[p].Rstar);
-    for (int p = 0; p < nwc; ++p) *g++ = fn(RootId{plate, p}, plate_law_[p], plate_cs_[p], plate_law_[p].Rstar);
+    for (int p = 0; p < nwc; ++p)
+      *g++ = isRemoved(wallBody(p)) ? 1.0 : fn(RootId{pin, p}, pin_law_[p], pin_cs_[p], pin_law_[p].Rstar);
+    for (int p = 0; p < nwc; ++p)
+      *g++ = isRemoved(wallBody(p)) ? 1.0 : fn(RootId{plate, p}, plate_law_[p], plate_cs_[p], plate_law_[p].Rstar);
   };
   if (sw)
     eachContact(RootKind::PairSwitch, RootKind::PinSwitch, RootKind::PlateSwitch,
@@ -229,8 +231,9 @@ std::vector<std::pair<RootId, std::string>> System::syncContactStates(double t, 
     }
   };
   for (int k = 0; k < numPairCandidates(); ++k)
-    if (cbond_[k] < 0 || !alive_[cbond_[k]]) sync(RootKind::PairSwitch, RootKind::PairBridge, k, pair_law_[k], pair_cs_[k]);
+    if (pairInteracts(k)) sync(RootKind::PairSwitch, RootKind::PairBridge, k, pair_law_[k], pair_cs_[k]);
   for (std::size_t p = 0; p < pin_cs_.size(); ++p) {
+    if (isRemoved(wallBody(int(p)))) continue;
     sync(RootKind::PinSwitch, RootKind::PinBridge, int(p), pin_law_[p], pin_cs_[p]);
     sync(RootKind::PlateSwitch, RootKind::PlateBridge, int(p), plate_law_[p], plate_cs_[p]);
   }

@@ -83,6 +83,7 @@ void System::accumulateLoads(double t, const double* y, double* ydot, Tl& tally)
   if (!pin_law_.empty() && !clump_) {
     const double zp = plateZ(t), zt = pinTopZ(y);
     for (int p = 0; p < np; ++p) {
+      if (isRemoved(p)) continue;
       const Map3 x(y + Index(p) * D_);
       const Vec3 v = inertial ? Vec3(vel(p)) : Vec3::Zero();
       wallLoad(p, pin_law_[p], pin_cs_[p],
@@ -105,7 +106,7 @@ void System::accumulateLoads(double t, const double* y, double* ydot, Tl& tally)
   }
 
   for (std::size_t k = 0; k < ci_.size(); ++k) {
-    if (cbond_[k] >= 0 && alive_[cbond_[k]]) continue;
+    if (!pairInteracts(int(k))) continue;
     const int i = ci_[k], j = cj_[k];
     const Vec3 d = Map3(y + Index(j) * D_) - Map3(y + Index(i) * D_);
     const double L = d.norm(), delta = r_[i] + r_[j] - L;
@@ -306,6 +307,7 @@ void System::jacobian(double t, const double* y, double* vals, bool freeze_inter
   } else if (!pin_law_.empty()) {
     const double zp = plateZ(t), zt = pinTopZ(y);
     for (int p = 0; p < np; ++p) {
+      if (isRemoved(p)) continue;
       const auto x = seed<3>(Map3(y + Index(p) * D_), 0);
       wallBlock(p, pin_law_[p], pin_cs_[p],
                 pinContact<AD3>(x, r_[p], pin_.center_x_m, pin_.center_y_m, pin_.radius_m, zt), 0.0, true);
@@ -316,7 +318,7 @@ void System::jacobian(double t, const double* y, double* vals, bool freeze_inter
 
   // Sphere–sphere contacts: blocks on (i, j).
   for (std::size_t k = 0; k < ci_.size(); ++k) {
-    if (cbond_[k] >= 0 && alive_[cbond_[k]]) continue;
+    if (!pairInteracts(int(k))) continue;
     const int ends[2] = {ci_[k], cj_[k]};
     const V3<AD6> d = seed<6>(Map3(y + Index(ends[1]) * D_), 3) - seed<6>(Map3(y + Index(ends[0]) * D_), 0);
     const AD6 L = d.norm(), delta = r_[ends[0]] + r_[ends[1]] - L;
@@ -423,6 +425,10 @@ void System::roots(double t, const double* y, double* g) const {
   } else if (!pin_law_.empty()) {
     const double zp = plateZ(t);
     for (int p = 0; p < np; ++p) {
+      if (isRemoved(p)) {  // apart for good (removeParticle cleared the flags)
+        g[k + p] = g[k + np + p] = 1.0;
+        continue;
+      }
       const Map3 x(y + Index(p) * D_);
       g[k + p] = contactRoot(
           p, pinContact<double>(x, r_[p], pin_.center_x_m, pin_.center_y_m, pin_.radius_m, pinTopZ(y)).delta /
@@ -433,7 +439,7 @@ void System::roots(double t, const double* y, double* g) const {
   }
   const int pair0 = 2 * nwc;  // flag slot of pair candidate 0
   for (std::size_t c = 0; c < ci_.size(); ++c, ++k) {
-    if (cbond_[c] >= 0 && alive_[cbond_[c]]) {
+    if (!pairInteracts(int(c))) {
       g[k] = 1.0;
       continue;
     }

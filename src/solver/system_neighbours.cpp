@@ -73,7 +73,9 @@ bool System::rebuildNeighbours(const double* y, std::vector<double>& y_new) {
   std::vector<Key> want;
   if (!clump_)  // no clump–clump contacts
     for (const Key& ij : pairsWithGapBelowDistance(x, r_, skin_))
-      if (!std::binary_search(bonded_pairs_.begin(), bonded_pairs_.end(), ij)) want.push_back(ij);
+      if (!std::binary_search(bonded_pairs_.begin(), bonded_pairs_.end(), ij) && !isRemoved(ij.first) &&
+          !isRemoved(ij.second))
+        want.push_back(ij);
   std::vector<std::pair<Key, int>> old;  // unbonded old candidates by key
   for (int k = nb; k < nc; ++k) {
     old.emplace_back(key(ci_[k], cj_[k]), k);

@@ -708,6 +708,9 @@ struct RigOptions {
   /// lattice compressed x0.6 about particle 0 (every diagonal pair a new candidate, inserted among the old ones; with
   /// hertz_mindlin the slip states move in the new layout), then the state goes back to the random positions.
   bool rebuild = false;
+  /// Remove a loose particle (System::removeParticle, solver.remove_loose_particles): the middle particle's bonds
+  /// are broken and it is taken out, in contact with its neighbours; its rows and columns must be zero.
+  bool remove = false;
 };
 
 struct Rig {
@@ -835,6 +838,7 @@ ContactCensus census(const System& sys, const SystemConfig& c, const std::vector
   const int D = sys.dofs();
   const double R = c.pin.radius_m, zt = sys.pinTopZ(y.data());  // with a compliant rig: top_z + z_r
   for (int p = 0; p < sys.numParticles(); ++p) {
+    if (sys.isRemoved(p)) continue;  // touches nothing (System::removeParticle)
     const Vec3 x(y[p * D], y[p * D + 1], y[p * D + 2]);
     const double r = sys.radius(p);
     const auto pc = pinContact<double>(x, r, c.pin.center_x_m, c.pin.center_y_m, R, zt);
@@ -854,7 +858,7 @@ ContactCensus census(const System& sys, const SystemConfig& c, const std::vector
     bool bonded = false;
     for (int b = 0; b < sys.numBonds(); ++b)
       if (sys.bondAlive(b) && sys.bondEnds(b) == std::make_pair(i, j)) bonded = true;
-    if (bonded) continue;
+    if (bonded || sys.isRemoved(i) || sys.isRemoved(j)) continue;
     if (std::abs(delta) < margin) k.ok = false;
     if (delta > 0) ++k.pair;
   }
@@ -1011,6 +1015,7 @@ struct AssembledResult {
   int rigs = 0, face = 0, rim = 0, plate = 0, pair = 0, stick = 0, slip = 0, flowing = 0, elastic = 0, engaged = 0;
   int hold = 0, roll = 0;
   int rebuilt_candidates = 0;  ///< candidates added by the rebuild (o.rebuild)
+  int removed_overlaps = 0;  ///< pairs of the removed particle in overlap (o.remove): contacts the removal ends
   void add(const Comparison& c, const ContactCensus& k) {
     stick += k.stick, slip += k.slip, hold += k.hold, roll += k.roll;
     worst = std::max(worst, c.worst), worst_rel = std::max(worst_rel, c.worst_rel);
@@ -1048,6 +1053,13 @@ void checkAssembled(std::uint64_t seed, const RigOptions& o, bool freeze, const 
       y = yn;
       EXPECT_GT(sys.numPairCandidates(), nc) << what << ": the rebuild added no candidate";
       res.rebuilt_candidates += sys.numPairCandidates() - nc;
+    }
+    int removed = -1;
+    if (o.remove) {
+      removed = sys.numParticles() / 2;
+      for (int b = 0; b < sys.numBonds(); ++b)
+        if (sys.bondAlive(b) && (sys.bondEnds(b).first == removed || sys.bondEnds(b).second == removed)) sys.breakBond(b);
+      sys.removeParticle(removed);
     }
     const ContactCensus k = census(sys, rig.cfg, y, sys.plateZ(t), kSwitchMargin * kR);
     if (!k.ok || k.face == 0 || k.rim == 0 || k.plate == 0 || k.pair == 0) continue;
@@ -1117,6 +1129,18 @@ void checkAssembled(std::uint64_t seed, const RigOptions& o, bool freeze, const 
       expectPass(cmp, what, dummy, false);
       res.add(cmp, k);
     }
+    // A removed particle is at rest and touches nothing: its rows and columns are zero (FD agrees above).
+    if (removed >= 0) {
+      for (int q = 0; q < sys.numPairCandidates(); ++q) {
+        const auto [i, j] = sys.pairEnds(q);
+        if (i != removed && j != removed) continue;
+        const Vec3 dij = Eigen::Map<const Vec3>(y.data() + Index(j) * D) - Eigen::Map<const Vec3>(y.data() + Index(i) * D);
+        res.removed_overlaps += sys.radius(i) + sys.radius(j) - dij.norm() > 0;
+      }
+      EXPECT_EQ(Ja.middleRows(Index(removed) * D, D).cwiseAbs().maxCoeff(), 0.0) << what << ": removed particle's rows";
+      EXPECT_EQ(Ja.middleCols(Index(removed) * D, D).cwiseAbs().maxCoeff(), 0.0) << what << ": removed particle's columns";
+      EXPECT_GT(Jn.cwiseAbs().maxCoeff(), 0.0) << what;
+    }
     // Prescribed particles: dx/dt (and dv/dt, domega/dt) rows are constants (zero rows), dg/dt = 1/2 W(g) omega_p
     // depends on g only.
     if (o.prescribe) {
@@ -1147,6 +1171,7 @@ struct AssembledCase {
   RigOptions contact = {};  ///< contact, contact_params, material_E_Pa, prepare (other fields ignored)
   bool rebuild = false;     ///< on a rebuilt neighbour list (RigOptions::rebuild)
   double rolling = 0;       ///< rolling resistance mu_r (RigOptions::rolling; with friction)
+  bool remove = false;      ///< a loose particle removed (RigOptions::remove)
 };
 
 void runAssembled(const AssembledCase& ac) {
@@ -1162,6 +1187,7 @@ void runAssembled(const AssembledCase& ac) {
     o.material_E_Pa = ac.contact.material_E_Pa, o.prepare = ac.contact.prepare;
     o.rebuild = ac.rebuild;
     o.rolling = ac.rolling;
+    o.remove = ac.remove;
     o.nx = lattices[s % 3][0], o.ny = lattices[s % 3][1], o.nz = lattices[s % 3][2];
     checkAssembled(1000 + 17 * s, o, ac.freeze,
                    std::string(ac.name) + " lattice " + std::to_string(o.nx) + "x" + std::to_string(o.ny) + "x" +
@@ -1180,12 +1206,26 @@ void runAssembled(const AssembledCase& ac) {
     EXPECT_GT(res.hold, 0) << ac.name << ": no holding rolling spring tested";
     EXPECT_GT(res.roll, 0) << ac.name << ": no rolling (plastic) rolling spring tested";
   }
+  if (ac.remove) {
+    std::cout << "; overlaps of the removed particles " << res.removed_overlaps;
+    EXPECT_GT(res.removed_overlaps, 0) << ac.name << ": the removed particles touched nothing";
+  }
   if (res.rebuilt_candidates) std::cout << "; candidates added by rebuilds " << res.rebuilt_candidates;
   if (res.flowing + res.elastic) std::cout << "; plastic groups flowing " << res.flowing << ", elastic " << res.elastic;
   std::cout << "\n";
 }
 
 TEST(JacobianAssembled, QuasiStaticMaxwell) { runAssembled({"QS maxwell", SolverMode::QuasiStatic, "maxwell", false, false, false, false}); }
+TEST(JacobianAssembled, QuasiStaticRemovedLooseParticle) {
+  AssembledCase ac{"QS removed particle", SolverMode::QuasiStatic, "maxwell", false, false, false, false};
+  ac.remove = true;
+  runAssembled(ac);
+}
+TEST(JacobianAssembled, InertialRemovedLooseParticle) {
+  AssembledCase ac{"inertial removed particle", SolverMode::Inertial, "maxwell", false, false, false, false};
+  ac.remove = true;
+  runAssembled(ac);
+}
 TEST(JacobianAssembled, QuasiStaticElastic) { runAssembled({"QS elastic", SolverMode::QuasiStatic, "elastic", false, false, false, false}); }
 TEST(JacobianAssembled, InertialMaxwellDamped) { runAssembled({"inertial maxwell", SolverMode::Inertial, "maxwell", false, false, false, false}); }
 TEST(JacobianAssembled, InertialElasticDamped) { runAssembled({"inertial elastic", SolverMode::Inertial, "elastic", false, false, false, false}); }

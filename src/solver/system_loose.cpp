@@ -1,0 +1,96 @@
+// Loose-particle removal (solver.remove_loose_particles; the run decides when, simulation.cpp).
+//
+// A loose particle is one without an intact bond: a rattler of the generated packing (no neighbour within the bond
+// gap) or a primary particle whose last bond has broken. With frictionless contacts it is a mechanism: held only
+// by normal contact forces, it is squeezed out between the pin and the fragments, and in the quasi-static mode
+// (dx/dt = F / c, system.hpp) it moves on the drag time scale, so each of its contact changes is a kink that the
+// Newton iteration has to converge across. Measured on the N = 1000 agglomerate of the scaling benchmark (README,
+// "Loose particles"): four free particles on the pin took part in 666 of the 867 contact events of the first 0.58 s.
+// The run takes a loose particle out once it is also unloaded: at most one contact overlapping by more than
+// kLoadedOverlap = 1e-6 of its length scale, since a frictionless contact alone holds no force in equilibrium
+// (looseUnloadedParticles; checked at the start, after every breakage, contact release, re-initialisation and
+// step). It counts overlaps, not the touching flags, because an event relaxation leaves a pushed-out sphere grazing
+// its neighbours at delta ~ 0+, still flagged as touching. A loose particle wedged between two or more bodies stays
+// until it is squeezed out: removed while loaded, it would take the load it carries (measured on the default case
+// with removal at the breakage itself: 7.7 % of the plate work left with the removed particles, and the force at
+// the end of the reload was 0.32 mN against 5.3 mN). removeParticle takes such a particle out of the mechanics:
+//   - its state rows become those of a prescribed particle at rest: dx/dt = 0, dg/dt = 0 (Jacobian rows zero),
+//     so the layout, pattern and symbolic analysis are unchanged;
+//   - its pin, plate and sphere–sphere contacts end: touching flags apart, ContactState cleared; the loads,
+//     Jacobian, roots (constant +1), contact-state syncs and the neighbour list (no new pair) skip it.
+// The stored energy it takes is the caller's to book (Sample::removed_energy).
+#include <stdexcept>
+
+#include "solver/system.hpp"
+
+namespace ibond {
+namespace {
+using Map3 = Eigen::Map<const Vec3>;
+}  // namespace
+
+int System::intactBonds(int p) const {
+  int n = 0;
+  for (int b = 0; b < numBonds(); ++b) n += alive_[b] && (bi_[b] == p || bj_[b] == p);
+  return n;
+}
+
+std::vector<int> System::looseUnloadedParticles(double t, const double* y) const {
+  const int np = numParticles();
+  std::vector<int> bonds(np, 0), loaded(np, 0);
+  for (int b = 0; b < numBonds(); ++b)
+    if (alive_[b]) ++bonds[bi_[b]], ++bonds[bj_[b]];
+  for (int k = 0; k < numPairCandidates(); ++k) {
+    if (!pairInteracts(k)) continue;
+    const int i = ci_[k], j = cj_[k];
+    const double L = r_[i] + r_[j];
+    if ((L - (Map3(y + Index(j) * D_) - Map3(y + Index(i) * D_)).norm()) / L > kLoadedOverlap) ++loaded[i], ++loaded[j];
+  }
+  std::vector<int> out;
+  for (int p = 0; p < np; ++p) {
+    if (isPrescribed(p) || bonds[p] > 0) continue;
+    if (!pin_law_.empty() && !clump_) {
+      const Map3 x(y + Index(p) * D_);
+      const auto pin = pinContact<double>(x, r_[p], pin_.center_x_m, pin_.center_y_m, pin_.radius_m, pinTopZ(y));
+      loaded[p] += pin.delta / r_[p] > kLoadedOverlap;
+      loaded[p] += plateContact<double>(x, r_[p], plateZ(t)).delta / r_[p] > kLoadedOverlap;
+    }
+    if (loaded[p] <= 1) out.push_back(p);
+  }
+  return out;
+}
+
+std::vector<RootId> System::removeParticle(int p) {
+  if (clump_) throw std::logic_error("removeParticle: a clump is one rigid body without bonds");
+  if (friction_) throw std::logic_error("removeParticle: not available with friction (hertz_mindlin slip states)");
+  if (p < 0 || p >= numParticles()) throw std::logic_error("removeParticle: no particle " + std::to_string(p));
+  if (intactBonds(p) > 0) throw std::logic_error("removeParticle: particle " + std::to_string(p) + " has intact bonds");
+  if (isPrescribed(p)) throw std::logic_error("removeParticle: particle " + std::to_string(p) + " is prescribed");
+  const int np = numParticles(), nwc = numWallContacts();
+  if (removed_.empty()) removed_.assign(np, 0);
+  if (prescribed_.empty()) prescribed_.assign(np, 0), pv_.assign(np, Vec3::Zero()), pw_.assign(np, Vec3::Zero());
+  removed_[p] = 1;
+  prescribed_[p] = 1;
+  pv_[p].setZero();
+  pw_[p].setZero();
+  std::vector<RootId> ended;
+  auto end = [&](int slot, RootId id, ContactState& cs) {
+    if (touching_[slot]) ended.push_back(id);
+    touching_[slot] = 0;
+    cs = ContactState{};
+  };
+  if (!pin_law_.empty()) {
+    end(p, {RootKind::PinContact, p}, pin_cs_[p]);
+    end(nwc + p, {RootKind::PlateContact, p}, plate_cs_[p]);
+  }
+  for (int k = 0; k < numPairCandidates(); ++k)
+    if (ci_[k] == p || cj_[k] == p) end(2 * nwc + k, {RootKind::PairContact, k}, pair_cs_[k]);
+  return ended;
+}
+
+std::vector<int> removeLooseParticles(System& sys, double t, const double* y) {
+  const std::vector<int> loose = sys.looseUnloadedParticles(t, y);
+  for (int p : loose) sys.removeParticle(p);
+  return loose;
+}
+
+}  // namespace ibond

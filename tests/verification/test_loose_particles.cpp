@@ -1,0 +1,218 @@
+// Loose-particle removal (solver.remove_loose_particles; System::removeParticle, system_loose.cpp; the run's
+// decisions in simulation.cpp). SI units.
+// 1. A rattler (a sphere without bonds, touching only the pin: unloaded) beside a bonded column between pin and plate is removed
+//    at the start: the run equals the run of the same column without the rattler (an independent system), plate
+//    force within 1e-6 of its peak at every sample (the integration tolerance, rtol 1e-9), and the removal and
+//    the end of its pin contact are logged at t = 0. Kept (the option off), the rattler is in the run: it stays in
+//    contact with the pin.
+// 2. A sphere A bonded to a sphere P that pulls it (P prescribed, -x at constant speed) into a cradle of two fixed
+//    spheres S, Q at -70 and +60 deg from the pull direction, no walls: the bond stretches until it breaks in
+//    tension. The event relaxation pushes A, now loose, out of the cradle at the event time: its contacts release
+//    there and it leaves unloaded, at rest where it was (removed energy < 1e-9 of the contact energy it had, which
+//    is the event loss within 1e-2, the sampling lag). The energy balance, which misses only the work of P's
+//    prescribed motion before the breakage, stays constant after it within 1e-3 of that contact energy.
+// 3. A loose sphere wedged between pin and plate (two loaded contacts) is kept while pressed (the curve equals the
+//    run without removal to 1e-9 of its peak) and leaves once the plate has let go of it in the unload.
+// 4. Bad set-ups are refused: a particle with an intact bond, a prescribed one (std::logic_error).
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <numbers>
+#include <vector>
+
+#include "models/registry.hpp"
+#include "solver/simulation.hpp"
+#include "solver/system.hpp"
+#include "tests/verification/sphere_between_walls.hpp"
+
+namespace ibond {
+namespace {
+
+using namespace sphere_walls_test;
+
+RunSettings tightSettings(bool remove) {
+  RunSettings rs;
+  rs.solver.rtol = 1e-9;
+  rs.solver.atol_position_m = 1e-18;
+  rs.solver.atol_angle_rad = 1e-12;
+  rs.solver.remove_loose_particles = remove;
+  rs.samples_per_segment = 50;
+  return rs;
+}
+
+/// Two bonded spheres stacked on the pin face (z = -R) under the plate (z = 3R); optionally a rattler beside them
+/// on the pin face, overlapping it by 0.01 R (id 3).
+Agglomerate column(bool rattler) {
+  Agglomerate a;
+  a.particles = {{1, Vec3(0, 0, 0), kR}, {2, Vec3(0, 0, 2 * kR), kR}};
+  a.bonds = {{0, 1, 0.5 * kR}};
+  if (rattler) a.particles.push_back({3, Vec3(2.5 * kR, 0, -0.01 * kR), kR});
+  return a;
+}
+
+RunResult runColumn(bool rattler, bool remove) {
+  SystemConfig c = wallConfig();
+  c.pin.top_z_m = -kR;
+  c.plate_z0_m = 3 * kR;
+  System sys(column(rattler), c);
+  const double v = 1e-5, d = 0.01 * kR;
+  return runSimulation(sys, {{"load", 0.0, d / v, 0.0, v}}, tightSettings(remove));
+}
+
+TEST(LooseParticles, ARattlerRemovedAtTheStartIsAsIfItWereNeverThere) {
+  const RunResult with = runColumn(true, true), without = runColumn(false, false), kept = runColumn(true, false);
+  ASSERT_EQ(with.samples.size(), without.samples.size());
+  double peak = 0, worst = 0;
+  for (const Sample& s : without.samples) peak = std::max(peak, s.m.plate_force_N);
+  for (std::size_t k = 0; k < with.samples.size(); ++k)
+    worst = std::max(worst, std::abs(with.samples[k].m.plate_force_N - without.samples[k].m.plate_force_N));
+  std::cout << "[loose] rattler removed vs never there: peak plate force " << peak << " N, largest difference "
+            << worst / peak << " of it\n";
+  EXPECT_GT(peak, 0.0);
+  EXPECT_LT(worst, 1e-6 * peak);
+  EXPECT_EQ(with.removed_particles, 1);
+  EXPECT_EQ(kept.removed_particles, 0);
+  const auto at = [](const RunResult& r, const std::string& kind, long id) {
+    return std::count_if(r.events.begin(), r.events.end(),
+                         [&](const EventRecord& e) { return e.kind == kind && e.id_a == id && e.t == 0.0; });
+  };
+  EXPECT_EQ(at(with, "particle_removed", 3), 1);
+  EXPECT_EQ(at(with, "contact_off", 3), 1);  // its pin contact
+  // Kept, the rattler stays on the pin: its contact is counted at the end (pin + plate of the column, + its own).
+  EXPECT_EQ(kept.samples.back().m.contacts, without.samples.back().m.contacts + 1);
+  EXPECT_EQ(with.samples.back().m.contacts, without.samples.back().m.contacts);
+}
+
+struct Cradle {
+  RunResult r;
+  double tb = 0, removed_at = 0, e_freed = 0, balance_drift = 0;
+  long releases_at_removal = 0;
+};
+
+/// Test 2's run.
+Cradle cradle() {
+  SystemConfig c = wallConfig();
+  c.walls = false;
+  c.bond = resolveModelParams(*findModel("bond", "elastic"),
+                              {{"tensile_strength_Pa", 2e5}, {"shear_strength_Pa", 2e5}}, "test");
+  const double v = 1e-6, deg = std::numbers::pi / 180.0;
+  const Vec3 xa(2 * kR, 0, 0);
+  Agglomerate a;  // P pulls A (bonded) in -x into the cradle of S (at -70 deg from -x) and Q (+60 deg)
+  a.particles = {{1, Vec3(0, 0, 0), kR},
+                 {2, xa, kR},
+                 {3, xa + 2 * kR * Vec3(-std::cos(70 * deg), -std::sin(70 * deg), 0), kR},
+                 {4, xa + 2 * kR * Vec3(-std::cos(60 * deg), std::sin(60 * deg), 0), kR}};
+  a.bonds = {{0, 1, 0.5 * kR}};
+  c.prescribed = {1, 0, 1, 1};
+  c.prescribed_velocity = {Vec3(-v, 0, 0), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
+  c.prescribed_angular_velocity.assign(4, Vec3::Zero());
+  System sys(a, c);
+  Cradle out;
+  out.r = runSimulation(sys, {{"pull", 0.0, 0.04, 0.0, 0.0}}, tightSettings(true));
+  const RunResult& r = out.r;
+  EXPECT_EQ(r.bond_break_mode[0], "tensile");
+  out.tb = r.bond_break_time[0];
+  const auto removal = std::find_if(r.events.begin(), r.events.end(),
+                                    [](const EventRecord& e) { return e.kind == "particle_removed"; });
+  if (std::isnan(out.tb) || removal == r.events.end() || removal->id_a != 2 || !sys.isRemoved(1)) {
+    ADD_FAILURE() << "no breakage, or particle 2 not removed";
+    return out;
+  }
+  out.removed_at = removal->t;
+  out.releases_at_removal = std::count_if(r.events.begin(), removal, [&](const EventRecord& e) {
+    return e.kind == "contact_off" && e.t == removal->t && (e.id_a == 2 || e.id_b == 2);
+  });
+  // The energy balance misses the work of P's prescribed motion until the bond breaks, nothing after it: its error
+  // must stay constant from the breakage on (drag or event loss + removed energy = the contact energy A had).
+  bool first = true;
+  double e0 = 0;
+  for (const Sample& s : r.samples) {
+    if (s.t <= out.tb) {
+      out.e_freed = s.m.contact_energy_J;
+      continue;
+    }
+    if (first) e0 = energyBalance(s).error, first = false;
+    out.balance_drift = std::max(out.balance_drift, std::abs(energyBalance(s).error - e0));
+  }
+  EXPECT_FALSE(first);
+  EXPECT_EQ(r.samples.back().m.contact_energy_J, 0.0);
+  EXPECT_EQ(r.samples.back().m.contacts, 0);
+  return out;
+}
+
+TEST(LooseParticles, AFreedParticleLeavesAtTheEventItIsPushedOutAt) {
+  // The relaxation at the breakage pushes A out of the cradle at once: both contacts release at the event, A leaves
+  // unloaded there, and the contact energy it had is the event's relaxation loss.
+  const Cradle e = cradle();
+  const double removed = e.r.samples.back().removed_energy, loss = e.r.samples.back().event_loss;
+  std::cout << "[loose] freed at t = " << e.tb << " s, removed at " << e.removed_at << " s: removed energy " << removed
+            << " J, event relaxation loss " << loss << " J against " << e.e_freed
+            << " J of contact energy at the last sample before the breakage; balance drift after it "
+            << e.balance_drift << " J\n";
+  EXPECT_EQ(e.removed_at, e.tb);
+  EXPECT_EQ(e.releases_at_removal, 2);
+  EXPECT_GT(e.e_freed, 0.0);
+  EXPECT_LT(removed, 1e-9 * e.e_freed);
+  EXPECT_NEAR(loss, e.e_freed, 1e-2 * e.e_freed);  // the last sample is 1/50 of the run before the breakage
+  EXPECT_LT(e.balance_drift, 1e-3 * e.e_freed);
+}
+
+TEST(LooseParticles, AWedgedLooseParticleStaysUntilItIsReleased) {
+  // One sphere without bonds pressed between pin and plate (both overlapping it by 1e-3 R at t = 0: two loaded
+  // contacts): loaded from d = 0 to 0.01 R and back to -0.005 R. It stays while the plate presses it (the curve is
+  // that of the run without removal, to 1e-9 of the peak), and leaves once the plate has let go of it.
+  const double v = 1e-5, d = 0.01 * kR;
+  auto run = [&](bool remove) {
+    SystemConfig c = wallConfig();
+    c.pin.top_z_m = -0.999 * kR;
+    c.plate_z0_m = 0.999 * kR;
+    Agglomerate a;
+    a.particles = {{1, Vec3(0, 0, 0), kR}};
+    System sys(a, c);
+    return runSimulation(sys, {{"load", 0.0, d / v, 0.0, v}, {"unload", d / v, 2.5 * d / v, d, -v}},
+                         tightSettings(remove));
+  };
+  const RunResult with = run(true), without = run(false);
+  ASSERT_EQ(with.removed_particles, 1);
+  const auto removal = std::find_if(with.events.begin(), with.events.end(),
+                                    [](const EventRecord& e) { return e.kind == "particle_removed"; });
+  const auto plate_off = std::find_if(without.events.begin(), without.events.end(), [](const EventRecord& e) {
+    return e.kind == "contact_off" && e.target == "plate";
+  });
+  ASSERT_NE(plate_off, without.events.end());
+  double peak = 0, worst = 0;
+  for (std::size_t k = 0; k < with.samples.size() && with.samples[k].t < plate_off->t; ++k) {
+    peak = std::max(peak, without.samples[k].m.plate_force_N);
+    worst = std::max(worst, std::abs(with.samples[k].m.plate_force_N - without.samples[k].m.plate_force_N));
+  }
+  std::cout << "[loose] wedged sphere: removed at t = " << removal->t << " s (plate contact released at "
+            << plate_off->t << " s without removal); curve difference while pressed " << worst / peak
+            << " of the peak " << peak << " N; removed energy " << with.samples.back().removed_energy << " J\n";
+  EXPECT_GE(removal->t, plate_off->t * (1 - 1e-9));
+  EXPECT_GT(peak, 0.0);
+  EXPECT_LT(worst, 1e-9 * peak);
+  EXPECT_EQ(with.samples.back().m.contacts, 0);
+}
+
+TEST(LooseParticles, OnlyALooseFreeParticleCanBeRemoved) {
+  SystemConfig c = wallConfig();
+  c.pin.top_z_m = -kR;
+  c.plate_z0_m = 3 * kR;
+  System sys(column(true), c);
+  EXPECT_THROW(sys.removeParticle(0), std::logic_error);  // bonded
+  std::vector<double> y0(sys.size());
+  sys.initialState(y0.data());
+  EXPECT_EQ(removeLooseParticles(sys, 0.0, y0.data()), std::vector<int>{2});
+  EXPECT_TRUE(sys.isRemoved(2));
+  EXPECT_TRUE(sys.isPrescribed(2));
+  SystemConfig cp = c;
+  cp.prescribed = {0, 0, 1};
+  System pres(column(true), cp);
+  EXPECT_THROW(pres.removeParticle(2), std::logic_error);  // a prescribed particle is a boundary condition
+  EXPECT_TRUE(removeLooseParticles(pres, 0.0, y0.data()).empty());
+}
+
+}  // namespace
+}  // namespace ibond
