@@ -39,6 +39,14 @@ class Runner {
       : sys_(sys), segs_(segs), s_(s), n_(sys.size()), y_(n_), ys_(n_), q_(kNumQuadratures, 0.0),
         qs_(kNumQuadratures, 0.0) {
     sys.initialState(y_.data());
+    setSegment(0);
+    // Rattlers (loose and unloaded at the initial state, as settledInertialStart's twin finds them) leave before
+    // the settling: logged, their energy is not in the balance, which starts from the settled state.
+    if (s.solver.remove_loose_particles) {
+      sys.syncContacts(segs[0].t_start, y_.data());
+      for (int p : sys.looseUnloadedParticles(segs[0].t_start, y_.data()))
+        logRemoval(segs[0].t_start, p, sys.removeParticle(p));
+    }
     if (!s.start_state.empty()) {
       if (Index(s.start_state.size()) != n_)
         throw SolverError("start state has " + std::to_string(s.start_state.size()) + " components, the system " +
@@ -47,13 +55,7 @@ class Runner {
     } else if (sys.mode() == SolverMode::Inertial && segs[0].d_start > 0) {
       throw SolverError("an inertial run under a preload needs its settled start state (settledInertialStart)");
     }
-    setSegment(0);
     sys.syncContacts(segs[0].t_start, y_.data());  // touching flags of the start state (not events)
-    // Rattlers (particles without a bond) leave before the settling: logged, their energy is not in the balance,
-    // which starts from the settled state (settledInertialStart removes the same ones from its twin).
-    if (s.solver.remove_loose_particles)
-      for (int p : sys.looseUnloadedParticles(segs[0].t_start, y_.data()))
-        logRemoval(segs[0].t_start, p, sys.removeParticle(p));
     cb_.rhs = [&sys](double t, const double* y, double* f) { sys.rhs(t, y, f); };
     cb_.jacobian = [&sys](double t, const double* y, double* v) { sys.jacobian(t, y, v); };
     cb_.roots = [&sys](double t, const double* y, double* g) { sys.roots(t, y, g); };

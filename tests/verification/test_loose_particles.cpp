@@ -4,7 +4,7 @@
 //    at the start: the run equals the run of the same column without the rattler (an independent system), plate
 //    force within 1e-6 of its peak at every sample (the integration tolerance, rtol 1e-9), and the removal and
 //    the end of its pin contact are logged at t = 0. Kept (the option off), the rattler is in the run: it stays in
-//    contact with the pin.
+//    contact with the pin. The same holds in the inertial mode.
 // 2. A sphere A bonded to a sphere P that pulls it (P prescribed, -x at constant speed) into a cradle of two fixed
 //    spheres S, Q at -70 and +60 deg from the pull direction, no walls: the bond stretches until it breaks in
 //    tension. The event relaxation pushes A, now loose, out of the cradle at the event time: its contacts release
@@ -52,8 +52,9 @@ Agglomerate column(bool rattler) {
   return a;
 }
 
-RunResult runColumn(bool rattler, bool remove) {
+RunResult runColumn(bool rattler, bool remove, SolverMode mode = SolverMode::QuasiStatic) {
   SystemConfig c = wallConfig();
+  c.mode = mode;
   c.pin.top_z_m = -kR;
   c.plate_z0_m = 3 * kR;
   System sys(column(rattler), c);
@@ -83,6 +84,18 @@ TEST(LooseParticles, ARattlerRemovedAtTheStartIsAsIfItWereNeverThere) {
   // Kept, the rattler stays on the pin: its contact is counted at the end (pin + plate of the column, + its own).
   EXPECT_EQ(kept.samples.back().m.contacts, without.samples.back().m.contacts + 1);
   EXPECT_EQ(with.samples.back().m.contacts, without.samples.back().m.contacts);
+  // The same in the inertial mode (CVODES, masses as given): removed before the first step.
+  const RunResult iw = runColumn(true, true, SolverMode::Inertial), io = runColumn(false, false, SolverMode::Inertial);
+  ASSERT_EQ(iw.samples.size(), io.samples.size());
+  double ipeak = 0, iworst = 0;
+  for (std::size_t k = 0; k < io.samples.size(); ++k) {
+    ipeak = std::max(ipeak, std::abs(io.samples[k].m.plate_force_N));
+    iworst = std::max(iworst, std::abs(iw.samples[k].m.plate_force_N - io.samples[k].m.plate_force_N));
+  }
+  std::cout << "[loose] inertial: largest difference " << iworst / ipeak << " of the peak " << ipeak << " N\n";
+  EXPECT_EQ(iw.removed_particles, 1);
+  EXPECT_GT(ipeak, 0.0);
+  EXPECT_LT(iworst, 1e-6 * ipeak);
 }
 
 struct Cradle {
