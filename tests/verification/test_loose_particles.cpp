@@ -1,10 +1,10 @@
 // Loose-particle removal (solver.remove_loose_particles; System::removeParticle, system_loose.cpp; the run's
 // decisions in simulation.cpp). SI units.
-// 1. A rattler (a sphere without bonds, touching only the pin: unloaded) beside a bonded column between pin and plate is removed
-//    at the start: the run equals the run of the same column without the rattler (an independent system), plate
-//    force within 1e-6 of its peak at every sample (the integration tolerance, rtol 1e-9), and the removal and
-//    the end of its pin contact are logged at t = 0. Kept (the option off), the rattler is in the run: it stays in
-//    contact with the pin. The same holds in the inertial mode.
+// 1. A rattler (a sphere without bonds, touching only the pin: unloaded) beside a bonded column between pin and
+//    plate is removed at the start: the run equals the run of the same column without the rattler (an independent
+//    system), plate force within 1e-6 of its peak at every sample (the integration tolerance, rtol 1e-9), and the
+//    removal and the end of its pin contact are logged at t = 0. Kept (the option off), the rattler is in the run:
+//    it stays in contact with the pin. The same holds in the inertial mode.
 // 2. A sphere A bonded to a sphere P that pulls it (P prescribed, -x at constant speed) into a cradle of two fixed
 //    spheres S, Q at -70 and +60 deg from the pull direction, no walls: the bond stretches until it breaks in
 //    tension. The event relaxation pushes A, now loose, out of the cradle at the event time: its contacts release
