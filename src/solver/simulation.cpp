@@ -325,15 +325,17 @@ class Runner {
     EventRecord e{t, sys_.plate().displacement(t), std::string("bond_") + kModes[mode], b, -1, "bond",
                   st[0], st[1], generation};
     R_.events.push_back(e);
-    return removeLoose(t, e_after);
+    return removeLoose(t, looseNow(t), e_after);
   }
 
-  /// solver.remove_loose_particles: removes the loose, unloaded particles (System::looseUnloadedParticles) at the
-  /// current state, at rest, the stored energy they take booked as removed; e_before is the stored energy now,
-  /// the one after is returned.
-  double removeLoose(double t, double e_before) {
-    if (!s_.solver.remove_loose_particles) return e_before;
-    const std::vector<int> loose = sys_.looseUnloadedParticles(t, y_.data());
+  /// The particles solver.remove_loose_particles takes out now (System::looseUnloadedParticles; none if off).
+  std::vector<int> looseNow(double t) const {
+    return s_.solver.remove_loose_particles ? sys_.looseUnloadedParticles(t, y_.data()) : std::vector<int>{};
+  }
+
+  /// Removes `loose` (looseNow) at rest, the stored energy they take booked as removed; e_before is the stored
+  /// energy now, the one after is returned.
+  double removeLoose(double t, const std::vector<int>& loose, double e_before) {
     if (loose.empty()) return e_before;
     for (int p : loose) {
       logRemoval(t, p, sys_.removeParticle(p));
@@ -345,11 +347,12 @@ class Runner {
     return e_after;
   }
 
-  /// removeLoose where the stored energy is not at hand (a contact release, a re-initialisation); true when it
-  /// removed a particle.
+  /// removeLoose where the stored energy is not at hand (a contact release, a re-initialisation, a step); true
+  /// when it removed a particle.
   bool removeLooseNow(double t) {
-    if (!s_.solver.remove_loose_particles || sys_.looseUnloadedParticles(t, y_.data()).empty()) return false;
-    removeLoose(t, storedEnergy(t, y_.data()));  // (the stored energy is a load pass: only when one leaves)
+    const std::vector<int> loose = looseNow(t);
+    if (loose.empty()) return false;
+    removeLoose(t, loose, storedEnergy(t, y_.data()));  // (the stored energy is a load pass: only when one leaves)
     return true;
   }
 

@@ -35,19 +35,28 @@ int System::intactBonds(int p) const {
 }
 
 std::vector<int> System::looseUnloadedParticles(double t, const double* y) const {
+  // Called after every step: the candidates (no intact bond, not prescribed) first, and the contact geometry only
+  // when there is one (most steps of a run have none).
   const int np = numParticles();
-  std::vector<int> bonds(np, 0), loaded(np, 0);
+  std::vector<char> loose(np, 1);
   for (int b = 0; b < numBonds(); ++b)
-    if (alive_[b]) ++bonds[bi_[b]], ++bonds[bj_[b]];
+    if (alive_[b]) loose[bi_[b]] = loose[bj_[b]] = 0;
+  bool any = false;
+  for (int p = 0; p < np; ++p) {
+    loose[p] = loose[p] && !isPrescribed(p);
+    any = any || loose[p];
+  }
+  if (!any) return {};
+  std::vector<int> loaded(np, 0);  // contacts overlapping by more than kLoadedOverlap, of the candidates
   for (int k = 0; k < numPairCandidates(); ++k) {
-    if (!pairInteracts(k)) continue;
     const int i = ci_[k], j = cj_[k];
+    if (!(loose[i] || loose[j]) || !pairInteracts(k)) continue;
     const double L = r_[i] + r_[j];
     if ((L - (Map3(y + Index(j) * D_) - Map3(y + Index(i) * D_)).norm()) / L > kLoadedOverlap) ++loaded[i], ++loaded[j];
   }
   std::vector<int> out;
   for (int p = 0; p < np; ++p) {
-    if (isPrescribed(p) || bonds[p] > 0) continue;
+    if (!loose[p]) continue;
     if (!pin_law_.empty() && !clump_) {
       const Map3 x(y + Index(p) * D_);
       const auto pin = pinContact<double>(x, r_[p], pin_.center_x_m, pin_.center_y_m, pin_.radius_m, pinTopZ(y));
