@@ -35,7 +35,10 @@ Newton iterations) against k = (klu_factorization + klu_solve) / newton_iteratio
 actually spent per Newton iteration (its KLU factorisations, the preconditioner's on the GMRES path, and its KLU
 solves); the ratio c / k = wall / KLU time is the figure compared with 2. The event relaxations' own KLU work is
 inside event_handling, not inside the KLU timers, so the ratio is also given without the event handling
-((wall - event_handling) / KLU time, the integrator alone). For reference the mean time of one integrator
+((wall - event_handling) / KLU time, the integrator alone), and against all the sparse LU time of the run
+(wall / (KLU time + time_s.relaxation_factorization + relaxation_solve): the relaxations' pseudo-transient Newton
+iterations on the same matrices, their factorisations and solves, GMRES preconditioner applications included;
+None for solver_stats.json files older than these keys). The target is marked on the first ratio. For reference the mean time of one integrator
 factorisation (klu_factorization / integrator_klu_factorizations) and c over it: with factorisations kept over several
 Newton iterations an iteration can cost less than one refactorisation, so that reading of the target says little.
 Units: seconds, bytes, newtons, metres, N/m; counts are plain numbers; fractions are plain ratios.
@@ -115,6 +118,8 @@ def newton_cost(s):
     t, c = s["time_s"], s["integrator_counters"]
     it = c["newton_iterations"]
     klu = t["klu_factorization"] + t["klu_solve"]
+    relax_la = (t["relaxation_factorization"] + t["relaxation_solve"]
+                if "relaxation_factorization" in t and "relaxation_solve" in t else None)
     nf = t["integrator_klu_factorizations"]
     out = {"wall_s": t["wall"], "newton_iterations": it, "klu_factorization_s": t["klu_factorization"],
            "klu_solve_s": t["klu_solve"], "event_handling_s": t["event_handling"],
@@ -123,6 +128,9 @@ def newton_cost(s):
            "klu_s_per_newton_iteration": klu / it if it else None,
            "newton_cost_over_klu": t["wall"] / klu if klu > 0 else None,
            "newton_cost_over_klu_without_event_handling": (t["wall"] - t["event_handling"]) / klu if klu > 0 else None,
+           "relaxation_sparse_lu_s": relax_la,
+           "wall_over_all_sparse_lu": t["wall"] / (klu + relax_la) if relax_la is not None and klu + relax_la > 0
+           else None,
            "newton_iterations_per_factorization": it / nf if nf else None,
            "factorizations_per_step": nf / c["steps"] if c["steps"] else None,
            "klu_s_per_factorization": t["klu_factorization"] / nf if nf else None}
@@ -337,7 +345,9 @@ def targets(res):
                  figure=f"{fmt(q)}x (measured: {1e3 * nc['wall_s_per_newton_iteration']:.3g} ms of wall time per "
                         f"Newton iteration against {1e3 * nc['klu_s_per_newton_iteration']:.3g} ms of KLU factorisation "
                         f"+ solve per iteration; {fmt(nc['newton_cost_over_klu_without_event_handling'])}x without the "
-                        "event handling, whose relaxations' KLU the KLU timers do not count; one factorisation "
+                        "event handling, whose relaxations' KLU the KLU timers do not count; "
+                        f"{fmt(nc.get('wall_over_all_sparse_lu'))}x against all the sparse LU time, the relaxations' "
+                        "included; one factorisation "
                         f"{1e3 * nc['klu_s_per_factorization']:.3g} ms, kept over "
                         f"{nc['newton_iterations_per_factorization']:.3g} Newton iterations on average)")
     else:

@@ -43,9 +43,10 @@ def compare(case, imp, exp, until, end, rms, ratio):
                            "compared_until_s": until, "broken_bonds_first_k": 3, "broken_bonds_same_order_prefix": 3}}
 
 
-def stats(wall, newton, klu_f, klu_s, events, nf, steps):
+def stats(wall, newton, klu_f, klu_s, events, nf, steps, relax_f=3.0, relax_s=7.0):
     return {"time_s": {"wall": wall, "klu_factorization": klu_f, "klu_solve": klu_s, "event_handling": events,
-                       "integrator_klu_factorizations": nf},
+                       "integrator_klu_factorizations": nf, "relaxation_factorization": relax_f,
+                       "relaxation_solve": relax_s},
             "integrator_counters": {"newton_iterations": newton, "steps": steps}}
 
 
@@ -121,6 +122,7 @@ def main():
     nc = r["implicit_newton_cost"]
     near(nc["newton_cost_over_klu"], 40.0 / 10.0, "Newton cost over KLU")
     near(nc["newton_cost_over_klu_without_event_handling"], 25.0 / 10.0, "Newton cost over KLU w/o events")
+    near(nc["wall_over_all_sparse_lu"], 40.0 / (10.0 + 3.0 + 7.0), "wall over all sparse LU time")
     near(nc["wall_s_per_newton_iteration"], 40.0 / 4000, "wall per Newton iteration")
     near(nc["klu_s_per_factorization"], 6.0 / 500, "KLU time per factorisation")
     if r["process"]["under_load"] is not True or res["equal_accuracy"]["process"]["under_load"] is not False:

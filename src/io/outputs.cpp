@@ -136,6 +136,7 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
                  {"steps_per_breakage_event_mean", mean(steps)},
                  {"time_per_breakage_event_s_median", median(walls)},
                  {"time_per_breakage_event_s_mean", mean(walls)},
+                 {"relaxation_iterations", r.relax_iterations},
                  {"relaxation_factorizations", r.relax_factorizations},
                  {"relaxation_krylov_iterations", r.relax_krylov_iterations},
                  {"relaxation_failures", r.relax_failures},
@@ -183,6 +184,9 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
                  {"klu_solve", t.klu_solve},
                  {"root_functions", t.roots},
                  {"event_handling", t.events},
+                 // the relaxations' sparse LU: the event relaxations' (inside event_handling) and the settling's
+                 {"relaxation_factorization", r.relax_timers.klu_setup},
+                 {"relaxation_solve", r.relax_timers.klu_solve},
                  {"klu_share_of_wall", (t.klu_setup + t.klu_solve) / r.wall_s},
                  {"integrator_klu_factorizations", t.klu_factorizations},
                  {"cpu_user", usage.cpu_user_s},

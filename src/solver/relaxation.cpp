@@ -34,7 +34,7 @@ Relaxer::Relaxer(System& sys, double rtol, std::vector<double> atol, const Spars
   x_ = makeVector(n, ctx_.get());
   b_ = makeVector(n, ctx_.get());
   A_ = makeSparseMatrix(sys.pattern(), ctx_.get());
-  ls_ = makeSparseLu(x_.get(), A_.get(), sparse_lu, ctx_.get());
+  ls_ = makeTimedSolver(makeSparseLu(x_.get(), A_.get(), sparse_lu, ctx_.get()), &timers_, ctx_.get());
   check(SUNLinSolInitialize(ls_.get()), "SUNLinSolInitialize (relaxation)");
   jac_.resize(sys.pattern().nnz());
   f_.resize(n);

@@ -54,6 +54,8 @@ class Relaxer {
   /// krylov: fresh steps by preconditioned GMRES before refactorising (see above).
   Relaxer(System& sys, double rtol, std::vector<double> atol, const SparseLu& sparse_lu,
           bool chord_steps = true, bool krylov = false);
+  Relaxer(const Relaxer&) = delete;  // the timed linear solver points at timers_
+  Relaxer& operator=(const Relaxer&) = delete;
   /// From the wall-clock time `wall_s` (wallClock()) on, relax() stops before its next iteration (interrupted).
   void setDeadline(double wall_s) { deadline_ = wall_s; }
   /// Relaxes y in place to equilibrium at time t (plate at its position at t).
@@ -61,6 +63,9 @@ class Relaxer {
   /// Shifts the (relaxed) y onto the slow manifold of the running plate (see header comment). Returns false and
   /// leaves y unchanged when the computed shift is not small against the error weights.
   bool startOnSlowManifold(double t, double* y, double h_ref);
+  /// Wall time of this relaxer's sparse LU: factorisations (klu_setup) and solves (klu_solve: the direct steps and
+  /// every GMRES preconditioner application), since construction.
+  const Timers& timers() const { return timers_; }
 
  private:
   double norm(const double* v, const double* y, double scale) const;  // WRMS over particle components
@@ -80,6 +85,7 @@ class Relaxer {
   Index ns_;  // number of fast components: particles and contact slip states (the Maxwell w follow)
   std::vector<double> tmax_;  // per fast component: largest time scale of its residual (System::fastTimeScales)
   ContextPtr ctx_;
+  Timers timers_;
   VectorPtr x_, b_;
   MatrixPtr A_;
   LinSolPtr ls_;

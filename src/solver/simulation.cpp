@@ -100,6 +100,8 @@ class Runner {
     R_.timers = carried_timers_;
     R_.timers += integ_->timers();
     R_.timers.events += event_wall_;
+    R_.relax_timers = carried_relax_timers_;
+    if (relaxer_) R_.relax_timers += relaxer_->timers();
     if (const ExplicitStats* es = explicitStats(*integ_)) R_.explicit_stats = *es;
     R_.pair_candidates_final = sys_.numPairCandidates();
     R_.wall_s = wallClock() - w0;
@@ -115,6 +117,7 @@ class Runner {
     for (int rebuilds = 0;; ++rebuilds) {
       rs = settleOnce(*relaxer_, t, y_.data(), s_.solver.max_step_s);
       R_.relax_factorizations += rs.factorizations;
+      R_.relax_iterations += rs.iterations;
       if (!rs.needs_rebuild || rs.interrupted || rebuilds == kMaxRelaxationRebuilds) break;
       rebuildNeighbours(t);
     }
@@ -172,6 +175,7 @@ class Runner {
     integ_->setStopTime(segs_[seg_].t_end);
     // Quasi-static mode: the relaxer settles the preloaded start and (relax_at_events) relaxes breakage events.
     // The inertial mode starts from s.start_state, settled on a quasi-static twin (settle.hpp).
+    if (relaxer_) carried_relax_timers_ += relaxer_->timers();
     if (sys_.mode() == SolverMode::QuasiStatic)
       relaxer_.emplace(sys_, s_.solver.rtol, atol, sparse_lu_, s_.solver.relaxation_chord_steps, krylov_);
     if (relaxer_) relaxer_->setDeadline(s_.wall_deadline);
@@ -480,6 +484,7 @@ class Runner {
         y_before = y_;
         const RelaxationStats rs = relaxer_->relax(t, y_.data(), h_ref);
         cost.relax_iterations += rs.iterations;
+        R_.relax_iterations += rs.iterations;
         R_.relax_factorizations += rs.factorizations;
         R_.relax_krylov_iterations += rs.krylov_iterations;
         return rs;
@@ -653,6 +658,7 @@ class Runner {
   bool rebuild_requested_ = false;      // the NeighbourRebuild root fired
   IntegratorStats carried_stats_;       // of the integrators replaced at rebuilds
   Timers carried_timers_;
+  Timers carried_relax_timers_;  ///< of the relaxers replaced at neighbour-list rebuilds
   std::optional<Relaxer> relaxer_;
   bool relax_at_events_ = false;
   bool explicit_ = false;  // solver.integrator = "explicit" (explicit_integrator.hpp)

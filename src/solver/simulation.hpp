@@ -122,6 +122,10 @@ struct RunResult {
   double wall_s = 0;
   double explicit_step_s = 0;
   long relax_factorizations = 0;
+  long relax_iterations = 0;  ///< pseudo-transient iterations of the settling and the event relaxations
+  /// The relaxations' sparse LU time (klu_setup, klu_solve): the event relaxations' part is inside timers.events,
+  /// the settling under the preload's in neither (it precedes the first step).
+  Timers relax_timers;
   long relax_krylov_iterations = 0;  ///< GMRES iterations of the event relaxations (each one KLU solve)
   long relax_failures = 0;  ///< event relaxations that did not converge (state kept unrelaxed)
   long slow_manifold_starts = 0;  ///< breakage events restarted on the slow manifold (relaxation.hpp)

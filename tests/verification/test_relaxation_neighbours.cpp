@@ -79,6 +79,10 @@ TEST(RelaxationNeighbours, AFragmentPulledPastAnUnlistedSphereStopsOnIt) {
     sys.absoluteTolerances(si, atol.data());
     Relaxer relaxer(sys, si.rtol, atol, SparseLu{});
     st = relaxer.relax(0.0, y.data(), /*h_ref=*/1e-2, /*tol=*/1e-2, /*max_iter=*/200);
+    // The relaxer's timed sparse LU books every factorisation of this relaxation, and solves with it.
+    EXPECT_EQ(relaxer.timers().klu_factorizations, st.factorizations);
+    EXPECT_EQ(relaxer.timers().klu_setup > 0, st.factorizations > 0);
+    EXPECT_EQ(relaxer.timers().klu_solve > 0, st.iterations > 0);
   };
   RelaxationStats st;
   relaxOnce(st);
@@ -125,6 +129,8 @@ TEST(RelaxationNeighbours, APassedDeadlineInterruptsBeforeTheFirstIteration) {
   EXPECT_FALSE(st.converged);
   EXPECT_EQ(st.iterations, 0);
   EXPECT_EQ(y, y0);
+  EXPECT_EQ(relaxer.timers().klu_factorizations, 0);
+  EXPECT_EQ(relaxer.timers().klu_setup + relaxer.timers().klu_solve, 0.0);
   relaxer.setDeadline(HUGE_VAL);  // and without it, the same relaxer moves B (to the list's validity radius)
   const RelaxationStats free = relaxer.relax(0.0, y.data(), 1e-2, 1e-2, 200);
   EXPECT_FALSE(free.interrupted);

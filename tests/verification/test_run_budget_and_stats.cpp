@@ -1,9 +1,11 @@
 // The scaling benchmark's counters and run control (scripts/bench, variant "scaling"; issue 5, benchmark 3):
 //  - solver_stats.json's "klu_factor" (the largest KLU factor of the integrator: KLU's lnz + unz and the entries of
-//    the off-diagonal blocks of its block-triangular form), "memory" (peak RSS of the process, bytes) and
-//    time_s.cpu_user / cpu_system exist and are plausible: the factor holds at least every entry of the matrix it
-//    factorises (J - c I on the Jacobian's pattern, so L + U + off-diagonal >= nnz(J)), on the KLU path and on the
-//    KLU-preconditioned GMRES path; the RSS and CPU time are positive; steps.csv's wall time never decreases;
+//    the off-diagonal blocks of its block-triangular form), "memory" (peak RSS of the process, bytes),
+//    time_s.cpu_user / cpu_system and the relaxations' time_s.relaxation_factorization / relaxation_solve exist and
+//    are plausible: the factor holds at least every entry of the matrix it factorises (J - c I on the Jacobian's
+//    pattern, so L + U + off-diagonal >= nnz(J)), on the KLU path and on the KLU-preconditioned GMRES path; the RSS
+//    and CPU time are positive; the relaxations' LU time is booked iff they factorised and lies within the wall
+//    time; steps.csv's wall time never decreases;
 //  - the wall-time budget (runCase's wall_time_limit_s, `ibond run --wall-time-limit-s`): a budget that is spent
 //    before the run starts stops it cleanly after its first step, with the state reached as the last sample, the
 //    protocol cut there and wall_time_limit.stopped = true; every sample before the stop equals the unlimited run's
@@ -32,6 +34,12 @@ void expectPlausibleStats(const CaseRun& run) {
   EXPECT_NEAR(s["klu_factor"]["fill_over_jacobian_nnz"].get<double>(), double(lu + off) / double(nnz), 1e-12);
   EXPECT_GT(s["memory"]["peak_rss_bytes"].get<long long>(), 0);
   EXPECT_GT(s["time_s"]["cpu_user"].get<double>() + s["time_s"]["cpu_system"].get<double>(), 0.0);
+  // The relaxations' sparse LU time (settling and event relaxations): booked iff they factorised, within the wall.
+  const double rf = s["time_s"]["relaxation_factorization"].get<double>();
+  const double rsol = s["time_s"]["relaxation_solve"].get<double>();
+  EXPECT_EQ(rf > 0, s["events"]["relaxation_factorizations"].get<long>() > 0);
+  EXPECT_EQ(rsol > 0, s["events"]["relaxation_iterations"].get<long>() > 0);
+  EXPECT_LE(rf + rsol, s["time_s"]["wall"].get<double>());
   double w = 0;
   for (const StepRecord& st : run.result.step_log) {
     EXPECT_GE(st.wall_s, w);
@@ -51,6 +59,14 @@ TEST(RunStats, KluFactorMemoryAndCpuKeysOnTheKluPath) {
 TEST(RunStats, KluFactorMemoryAndCpuKeysOnTheGmresPath) {
   const CaseRun run = runCase(readCase(kSmall, {{"solver.linear_solver", std::string("gmres"), "test"}}), true);
   ASSERT_GT(run.result.stats.linear_iters, 0);  // the GMRES path ran (its preconditioner is the KLU factor)
+  expectPlausibleStats(run);
+}
+
+TEST(RunStats, RelaxationSparseLuTimeOfTheSettlingUnderAPreload) {
+  // A preload makes the run settle (a relaxation) before the first step: its LU time is booked.
+  const CaseRun run = runCase(readCase(kSmall, {{"plate.preload_displacement_m", 5e-8, "test"}}), true);
+  ASSERT_GT(run.result.relax_iterations, 0);
+  ASSERT_GT(run.result.relax_factorizations, 0);
   expectPlausibleStats(run);
 }
 
