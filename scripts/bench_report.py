@@ -245,6 +245,12 @@ def kernels_section(d):
         e["Jacobian_over_Rhs"] = e["Jacobian_s"] / e["Rhs_s"] if e.get("Rhs_s") else None
         m, u = e.get("Factorise_umfpack_mmap_s"), e.get("Factorise_umfpack_s")
         e["Factorise_umfpack_mmap_over_umfpack"] = m / u if m and u else None
+        # the particle-block (Schur) reduction against the full system: S's factorisation plus forming S, and the
+        # full solve through S (tests/benchmarks/schur_reduction.hpp)
+        fr, sc = e.get("Factorise_umfpack_reduced_s"), e.get("Schur_s")
+        e["Factorise_umfpack_reduced_with_Schur_over_umfpack"] = (fr + sc) / u if fr and sc and u else None
+        sr, su = e.get("Solve_umfpack_reduced_s"), e.get("Solve_umfpack_s")
+        e["Solve_umfpack_reduced_over_umfpack"] = sr / su if sr and su else None
     ctx = gb.get("context", {})
     return {"dir": d, "date": ctx.get("date"), "num_cpus": ctx.get("num_cpus"),
             "library_build_type": ctx.get("library_build_type"), "by_particles": by_n,
@@ -257,12 +263,17 @@ def kernels_markdown(k):
           "One run of `build/tests/ibond_kernels` on the scaling template's start state (wall time per call; "
           "factorisation = one refactorisation of M = J - c_j I with the kept symbolic analysis, c_j = 1e4 1/s; "
           "umfpack_mmap = UMFPACK with glibc's default allocator settings, i.e. without keepLargeBlocksInTheHeap; "
+          "umfpack_reduced = the system reduced to its particle block, S = A - B W^-1 C (Schur = forming S), the "
+          "solve being that of the full system through S; "
           f"ratios from this run). {process_text(k['process'])}.", "",
           "| quantity | " + " | ".join(f"N = {n}" for n in ns) + " |", "|---" * (len(ns) + 1) + "|"]
     keys = ["particles", "equations", "jacobian_nnz", "Rhs_s", "Jacobian_s", "Jacobian_over_Rhs",
             "Factorise_klu_s", "Factorise_umfpack_s", "Factorise_umfpack_over_klu", "Factorise_umfpack_mmap_s",
             "Factorise_umfpack_mmap_over_umfpack", "Factorise_klu_lu_nnz",
-            "Factorise_umfpack_lu_nnz", "Solve_klu_s", "Solve_umfpack_s", "Solve_umfpack_over_klu"]
+            "Factorise_umfpack_lu_nnz", "Solve_klu_s", "Solve_umfpack_s", "Solve_umfpack_over_klu",
+            "Schur_s", "Factorise_umfpack_reduced_s", "Factorise_umfpack_reduced_lu_nnz",
+            "Factorise_umfpack_reduced_with_Schur_over_umfpack", "Solve_umfpack_reduced_s",
+            "Solve_umfpack_reduced_over_umfpack"]
     for key in keys:
         md.append(f"| {key} | " + " | ".join(fmt(k["by_particles"][n].get(key)) if k["by_particles"][n].get(key)
                                              is not None else "—" for n in ns) + " |")

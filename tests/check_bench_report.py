@@ -5,7 +5,7 @@ results.json and results.md against values computed here from the same inputs: t
 extrapolation label, the cost per Newton iteration over the KLU time, the equal-accuracy RMS and ratio, Yade's cost
 measured for a whole stroke and derived (steps to d = d / v / dt times its wall time per step) for a shorter one,
 the under-load flag, the kernels section (Google Benchmark JSON: times per call in their units, the UMFPACK / KLU
-ratios per N, a size with UMFPACK only), and the state of every target. Usage: check_bench_report.py BENCH_REPORT_PY"""
+ratios per N and the reduced (Schur) / full ones, a size with UMFPACK only), and the state of every target. Usage: check_bench_report.py BENCH_REPORT_PY"""
 import csv
 import json
 import math
@@ -100,7 +100,9 @@ def main():
                                                                     {"lu_nnz": 200000}),
               ("Solve/klu/150", 0.2, "ms", {"lu_nnz": 250000}), ("Solve/umfpack/150", 0.1, "ms", {"lu_nnz": 200000}),
               ("Factorise/umfpack/10000", 10.0, "s", {"lu_nnz": 9e7}),
-              ("Factorise/umfpack_mmap/150", 96.0, "ms", {"lu_nnz": 200000})]
+              ("Factorise/umfpack_mmap/150", 96.0, "ms", {"lu_nnz": 200000}),
+              ("Schur/150", 2.0, "ms", {}), ("Factorise/umfpack_reduced/150", 14.0, "ms", {"lu_nnz": 150000}),
+              ("Solve/umfpack_reduced/150", 0.05, "ms", {"lu_nnz": 150000})]
         dump(os.path.join(kd, "kernels.json"), {"context": {"date": "made up", "num_cpus": 2}, "benchmarks": [
             dict(counters, name=n, real_time=t, time_unit=u, **c) for n, t, u, c in gb]})
         run_json(kd, 100.0, 99.0, 0.5)
@@ -143,6 +145,8 @@ def main():
     near(k150["Solve_umfpack_over_klu"], 0.5, "kernels: solve umfpack / klu")
     near(k150["Jacobian_over_Rhs"], 1.8e-3 / 60e-6, "kernels: Jacobian / RHS")
     near(k150["Factorise_umfpack_mmap_over_umfpack"], 3.0, "kernels: umfpack with mmap / without")
+    near(k150["Factorise_umfpack_reduced_with_Schur_over_umfpack"], (14.0 + 2.0) / 32.0, "kernels: reduced / full")
+    near(k150["Solve_umfpack_reduced_over_umfpack"], 0.05 / 0.1, "kernels: reduced solve / full")
     near(res["kernels"]["by_particles"]["10000"]["Factorise_umfpack_s"], 10.0, "kernels: seconds kept")
     if res["kernels"]["by_particles"]["10000"]["Factorise_umfpack_over_klu"] is not None:
         problems.append("kernels: a ratio without a KLU time")

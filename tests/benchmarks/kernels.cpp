@@ -15,6 +15,12 @@
 //                    |b - M x|_inf / (|M|_inf |x|_inf + |b|_inf) must be below 1e-12 (a backward-stable LU gives a
 //                    few times 1e-16), or the benchmark reports an error (so the CTest smoke run checks the
 //                    solution, not a time).
+//   Schur/N, Factorise/umfpack_reduced/N, Solve/umfpack_reduced/N   the same matrix reduced to its particle block
+//                    (schur_reduction.hpp: S = A - B W^-1 C, the bonds' internal variables eliminated): forming S,
+//                    UMFPACK's refactorisation of S, and the solve of the FULL system M x = b through S (reduced
+//                    right-hand side, S solve, back-substitution of the internal variables), with the same
+//                    backward-error check on M. Against Factorise/umfpack and Solve/umfpack of the same run: what
+//                    the reduction buys the sparse LU.
 // N = 150 (the default case's agglomerate), 1000 and 10^4 (UMFPACK only: one KLU factorisation of the N = 10^4
 // matrix did not end within 6 minutes, README "Linear algebra"). OPENBLAS_NUM_THREADS sets UMFPACK's BLAS threads.
 // scripts/bench (variant kernels) runs this and reports the ratios umfpack / klu per N from one run.
@@ -36,6 +42,7 @@
 #include "solver/sundials_handles.hpp"
 #include "solver/system.hpp"
 #include "solver/umfpack_solver.hpp"
+#include "schur_reduction.hpp"
 
 namespace ibond {
 namespace {
@@ -109,18 +116,23 @@ struct Factored {
   long lu_nnz = -1;
 };
 
-std::unique_ptr<Factored> factored(Fixture& fx, const std::string& package, benchmark::State& st) {
-  auto F = std::make_unique<Factored>();
+/// M = J - c_j I of the fixture into F->A, and the right-hand side F->b (not factorised).
+void newtonMatrix(Fixture& fx, Factored& F) {
   const SparsePattern& p = fx.sys->pattern();
   fx.sys->jacobian(fx.t0, fx.y.data(), fx.jac.data());
-  F->A = makeSparseMatrix(p, F->ctx.get());
-  double* v = SUNSparseMatrix_Data(F->A.get());
+  F.A = makeSparseMatrix(p, F.ctx.get());
+  double* v = SUNSparseMatrix_Data(F.A.get());
   std::copy(fx.jac.begin(), fx.jac.end(), v);
   for (Index c = 0; c < p.size(); ++c) v[p.slot(c, c)] -= kCj;
-  F->x = makeVector(p.size(), F->ctx.get());
-  F->b = makeVector(p.size(), F->ctx.get());
-  double* bb = N_VGetArrayPointer(F->b.get());
+  F.x = makeVector(p.size(), F.ctx.get());
+  F.b = makeVector(p.size(), F.ctx.get());
+  double* bb = N_VGetArrayPointer(F.b.get());
   for (Index k = 0; k < p.size(); ++k) bb[k] = std::sin(0.37 * double(k)) + 0.1;
+}
+
+std::unique_ptr<Factored> factored(Fixture& fx, const std::string& package, benchmark::State& st) {
+  auto F = std::make_unique<Factored>();
+  newtonMatrix(fx, *F);
   F->ls = makeTimedSolver(makeSparseLu(F->x.get(), F->A.get(), {package, "amd"}, F->ctx.get()), &F->timers,
                           F->ctx.get());
   if (SUNLinSolInitialize(F->ls.get()) != 0 || SUNLinSolSetup(F->ls.get(), F->A.get()) != 0) {
@@ -176,6 +188,88 @@ void Solve(benchmark::State& st, const std::string& package) {
   st.counters["backward_error"] = r;
 }
 
+/// The full Newton matrix (F.A, F.x, F.b) and its reduction to the particle block, S factorised by UMFPACK.
+struct ReducedFactored {
+  Factored full;  // A = M, x, b of the full system (M itself is not factorised)
+  std::unique_ptr<SchurReduction> R;
+  Timers timers;
+  MatrixPtr S;
+  VectorPtr xs, bs;
+  LinSolPtr ls;
+  long lu_nnz = -1;
+  void copyValues() { std::copy(R->S.valuePtr(), R->S.valuePtr() + R->S.nonZeros(), SUNSparseMatrix_Data(S.get())); }
+};
+
+std::unique_ptr<ReducedFactored> reducedFactored(Fixture& fx, benchmark::State& st) {
+  auto F = std::make_unique<ReducedFactored>();
+  newtonMatrix(fx, F->full);
+  const SUNMatrix A = F->full.A.get();
+  const Index n = SUNSparseMatrix_Columns(A), ns = fx.sys->fastComponents();
+  F->R = std::make_unique<SchurReduction>(n, ns, SUNSparseMatrix_IndexPointers(A), SUNSparseMatrix_IndexValues(A),
+                                          SUNSparseMatrix_Data(A));
+  const auto& S = F->R->S;
+  SUNContext ctx = F->full.ctx.get();
+  F->S.reset(SUNSparseMatrix(ns, ns, S.nonZeros(), CSC_MAT, ctx));
+  std::copy(S.outerIndexPtr(), S.outerIndexPtr() + ns + 1, SUNSparseMatrix_IndexPointers(F->S.get()));
+  std::copy(S.innerIndexPtr(), S.innerIndexPtr() + S.nonZeros(), SUNSparseMatrix_IndexValues(F->S.get()));
+  F->copyValues();
+  F->xs = makeVector(ns, ctx);
+  F->bs = makeVector(ns, ctx);
+  F->ls = makeTimedSolver(makeSparseLu(F->xs.get(), F->S.get(), {"umfpack", "amd"}, ctx), &F->timers, ctx);
+  if (SUNLinSolInitialize(F->ls.get()) != 0 || SUNLinSolSetup(F->ls.get(), F->S.get()) != 0) {
+    st.SkipWithError("the first factorisation of S failed");
+    return nullptr;
+  }
+  F->lu_nnz = F->timers.klu_lu_nnz_max;
+  return F;
+}
+
+void Schur(benchmark::State& st) {
+  Fixture& fx = fixture(int(st.range(0)));
+  auto F = reducedFactored(fx, st);
+  if (!F) return;
+  for (auto _ : st) {
+    F->R->assemble();
+    F->copyValues();
+    benchmark::DoNotOptimize(SUNSparseMatrix_Data(F->S.get()));
+  }
+  setCounters(st, fx);
+  st.counters["reduced_equations"] = double(F->R->S.rows());
+  st.counters["reduced_nnz"] = double(F->R->S.nonZeros());
+}
+
+void FactoriseReduced(benchmark::State& st) {
+  Fixture& fx = fixture(int(st.range(0)));
+  auto F = reducedFactored(fx, st);
+  if (!F) return;
+  for (auto _ : st)
+    if (SUNLinSolSetup(F->ls.get(), F->S.get()) != 0) st.SkipWithError("factorisation of S failed");
+  setCounters(st, fx);
+  st.counters["lu_nnz"] = double(F->lu_nnz);
+}
+
+void SolveReduced(benchmark::State& st) {
+  Fixture& fx = fixture(int(st.range(0)));
+  auto F = reducedFactored(fx, st);
+  if (!F) return;
+  const double* b = N_VGetArrayPointer(F->full.b.get());
+  double* x = N_VGetArrayPointer(F->full.x.get());
+  double* bs = N_VGetArrayPointer(F->bs.get());
+  const double* xs = N_VGetArrayPointer(F->xs.get());
+  const Index ns = F->R->S.rows();
+  for (auto _ : st) {
+    F->R->forward(b, bs);
+    if (SUNLinSolSolve(F->ls.get(), F->S.get(), F->xs.get(), F->bs.get(), 0.0) != 0) st.SkipWithError("solve failed");
+    std::copy(xs, xs + ns, x);
+    F->R->back(x);
+  }
+  const double r = backwardError(F->full);
+  if (!(r < 1e-12)) st.SkipWithError(("backward error " + fmt::format("{:.3g}", r) + " above 1e-12").c_str());
+  setCounters(st, fx);
+  st.counters["lu_nnz"] = double(F->lu_nnz);
+  st.counters["backward_error"] = r;
+}
+
 BENCHMARK(Rhs)->Arg(150)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
 BENCHMARK(Jacobian)->Arg(150)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(Factorise, klu, std::string("klu"))->Arg(150)->Arg(1000)->Unit(benchmark::kMillisecond);
@@ -185,6 +279,11 @@ BENCHMARK_CAPTURE(Factorise, umfpack_mmap, std::string("umfpack_mmap"))->Arg(100
 BENCHMARK_CAPTURE(Solve, klu, std::string("klu"))->Arg(150)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(Solve, umfpack, std::string("umfpack"))
     ->Arg(150)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK(Schur)->Arg(150)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK(FactoriseReduced)->Name("Factorise/umfpack_reduced")->Arg(150)->Arg(1000)->Arg(10000)
+    ->Unit(benchmark::kMillisecond);
+BENCHMARK(SolveReduced)->Name("Solve/umfpack_reduced")->Arg(150)->Arg(1000)->Arg(10000)
+    ->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace ibond
