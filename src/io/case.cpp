@@ -116,7 +116,8 @@ std::vector<Field> solverFields(SolverInput& s) {
       boolean("relax_at_events", s.relax_at_events),
       boolean("relaxation_chord_steps", s.relaxation_chord_steps),
       boolean("remove_loose_particles", s.remove_loose_particles),
-      choice<std::string>("klu_ordering", {{"amd", "amd"}, {"colamd", "colamd"}, {"natural", "natural"}, {"metis", "metis"}},
+      choice<std::string>("klu_ordering", {{"auto", "auto"}, {"amd", "amd"}, {"colamd", "colamd"},
+                                           {"natural", "natural"}, {"metis", "metis"}},
                           s.klu_ordering),
       choice<std::string>("linear_solver", {{"auto", "auto"}, {"klu", "klu"}, {"gmres", "gmres"}}, s.linear_solver),
       choice<std::string>("sparse_lu", {{"auto", "auto"}, {"klu", "klu"}, {"umfpack", "umfpack"}}, s.sparse_lu),
@@ -318,10 +319,10 @@ void checkSolverChoices(const Source& src, const toml::table& t, const SolverInp
     src.fail(lineOf(*t.get("linear_solver")), "solver.linear_solver",
              "\"gmres\" needs the IDAS integrator",
              "auto, klu, or gmres with integrator = ida (or auto in the quasi-static mode)");
-  if (s.sparse_lu == "umfpack" && s.klu_ordering != "amd" && s.klu_ordering != "metis")
+  if (s.sparse_lu == "umfpack" && s.klu_ordering != "amd" && s.klu_ordering != "metis" && s.klu_ordering != "auto")
     src.fail(lineOf(*t.get("klu_ordering")), "solver.klu_ordering",
              fmt::format("\"{}\" is a KLU-only ordering, but solver.sparse_lu is \"umfpack\"", s.klu_ordering),
-             "amd, metis with sparse_lu = \"umfpack\"");
+             "auto, amd, metis with sparse_lu = \"umfpack\"");
 }
 
 /// solver.remove_loose_particles needs bonds (a multisphere clump is one body without any) and a contact model

@@ -114,9 +114,11 @@ struct SolverInput {
   /// A particle without an intact bond (a rattler at the start, or freed by a breakage) leaves the simulation
   /// (system_loose.cpp); bonded representation, frictionless contact models only
   bool remove_loose_particles = false;
-  std::string klu_ordering = "amd";       ///< amd | colamd | natural | metis (nested dissection, sundials_handles.cpp)
+  /// amd | colamd | natural | metis (nested dissection, sundials_handles.cpp) | auto (metis from 10^4 equations
+  /// on, amd below: solver/sparse_lu.hpp)
+  std::string klu_ordering = "auto";
   /// klu | umfpack | auto (umfpack from kUmfpackAutoEquations equations on): the sparse LU of every factorisation
-  /// (solver/sparse_lu.hpp); umfpack takes klu_ordering amd | metis
+  /// (solver/sparse_lu.hpp); umfpack takes klu_ordering amd | metis | auto
   std::string sparse_lu = "auto";
   SparseLu sparseLu(long equations) const { return chooseSparseLu(sparse_lu, klu_ordering, equations); }
   /// klu (direct) | gmres (KLU-preconditioned GMRES with the factorisation kept; IDAS only) | auto (gmres from

@@ -114,7 +114,7 @@ TEST(CaseReader, MinimalCaseGetsDefaults) {
   EXPECT_FALSE(c.pin.top_z_m);
   EXPECT_DOUBLE_EQ(c.pin.radius_m, 40e-6);
   EXPECT_EQ(c.solver.mode, SolverMode::QuasiStatic);
-  EXPECT_EQ(c.solver.klu_ordering, "amd");
+  EXPECT_EQ(c.solver.klu_ordering, "auto");
   EXPECT_EQ(c.solver.max_order, 5);
   EXPECT_EQ(c.solver.max_steps, 2000000);
   ASSERT_EQ(c.protocol.size(), 1u);

@@ -7,7 +7,9 @@
 // M x = b equals KLU-amd's to 1e-10 relative, and its residual is below 1e-10 of |b|. The factor sizes (lnz + unz)
 // are printed, not asserted. UMFPACK's own behaviour as a SUNLinearSolver: a refactorisation with new values reuses
 // the symbolic analysis and solves the new system; a matrix of another pattern is analysed afresh; x may be b; a
-// singular matrix is a recoverable setup failure (SUNLS_LUFACT_FAIL, as KLU's).
+// singular matrix is a recoverable setup failure (SUNLS_LUFACT_FAIL, as KLU's). The automatic choices
+// (chooseSparseLu): package auto is UMFPACK from kUmfpackAutoEquations equations on, KLU below (and KLU when the
+// ordering is KLU-only); ordering auto is METIS from there on, AMD below; explicit choices are kept.
 #include <gtest/gtest.h>
 
 #include <sunlinsol/sunlinsol_klu.h>
@@ -19,6 +21,7 @@
 #include <string>
 #include <vector>
 
+#include "solver/sparse_lu.hpp"
 #include "solver/sparse_pattern.hpp"
 #include "solver/sundials_handles.hpp"
 #include "solver/umfpack_solver.hpp"
@@ -122,7 +125,7 @@ Solved solveWith(const SparseLu& lu) {
 TEST(KluOrdering, EveryOrderingSolvesTheSameSystem) {
   const Solved ref = solveWith({"klu", "amd"});
   EXPECT_LT(ref.residual, 1e-10);
-  for (const SparseLu lu : std::vector<SparseLu>{{"klu", "amd"}, {"klu", "colamd"}, {"klu", "natural"},
+  for (const SparseLu& lu : std::vector<SparseLu>{{"klu", "amd"}, {"klu", "colamd"}, {"klu", "natural"},
                                                  {"klu", "metis"}, {"umfpack", "amd"}, {"umfpack", "metis"}}) {
     const std::string name = lu.package + "/" + lu.ordering;
     const Solved s = solveWith(lu);
@@ -188,6 +191,22 @@ TEST(Umfpack, ASingularMatrixIsARecoverableSetupFailure) {
   check(SUNLinSolInitialize(ls.get()), "SUNLinSolInitialize");
   EXPECT_EQ(SUNLinSolSetup(ls.get(), A.get()), SUNLS_LUFACT_FAIL);
   EXPECT_EQ(umfpackFactorNonzeros(ls.get()), -1);  // no factorisation kept
+}
+
+TEST(SparseLuChoice, AutomaticPackageAndOrderingBySize) {
+  const long small = kUmfpackAutoEquations - 1, large = kUmfpackAutoEquations;
+  const auto is = [](const SparseLu& lu, const char* package, const char* ordering) {
+    return lu.package == package && lu.ordering == ordering;
+  };
+  EXPECT_TRUE(is(chooseSparseLu("auto", "auto", small), "klu", "amd"));
+  EXPECT_TRUE(is(chooseSparseLu("auto", "auto", large), "umfpack", "metis"));
+  EXPECT_TRUE(is(chooseSparseLu("auto", "amd", large), "umfpack", "amd"));
+  EXPECT_TRUE(is(chooseSparseLu("auto", "colamd", large), "klu", "colamd"));  // a KLU-only ordering keeps KLU
+  EXPECT_TRUE(is(chooseSparseLu("klu", "auto", large), "klu", "metis"));
+  EXPECT_TRUE(is(chooseSparseLu("klu", "auto", small), "klu", "amd"));
+  EXPECT_TRUE(is(chooseSparseLu("umfpack", "auto", small), "umfpack", "amd"));
+  EXPECT_TRUE(is(chooseSparseLu("umfpack", "metis", small), "umfpack", "metis"));
+  EXPECT_TRUE(is(chooseSparseLu("klu", "natural", large), "klu", "natural"));
 }
 
 }  // namespace
