@@ -123,8 +123,9 @@ struct RunResult {
   double explicit_step_s = 0;
   long relax_factorizations = 0;
   long relax_iterations = 0;  ///< pseudo-transient iterations of the settling and the event relaxations
-  /// The relaxations' sparse LU time (klu_setup, klu_solve): the event relaxations' part is inside timers.events,
-  /// the settling under the preload's in neither (it precedes the first step).
+  /// The relaxations' sparse LU time (klu_setup, klu_solve) of a quasi-static run: the event relaxations' part is
+  /// inside timers.events, the settling under the preload's in neither (it precedes the first step). (The inertial
+  /// mode settles on a quasi-static twin, settle.hpp, outside the run: not counted.)
   Timers relax_timers;
   long relax_krylov_iterations = 0;  ///< GMRES iterations of the event relaxations (each one KLU solve)
   long relax_failures = 0;  ///< event relaxations that did not converge (state kept unrelaxed)
