@@ -81,11 +81,65 @@ SuiteSparse_long metisOrder(SuiteSparse_long n, SuiteSparse_long* Cp, SuiteSpars
   return ok ? std::max<SuiteSparse_long>(1, n + 2 * nz) : 0;
 }
 
+// KLU's setup with its own refactorisation policy. SUNDIALS' SUNLinSolSetup_KLU refactorises with the kept pivots,
+// then, when KLU's cheap reciprocal condition estimate (min |u_ii| / max |u_ii|) is below eps^(2/3) = 3.7e-11 and
+// klu_condest confirms a condition number above 1 / eps^(2/3), throws the factorisation away and factorises afresh
+// with new pivots. The Newton matrices of the inertial mode are badly scaled (position, velocity and Maxwell rows
+// in their own units), so that test holds at almost every setup whatever the pivots: on
+// cases/explicit_comparison.toml KLU's full factorisation (klu_kernel) took 36 % of the run and the
+// refactorisations 27 %. A condition number that comes from the scaling is not improved by new pivots; what new
+// pivots fix is pivot growth. So ibond refactorises with the kept pivots and factorises afresh only when the
+// refactorisation fails (a zero pivot) or its reciprocal pivot growth (klu_rgrowth: min over columns of
+// max |A_ij| / max |U_ij|, on KLU's scaled matrix) falls below kMinReciprocalPivotGrowth, i.e. when the LU's
+// backward error, of order n * growth * eps, may exceed ~1e-8 of |A| (Wilkinson). First setups (after every
+// SUNLinSolInitialize, i.e. every integrator re-initialisation) are SUNDIALS' own: analysis and factorisation.
+constexpr double kMinReciprocalPivotGrowth = 1e-8;
+
+struct KluCounts {
+  long fresh = 0;      // factorisations with new pivots (first setups included)
+  long refactors = 0;  // refactorisations with the kept pivots that were kept
+};
+
+KluCounts& kluCounts(SUNLinearSolver S) {
+  return *static_cast<KluCounts*>(static_cast<SUNLinearSolverContent_KLU>(S->content)->common.user_data);
+}
+
+int kluSetup(SUNLinearSolver S, SUNMatrix A) {
+  auto* c = static_cast<SUNLinearSolverContent_KLU>(S->content);
+  KluCounts& n = kluCounts(S);
+  if (c->first_factorize || !c->symbolic || !c->numeric || SUNSparseMatrix_SparseType(A) != CSC_MAT) {
+    ++n.fresh;
+    return SUNLinSolSetup_KLU(S, A);
+  }
+  auto* cp = reinterpret_cast<SuiteSparse_long*>(SUNSparseMatrix_IndexPointers(A));
+  auto* ri = reinterpret_cast<SuiteSparse_long*>(SUNSparseMatrix_IndexValues(A));
+  double* x = SUNSparseMatrix_Data(A);
+  if (klu_l_refactor(cp, ri, x, c->symbolic, c->numeric, &c->common) &&
+      klu_l_rgrowth(cp, ri, x, c->symbolic, c->numeric, &c->common) &&
+      c->common.rgrowth >= kMinReciprocalPivotGrowth) {
+    ++n.refactors;
+    return c->last_flag = SUNLS_SUCCESS;
+  }
+  klu_l_free_numeric(&c->numeric, &c->common);
+  c->numeric = klu_l_factor(cp, ri, x, c->symbolic, &c->common);
+  ++n.fresh;
+  return c->last_flag = c->numeric ? SUNLS_SUCCESS : SUNLS_PACKAGE_FAIL_REC;  // recoverable, as SUNDIALS' setup
+}
+
+int kluFree(SUNLinearSolver S) {
+  if (!S) return SUNLS_SUCCESS;
+  if (S->content) delete static_cast<KluCounts*>(static_cast<SUNLinearSolverContent_KLU>(S->content)->common.user_data);
+  return SUNLinSolFree_KLU(S);
+}
+
 }  // namespace
 
 LinSolPtr makeKlu(N_Vector y, SUNMatrix A, const std::string& ordering, SUNContext ctx) {
   SUNLinearSolver LS = SUNLinSol_KLU(y, A, ctx);
   if (!LS) throw SolverError("SUNLinSol_KLU failed");
+  static_cast<SUNLinearSolverContent_KLU>(LS->content)->common.user_data = new KluCounts;  // KLU leaves it alone
+  LS->ops->setup = kluSetup;
+  LS->ops->free = kluFree;
   LinSolPtr owner(LS);
   if (ordering == "metis") {  // KLU's user-function ordering; SUNLinSol_KLUSetOrdering accepts only 0-2
     sun_klu_common* common = SUNLinSol_KLUGetCommon(LS);
@@ -96,6 +150,10 @@ LinSolPtr makeKlu(N_Vector y, SUNMatrix A, const std::string& ordering, SUNConte
   const int ord = ordering == "amd" ? 0 : ordering == "colamd" ? 1 : 2;  // KLU: 0 AMD, 1 COLAMD, 2 natural
   check(SUNLinSol_KLUSetOrdering(LS, ord), "SUNLinSol_KLUSetOrdering");
   return owner;
+}
+
+long kluFreshFactorizations(SUNLinearSolver S) {
+  return SUNLinSolGetID(S) == SUNLINEARSOLVER_KLU ? kluCounts(S).fresh : -1;
 }
 
 LinSolPtr makeSparseLu(N_Vector y, SUNMatrix A, const SparseLu& lu, SUNContext ctx) {

@@ -32,8 +32,11 @@ VectorPtr makeVector(Index n, SUNContext ctx);
 MatrixPtr makeSparseMatrix(const SparsePattern& p, SUNContext ctx);
 /// Copies the pattern's index arrays into A (SUNMatZero clears them).
 void copyPattern(const SparsePattern& p, SUNMatrix A);
-/// KLU on A with the given ordering ("amd", "colamd", "natural", "metis").
+/// KLU on A with the given ordering ("amd", "colamd", "natural", "metis"). Its setup refactorises with the kept
+/// pivots and factorises afresh only at a first setup, a zero pivot or a large pivot growth (sundials_handles.cpp).
 LinSolPtr makeKlu(N_Vector y, SUNMatrix A, const std::string& ordering, SUNContext ctx);
+/// Factorisations with new pivots made by a makeKlu solver so far (first setups included); -1 for another solver.
+long kluFreshFactorizations(SUNLinearSolver S);
 /// The chosen sparse direct solver on A: KLU (makeKlu) or UMFPACK (makeUmfpack).
 LinSolPtr makeSparseLu(N_Vector y, SUNMatrix A, const SparseLu& lu, SUNContext ctx);
 

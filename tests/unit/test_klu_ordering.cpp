@@ -10,8 +10,14 @@
 // singular matrix is a recoverable setup failure (SUNLS_LUFACT_FAIL, as KLU's). The automatic choices
 // (chooseSparseLu): package auto is UMFPACK from kUmfpackAutoEquations equations on, KLU below (and KLU when the
 // ordering is KLU-only); ordering auto is METIS from there on, AMD below; explicit choices are kept.
+// KLU's refactorisation policy (makeKlu): on the grid matrix with its columns scaled by 1e-12..1e12 (a condition
+// number that SUNDIALS' own KLU setup answers with a fresh factorisation at every setup, checked as a
+// precondition) a second setup with new values keeps the pivots and still gives the unscaled system's solution to
+// 1e-10; a 2 x 2 matrix whose kept pivot becomes 1e-14 (pivot growth 1e14) is factorised afresh and solved to
+// 1e-12.
 #include <gtest/gtest.h>
 
+#include <klu.h>
 #include <sunlinsol/sunlinsol_klu.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
@@ -191,6 +197,89 @@ TEST(Umfpack, ASingularMatrixIsARecoverableSetupFailure) {
   check(SUNLinSolInitialize(ls.get()), "SUNLinSolInitialize");
   EXPECT_EQ(SUNLinSolSetup(ls.get(), A.get()), SUNLS_LUFACT_FAIL);
   EXPECT_EQ(umfpackFactorNonzeros(ls.get()), -1);  // no factorisation kept
+}
+
+/// x = M^-1 b for the grid matrix with `shift` on its diagonal: with `scaled`, A = M S with the columns scaled by
+/// S = diag(10^(c mod 25 - 12)) (KLU's row scaling cannot undo that), solved for S^-1 x and mapped back. The
+/// solver `ls` (on A) is set up again with these values. Returns x.
+std::vector<double> setupAndSolve(SUNLinearSolver ls, SUNMatrix A, N_Vector x, N_Vector b, double shift, bool scaled) {
+  const GridSystem g = gridSystem(shift);
+  double* a = SUNSparseMatrix_Data(A);
+  fillRhs(b);
+  const auto scale = [&](Index r) { return scaled ? std::pow(10.0, double(r % 25) - 12.0) : 1.0; };
+  for (Index c = 0; c < kN; ++c)
+    for (Index q = g.p.colPtr()[c]; q < g.p.colPtr()[c + 1]; ++q) a[q] = g.vals[q] * scale(c);
+  check(SUNLinSolSetup(ls, A), "SUNLinSolSetup");
+  check(SUNLinSolSolve(ls, A, x, b, 0.0), "SUNLinSolSolve");
+  const double* xx = N_VGetArrayPointer(x);
+  std::vector<double> out(kN);
+  for (Index k = 0; k < kN; ++k) out[k] = scale(k) * xx[k];
+  return out;
+}
+
+double relativeDifference(const std::vector<double>& u, const std::vector<double>& v) {
+  double d = 0, n = 0;
+  for (std::size_t k = 0; k < u.size(); ++k) d += (u[k] - v[k]) * (u[k] - v[k]), n += v[k] * v[k];
+  return std::sqrt(d / n);
+}
+
+TEST(KluSetup, KeepsItsPivotsOnABadlyScaledMatrix) {
+  const GridSystem g = gridSystem();
+  ContextPtr ctx = makeContext();
+  MatrixPtr A = makeSparseMatrix(g.p, ctx.get());
+  VectorPtr x = makeVector(kN, ctx.get()), b = makeVector(kN, ctx.get());
+  LinSolPtr plain = makeKlu(x.get(), A.get(), "amd", ctx.get());  // the unscaled references
+  check(SUNLinSolInitialize(plain.get()), "SUNLinSolInitialize");
+  const std::vector<double> ref1 = setupAndSolve(plain.get(), A.get(), x.get(), b.get(), 1.0, false);
+  LinSolPtr ls = makeKlu(x.get(), A.get(), "amd", ctx.get());
+  check(SUNLinSolInitialize(ls.get()), "SUNLinSolInitialize");
+  const std::vector<double> ref2 = setupAndSolve(plain.get(), A.get(), x.get(), b.get(), 1.3, false);
+  const std::vector<double> x1 = setupAndSolve(ls.get(), A.get(), x.get(), b.get(), 1.0, true);
+  EXPECT_EQ(kluFreshFactorizations(ls.get()), 1);
+  const std::vector<double> x2 = setupAndSolve(ls.get(), A.get(), x.get(), b.get(), 1.3, true);
+  // Precondition: SUNDIALS' setup would have factorised afresh here (rcond < eps^(2/3), condest > eps^(-2/3)).
+  sun_klu_common* common = SUNLinSol_KLUGetCommon(ls.get());
+  ASSERT_EQ(klu_l_rcond(SUNLinSol_KLUGetSymbolic(ls.get()), SUNLinSol_KLUGetNumeric(ls.get()), common), 1);
+  const double eps23 = std::pow(2.220446049250313e-16, 2.0 / 3.0);
+  ASSERT_LT(common->rcond, eps23);
+  ASSERT_EQ(klu_l_condest(reinterpret_cast<SuiteSparse_long*>(SUNSparseMatrix_IndexPointers(A.get())),
+                          SUNSparseMatrix_Data(A.get()), SUNLinSol_KLUGetSymbolic(ls.get()),
+                          SUNLinSol_KLUGetNumeric(ls.get()), common), 1);
+  ASSERT_GT(common->condest, 1.0 / eps23);
+  EXPECT_EQ(kluFreshFactorizations(ls.get()), 1);  // the kept pivots
+  EXPECT_EQ(kluFreshFactorizations(plain.get()), 1);
+  EXPECT_LT(relativeDifference(x1, ref1), 1e-10);
+  EXPECT_LT(relativeDifference(x2, ref2), 1e-10);
+  std::cout << "[klu setup] scaled grid: rcond " << common->rcond << ", condest " << common->condest
+            << ", solution differences " << relativeDifference(x1, ref1) << ", " << relativeDifference(x2, ref2)
+            << "\n";
+}
+
+TEST(KluSetup, FactorisesAfreshWhenTheKeptPivotBreaksDown) {
+  SparsePattern p{2};
+  p.addBlock(0, 2, 0, 2);
+  p.finalize();
+  ContextPtr ctx = makeContext();
+  MatrixPtr A = makeSparseMatrix(p, ctx.get());
+  VectorPtr x = makeVector(2, ctx.get()), b = makeVector(2, ctx.get());
+  LinSolPtr ls = makeKlu(x.get(), A.get(), "amd", ctx.get());
+  check(SUNLinSolInitialize(ls.get()), "SUNLinSolInitialize");
+  double* a = SUNSparseMatrix_Data(A.get());
+  const auto set = [&](double a00, double a10, double a01, double a11) {
+    a[p.slot(0, 0)] = a00, a[p.slot(1, 0)] = a10, a[p.slot(0, 1)] = a01, a[p.slot(1, 1)] = a11;
+  };
+  set(4, 1, 1, 3);  // diagonally dominant: pivots on the diagonal
+  check(SUNLinSolSetup(ls.get(), A.get()), "SUNLinSolSetup");
+  set(1e-14, 1, 1, 1);  // the kept pivot a00 = 1e-14 would make u11 = 1 - 1e14
+  check(SUNLinSolSetup(ls.get(), A.get()), "SUNLinSolSetup");
+  EXPECT_EQ(kluFreshFactorizations(ls.get()), 2);
+  double* bb = N_VGetArrayPointer(b.get());
+  bb[0] = 1, bb[1] = 2;  // x = (1, 1 - 1e-14) / (1 - 1e-14) ~ (1, 1)
+  check(SUNLinSolSolve(ls.get(), A.get(), x.get(), b.get(), 0.0), "SUNLinSolSolve");
+  const double* xx = N_VGetArrayPointer(x.get());
+  const double det = 1e-14 - 1.0;
+  EXPECT_NEAR(xx[0], (1.0 * 1 - 1.0 * 2) / det, 1e-12);
+  EXPECT_NEAR(xx[1], (1e-14 * 2 - 1.0 * 1) / det, 1e-12);
 }
 
 TEST(SparseLuChoice, AutomaticPackageAndOrderingBySize) {
