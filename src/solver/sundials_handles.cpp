@@ -1,4 +1,5 @@
-// RAII helpers for SUNDIALS objects, KLU construction and a timing decorator for linear solvers.
+// RAII helpers for SUNDIALS objects, KLU construction (with ibond's refactorisation policy) and a timing decorator
+// for linear solvers.
 #include "solver/sundials_handles.hpp"
 
 #include "solver/umfpack_solver.hpp"
@@ -84,8 +85,9 @@ SuiteSparse_long metisOrder(SuiteSparse_long n, SuiteSparse_long* Cp, SuiteSpars
 // KLU's setup with its own refactorisation policy. SUNDIALS' SUNLinSolSetup_KLU refactorises with the kept pivots,
 // then, when KLU's cheap reciprocal condition estimate (min |u_ii| / max |u_ii|) is below eps^(2/3) = 3.7e-11 and
 // klu_condest confirms a condition number above 1 / eps^(2/3), throws the factorisation away and factorises afresh
-// with new pivots. The Newton matrices of the inertial mode are badly scaled (position, velocity and Maxwell rows
-// in their own units), so that test holds at almost every setup whatever the pivots: on
+// with new pivots. The Newton matrices of the inertial mode are badly scaled (position, velocity and Maxwell
+// columns in their own units; KLU's row scaling cannot undo a column scaling), so that test holds at almost every
+// setup whatever the pivots: on
 // cases/explicit_comparison.toml KLU's full factorisation (klu_kernel) took 36 % of the run and the
 // refactorisations 27 %. A condition number that comes from the scaling is not improved by new pivots; what new
 // pivots fix is pivot growth. So ibond refactorises with the kept pivots and factorises afresh only when the
@@ -96,8 +98,7 @@ SuiteSparse_long metisOrder(SuiteSparse_long n, SuiteSparse_long* Cp, SuiteSpars
 constexpr double kMinReciprocalPivotGrowth = 1e-8;
 
 struct KluCounts {
-  long fresh = 0;      // factorisations with new pivots (first setups included)
-  long refactors = 0;  // refactorisations with the kept pivots that were kept
+  long fresh = 0;  // factorisations with new pivots (first setups included)
 };
 
 KluCounts& kluCounts(SUNLinearSolver S) {
@@ -108,6 +109,7 @@ int kluSetup(SUNLinearSolver S, SUNMatrix A) {
   auto* c = static_cast<SUNLinearSolverContent_KLU>(S->content);
   KluCounts& n = kluCounts(S);
   if (c->first_factorize || !c->symbolic || !c->numeric || SUNSparseMatrix_SparseType(A) != CSC_MAT) {
+    if (!c->symbolic || !c->numeric) c->first_factorize = 1;  // e.g. after a failed fresh factorisation
     ++n.fresh;
     return SUNLinSolSetup_KLU(S, A);
   }
@@ -116,10 +118,8 @@ int kluSetup(SUNLinearSolver S, SUNMatrix A) {
   double* x = SUNSparseMatrix_Data(A);
   if (klu_l_refactor(cp, ri, x, c->symbolic, c->numeric, &c->common) &&
       klu_l_rgrowth(cp, ri, x, c->symbolic, c->numeric, &c->common) &&
-      c->common.rgrowth >= kMinReciprocalPivotGrowth) {
-    ++n.refactors;
+      c->common.rgrowth >= kMinReciprocalPivotGrowth)
     return c->last_flag = SUNLS_SUCCESS;
-  }
   klu_l_free_numeric(&c->numeric, &c->common);
   c->numeric = klu_l_factor(cp, ri, x, c->symbolic, &c->common);
   ++n.fresh;

@@ -6,7 +6,7 @@
 //   Factorise/P/N    one factorisation of the IDAS Newton matrix M = J - c_j I (c_j = 1e4 1/s: order 1 at h = 1e-4 s,
 //                    the default case's median step) by the sparse LU P (solver.sparse_lu: klu, umfpack), after a
 //                    first factorisation outside the timing: KLU's refactorisation with its kept pivots (and its
-//                    rcond check), UMFPACK's numeric factorisation with its kept symbolic analysis, i.e. what the
+//                    pivot-growth check, makeKlu), UMFPACK's numeric factorisation with its kept symbolic analysis, i.e. what the
 //                    integrator pays per linear setup. Counter lu_nnz = nnz(L) + nnz(U).
 //   Factorise/umfpack_mmap/N   the same with glibc's default allocator settings (blocks above its mmap threshold
 //                    mapped and unmapped at every factorisation), i.e. before keepLargeBlocksInTheHeap: the
