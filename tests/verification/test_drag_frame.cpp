@@ -27,6 +27,7 @@
 #include "solver/simulation.hpp"
 #include "solver/system.hpp"
 #include "tests/verification/sphere_between_walls.hpp"
+#include "tests/verification/tight_run_settings.hpp"
 
 namespace ibond {
 namespace {
@@ -101,12 +102,7 @@ Pressed press(DragFrame frame) {
   c.plate_z0_m = kR;
   System sys(oneSphere(), c);
   const double d_max = 0.01 * kR, v = 1e-5;
-  RunSettings rs;
-  rs.solver.rtol = 1e-9;
-  rs.solver.atol_position_m = 1e-18;
-  rs.solver.atol_angle_rad = 1e-12;
-  rs.samples_per_segment = 100;
-  const RunResult r = runSimulation(sys, {{"load", 0.0, d_max / v, 0.0, v}}, rs);
+  const RunResult r = runSimulation(sys, {{"load", 0.0, d_max / v, 0.0, v}}, tightRunSettings(100));
   const double k = 4.0 / 3.0 * estarWall() * std::sqrt(kR);
   Pressed p;
   p.c = dragCoefficient(sys, t_relax);

@@ -26,6 +26,7 @@
 #include "solver/simulation.hpp"
 #include "solver/system.hpp"
 #include "tests/verification/sphere_between_walls.hpp"
+#include "tests/verification/tight_run_settings.hpp"
 
 namespace ibond {
 namespace {
@@ -34,14 +35,7 @@ using namespace sphere_walls_test;
 
 double hertz(double delta) { return delta > 0 ? 4.0 / 3.0 * estarWall() * std::sqrt(kR) * std::pow(delta, 1.5) : 0; }
 
-RunSettings tightSettings() {
-  RunSettings rs;
-  rs.solver.rtol = 1e-9;
-  rs.solver.atol_position_m = 1e-18;
-  rs.solver.atol_angle_rad = 1e-12;
-  rs.samples_per_segment = 100;
-  return rs;
-}
+RunSettings tightSettings() { return tightRunSettings(100); }
 
 /// Sphere at the origin, pin face at z = -R (touching), plate face at z = +R (touching).
 Agglomerate oneSphere() {

@@ -26,6 +26,7 @@
 #include "solver/simulation.hpp"
 #include "solver/system.hpp"
 #include "tests/verification/sphere_between_walls.hpp"
+#include "tests/verification/tight_run_settings.hpp"
 
 namespace ibond {
 namespace {
@@ -33,12 +34,8 @@ namespace {
 using namespace sphere_walls_test;
 
 RunSettings tightSettings(bool remove) {
-  RunSettings rs;
-  rs.solver.rtol = 1e-9;
-  rs.solver.atol_position_m = 1e-18;
-  rs.solver.atol_angle_rad = 1e-12;
+  RunSettings rs = tightRunSettings(50);
   rs.solver.remove_loose_particles = remove;
-  rs.samples_per_segment = 50;
   return rs;
 }
 

@@ -26,6 +26,7 @@
 #include "solver/simulation.hpp"
 #include "solver/system.hpp"
 #include "tests/verification/sphere_between_walls.hpp"
+#include "tests/verification/tight_run_settings.hpp"
 
 namespace ibond {
 namespace {
@@ -41,12 +42,10 @@ SystemConfig baseConfig(double compliance) {
 }
 
 RunSettings tightSettings(int samples, double atol_position = 1e-18, double atol_angle = 1e-12) {
-  RunSettings rs;
-  rs.solver.rtol = 1e-9;
+  RunSettings rs = tightRunSettings(samples);
   rs.solver.atol_position_m = atol_position;
   rs.solver.atol_angle_rad = atol_angle;
   rs.solver.max_step_s = 1e-4;
-  rs.samples_per_segment = samples;
   return rs;
 }
 

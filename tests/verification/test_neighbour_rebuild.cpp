@@ -25,6 +25,7 @@
 #include "models/registry.hpp"
 #include "solver/simulation.hpp"
 #include "solver/system.hpp"
+#include "tests/verification/tight_run_settings.hpp"
 
 namespace ibond {
 namespace {
@@ -52,12 +53,8 @@ SystemConfig baseConfig(const std::string& contact, double skin_ratio) {
 }
 
 RunSettings tightSettings(double max_step) {
-  RunSettings rs;
-  rs.solver.rtol = 1e-9;
-  rs.solver.atol_position_m = 1e-18;
-  rs.solver.atol_angle_rad = 1e-12;
+  RunSettings rs = tightRunSettings(100);
   rs.solver.max_step_s = max_step;
-  rs.samples_per_segment = 100;
   rs.solver.max_steps = 100000;  // a stalled run fails fast (the runs below take < 2000 steps)
   return rs;
 }
