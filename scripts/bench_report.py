@@ -238,6 +238,10 @@ def kernels_section(d):
         e["_".join(kernel) + "_s"] = b["real_time"] * scale[b["time_unit"]]
         if "lu_nnz" in b:
             e["_".join(kernel) + "_lu_nnz"] = int(b["lu_nnz"])
+        if "gmres_iterations" in b:  # Precond/K: GMRES without a sparse LU (tests/benchmarks/preconditioners.hpp)
+            e["_".join(kernel) + "_gmres_iterations"] = int(b["gmres_iterations"])
+            e["_".join(kernel) + "_converged"] = bool(b["converged"])
+            e["_".join(kernel) + "_setup_s"] = b["setup_ms"] * 1e-3
     for e in by_n.values():
         for k in ("Factorise", "Solve"):
             u, kl = e.get(f"{k}_umfpack_s"), e.get(f"{k}_klu_s")
@@ -251,6 +255,11 @@ def kernels_section(d):
         e["Factorise_umfpack_reduced_with_Schur_over_umfpack"] = (fr + sc) / u if fr and sc and u else None
         sr, su = e.get("Solve_umfpack_reduced_s"), e.get("Solve_umfpack_s")
         e["Solve_umfpack_reduced_over_umfpack"] = sr / su if sr and su else None
+        # a preconditioned GMRES solve (with its setup) against one UMFPACK factorisation plus solve
+        for pc in ("block_jacobi", "boomeramg", "boomeramg_systems"):
+            ps, pu = e.get(f"Precond_{pc}_s"), e.get(f"Precond_{pc}_setup_s")
+            e[f"Precond_{pc}_with_setup_over_umfpack"] = (ps + pu) / (u + su) if ps and pu is not None and u and su \
+                else None
     ctx = gb.get("context", {})
     return {"dir": d, "date": ctx.get("date"), "num_cpus": ctx.get("num_cpus"),
             "library_build_type": ctx.get("library_build_type"), "by_particles": by_n,
@@ -264,7 +273,10 @@ def kernels_markdown(k):
           "factorisation = one refactorisation of M = J - c_j I with the kept symbolic analysis, c_j = 1e4 1/s; "
           "umfpack_mmap = UMFPACK with glibc's default allocator settings, i.e. without keepLargeBlocksInTheHeap; "
           "umfpack_reduced = the system reduced to its particle block, S = A - B W^-1 C (Schur = forming S), the "
-          "solve being that of the full system through S; "
+          "solve being that of the full system through S; Precond_K = restarted GMRES on M scaled to a unit diagonal, "
+          "preconditioned by K (block_jacobi per particle, boomeramg = hypre's AMG, one V-cycle, scalar or in its "
+          "systems form), to a relative "
+          "residual of 1e-8 in at most 1000 iterations, its setup apart; "
           f"ratios from this run). {process_text(k['process'])}.", "",
           "| quantity | " + " | ".join(f"N = {n}" for n in ns) + " |", "|---" * (len(ns) + 1) + "|"]
     keys = ["particles", "equations", "jacobian_nnz", "Rhs_s", "Jacobian_s", "Jacobian_over_Rhs",
@@ -273,7 +285,14 @@ def kernels_markdown(k):
             "Factorise_umfpack_lu_nnz", "Solve_klu_s", "Solve_umfpack_s", "Solve_umfpack_over_klu",
             "Schur_s", "Factorise_umfpack_reduced_s", "Factorise_umfpack_reduced_lu_nnz",
             "Factorise_umfpack_reduced_with_Schur_over_umfpack", "Solve_umfpack_reduced_s",
-            "Solve_umfpack_reduced_over_umfpack"]
+            "Solve_umfpack_reduced_over_umfpack",
+            "Precond_block_jacobi_setup_s", "Precond_block_jacobi_s", "Precond_block_jacobi_gmres_iterations",
+            "Precond_block_jacobi_converged", "Precond_block_jacobi_with_setup_over_umfpack",
+            "Precond_boomeramg_setup_s", "Precond_boomeramg_s", "Precond_boomeramg_gmres_iterations",
+            "Precond_boomeramg_converged", "Precond_boomeramg_with_setup_over_umfpack",
+            "Precond_boomeramg_systems_setup_s", "Precond_boomeramg_systems_s",
+            "Precond_boomeramg_systems_gmres_iterations", "Precond_boomeramg_systems_converged",
+            "Precond_boomeramg_systems_with_setup_over_umfpack"]
     for key in keys:
         md.append(f"| {key} | " + " | ".join(fmt(k["by_particles"][n].get(key)) if k["by_particles"][n].get(key)
                                              is not None else "—" for n in ns) + " |")
@@ -394,7 +413,12 @@ def targets(res):
             ("Jacobian / factorisation reuse across steps", "implemented (the GMRES path keeps its KLU factorisation)"),
             ("SPGMR with a preconditioner", "implemented with the kept KLU factorisation as the preconditioner "
                                             "(linear_solver gmres; auto from 10^4 equations)"),
-            ("block-Jacobi, incomplete-factorisation or algebraic-multigrid (hypre) preconditioner", "not tried"),
+            ("block-Jacobi, incomplete-factorisation or algebraic-multigrid (hypre) preconditioner",
+             "block-Jacobi and hypre BoomerAMG measured, not adopted: the kernels Precond/K (GMRES to 1e-8 without a "
+             "sparse LU; 2026-12-20): block-Jacobi does not converge at any N, scalar AMG only at N = 150, systems "
+             "AMG in 80 / 182 / 450 iterations at N = 150 / 10^3 / 10^4, at N = 10^4 4.7x one UMFPACK "
+             "factorisation (README 'Linear algebra'; the kernels variant gives this run's figures); incomplete "
+             "factorisation not tried"),
             ("threads for RHS / Jacobian assembly", "not tried (single-threaded)")):
         T.append({"target": f"factorisation floor: {what}", "benchmark": None, "reached": None, "state": st,
                   "figure": ""})

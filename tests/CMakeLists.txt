@@ -10,8 +10,15 @@ gtest_discover_tests(ibond_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800)
 # each at N = 150 (bench.kernels_smoke): a run that errors (a failed factorisation, a solve residual above 1e-8)
 # fails the test; no time is asserted.
 find_package(benchmark REQUIRED)
+# The Precond kernels use hypre (libhypre-dev, a dependency of libsundials-dev), and so MPI, and SuperLU.
+find_package(MPI REQUIRED COMPONENTS CXX)
+find_path(HYPRE_INCLUDE_DIR HYPRE.h PATH_SUFFIXES hypre REQUIRED)
+find_library(HYPRE_LIBRARY HYPRE REQUIRED)
+find_library(SUPERLU_LIBRARY superlu REQUIRED)  # Precond/ilu (libsuperlu-dev, a dependency of libhypre-dev)
 add_executable(ibond_kernels benchmarks/kernels.cpp)
-target_link_libraries(ibond_kernels PRIVATE ibond_lib benchmark::benchmark)
+target_include_directories(ibond_kernels PRIVATE ${HYPRE_INCLUDE_DIR})
+target_link_libraries(ibond_kernels PRIVATE ibond_lib benchmark::benchmark ${HYPRE_LIBRARY} ${SUPERLU_LIBRARY}
+                      MPI::MPI_CXX)
 target_compile_definitions(ibond_kernels PRIVATE IBOND_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 
 # Further CTest tests (bad input, case regressions) are added by the files below.

@@ -116,6 +116,7 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
   j["integrator_counters"] = {{"steps", s.steps},           {"rhs_evals", s.rhs_evals},
                 {"jacobian_evals", s.jac_evals}, {"linear_setups", s.lin_setups},
                 {"newton_iterations", s.newton_iters}, {"linear_iterations", s.linear_iters},
+                {"linear_convergence_failures", s.linear_conv_fails},
                 {"newton_convergence_failures", s.newton_conv_fails},
                 {"error_test_failures", s.err_test_fails}, {"root_function_evals", s.root_evals},
                 {"root_events", static_cast<long>(r.events.size())}, {"reinitialisations", s.reinits}};

@@ -193,6 +193,7 @@ class IdaIntegrator final : public Integrator {
     IDAGetNumErrTestFails(mem_, &s.err_test_fails);
     if (opt_.krylov) {
       IDAGetNumLinIters(mem_, &s.linear_iters);
+      IDAGetNumLinConvFails(mem_, &s.linear_conv_fails);
       s.jac_evals = preconditioner_factorizations_;
     }
     if (opt_.num_roots > 0) IDAGetNumGEvals(mem_, &nge);

@@ -46,6 +46,7 @@ IntegratorStats& operator+=(IntegratorStats& s, const IntegratorStats& c) {
   s.steps += c.steps, s.rhs_evals += c.rhs_evals, s.jac_evals += c.jac_evals, s.lin_setups += c.lin_setups;
   s.newton_iters += c.newton_iters, s.newton_conv_fails += c.newton_conv_fails, s.linear_iters += c.linear_iters;
   s.err_test_fails += c.err_test_fails, s.root_evals += c.root_evals, s.reinits += c.reinits;
+  s.linear_conv_fails += c.linear_conv_fails;
   return s;
 }
 

@@ -21,16 +21,27 @@
 //                    right-hand side, S solve, back-substitution of the internal variables), with the same
 //                    backward-error check on M. Against Factorise/umfpack and Solve/umfpack of the same run: what
 //                    the reduction buys the sparse LU.
+//   Precond/K/N      restarted GMRES on the same matrix (symmetrically scaled to a unit diagonal) with the
+//                    preconditioner K, block_jacobi (per particle), boomeramg or boomeramg_systems (hypre's
+//                    algebraic multigrid, scalar or with one function per kind of component), to a
+//                    relative residual of 1e-8 (preconditioners.hpp): one solve, with counters setup_ms,
+//                    gmres_iterations and converged (at most 1 000 iterations). Against Factorise/umfpack +
+//                    Solve/umfpack of the same run: what a preconditioner without a sparse LU would buy
+//                    (block_jacobi and scalar boomeramg at N = 150 and 1000 only; boomeramg_systems, the
+//                    systems form of the AMG, also at 10^4).
 // N = 150 (the default case's agglomerate), 1000 and 10^4 (UMFPACK only: one KLU factorisation of the N = 10^4
 // matrix did not end within 6 minutes, README "Linear algebra"). OPENBLAS_NUM_THREADS sets UMFPACK's BLAS threads.
 // scripts/bench (variant kernels) runs this and reports the ratios umfpack / klu per N from one run.
 #include <benchmark/benchmark.h>
 #include <fmt/core.h>
+#include <mpi.h>
 
 #include <sunmatrix/sunmatrix_sparse.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -42,6 +53,7 @@
 #include "solver/sundials_handles.hpp"
 #include "solver/system.hpp"
 #include "solver/umfpack_solver.hpp"
+#include "preconditioners.hpp"
 #include "schur_reduction.hpp"
 
 namespace ibond {
@@ -270,6 +282,53 @@ void SolveReduced(benchmark::State& st) {
   st.counters["backward_error"] = r;
 }
 
+/// GMRES on the scaled Newton matrix with the preconditioner `kind` (preconditioners.hpp); the timing is one
+/// solve from z = 0 with the preconditioner set up once (its setup time is the counter setup_ms). The benchmark
+/// reports an error when the residual recomputed from z disagrees with SPGMR's (a wrong matrix-vector product or
+/// preconditioner plumbing), not when GMRES does not converge: that is the measurement (counter converged).
+void Precond(benchmark::State& st, const std::string& kind) {
+  Fixture& fx = fixture(int(st.range(0)));
+  Factored F;
+  newtonMatrix(fx, F);
+  const SUNMatrix A = F.A.get();
+  const ScaledSystem S(SUNSparseMatrix_Columns(A), SUNSparseMatrix_IndexPointers(A),
+                       SUNSparseMatrix_IndexValues(A), SUNSparseMatrix_Data(A), N_VGetArrayPointer(F.b.get()));
+  std::unique_ptr<BlockJacobi> bj;
+  std::unique_ptr<BoomerAmg> amg;
+  std::unique_ptr<SuperluIlu> ilu;
+  std::function<void(const double*, double*)> P;
+  const auto t0 = std::chrono::steady_clock::now();
+  if (kind == "block_jacobi") {
+    bj = std::make_unique<BlockJacobi>(S, fx.sys->numParticles(), fx.sys->dofs());
+    P = [&bj](const double* r, double* z) { bj->apply(r, z); };
+  } else if (kind == "ilu") {
+    ilu = std::make_unique<SuperluIlu>(S);
+    P = [&ilu](const double* r, double* z) { ilu->apply(r, z); };
+  } else if (kind == "boomeramg_systems") {
+    const Index np6 = Index(fx.sys->numParticles()) * fx.sys->dofs();
+    std::vector<HYPRE_Int> fn(S.n);
+    for (Index k = 0; k < S.n; ++k) fn[k] = HYPRE_Int((k < np6 ? k : k - np6) % 6);
+    amg = std::make_unique<BoomerAmg>(S, 6, fn);
+    P = [&amg](const double* r, double* z) { amg->apply(r, z); };
+  } else {
+    amg = std::make_unique<BoomerAmg>(S);
+    P = [&amg](const double* r, double* z) { amg->apply(r, z); };
+  }
+  const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  PreconditionedGmres gmres(S, P);
+  KrylovResult r;
+  for (auto _ : st) r = gmres.solve();
+  if (!(r.true_residual <= 10 * std::max(r.reported_residual, PreconditionedGmres::kTol)))
+    st.SkipWithError(fmt::format("GMRES residual {:.3g} recomputed, {:.3g} reported", r.true_residual,
+                                 r.reported_residual).c_str());
+  setCounters(st, fx);
+  st.counters["setup_ms"] = 1e3 * setup_s;
+  st.counters["gmres_iterations"] = double(r.iterations);
+  st.counters["converged"] = r.converged ? 1.0 : 0.0;
+  st.counters["relative_residual"] = r.true_residual;
+  if (ilu) st.counters["lu_nnz"] = double(ilu->luNnz());
+}
+
 BENCHMARK(Rhs)->Arg(150)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
 BENCHMARK(Jacobian)->Arg(150)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(Factorise, klu, std::string("klu"))->Arg(150)->Arg(1000)->Unit(benchmark::kMillisecond);
@@ -284,8 +343,22 @@ BENCHMARK(FactoriseReduced)->Name("Factorise/umfpack_reduced")->Arg(150)->Arg(10
     ->Unit(benchmark::kMillisecond);
 BENCHMARK(SolveReduced)->Name("Solve/umfpack_reduced")->Arg(150)->Arg(1000)->Arg(10000)
     ->Unit(benchmark::kMillisecond);
+// Not at N = 10^4: neither converged there in 1 000 iterations (59.6 s and 90.0 s, README "Linear algebra").
+BENCHMARK_CAPTURE(Precond, block_jacobi, std::string("block_jacobi"))->Arg(150)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Precond, boomeramg, std::string("boomeramg"))->Arg(150)->Arg(1000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Precond, boomeramg_systems, std::string("boomeramg_systems"))
+    ->Arg(150)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Precond, ilu, std::string("ilu"))->Arg(150)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace ibond
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  MPI_Init(&argc, &argv);  // hypre's BoomerAMG (Precond/boomeramg) runs on MPI_COMM_WORLD, here one process
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  MPI_Finalize();
+  return 0;
+}

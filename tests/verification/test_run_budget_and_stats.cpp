@@ -1,7 +1,8 @@
 // The scaling benchmark's counters and run control (scripts/bench, variant "scaling"; issue 5, benchmark 3):
 //  - solver_stats.json's "klu_factor" (the largest KLU factor of the integrator: KLU's lnz + unz and the entries of
 //    the off-diagonal blocks of its block-triangular form), "memory" (peak RSS of the process, bytes),
-//    time_s.cpu_user / cpu_system and the relaxations' time_s.relaxation_factorization / relaxation_solve exist and
+//    time_s.cpu_user / cpu_system, the relaxations' time_s.relaxation_factorization / relaxation_solve and
+//    integrator_counters.linear_convergence_failures (none without GMRES) exist and
 //    are plausible: the factor holds at least every entry of the matrix it factorises (J - c I on the Jacobian's
 //    pattern, so L + U + off-diagonal >= nnz(J)), on the KLU path and on the KLU-preconditioned GMRES path; the RSS
 //    and CPU time are positive; the relaxations' LU time is booked iff they factorised and lies within the wall
@@ -40,6 +41,11 @@ void expectPlausibleStats(const CaseRun& run) {
   EXPECT_EQ(rf > 0, s["events"]["relaxation_factorizations"].get<long>() > 0);
   EXPECT_EQ(rsol > 0, s["events"]["relaxation_iterations"].get<long>() > 0);
   EXPECT_LE(rf + rsol, s["time_s"]["wall"].get<double>());
+  // GMRES solves that did not converge: none without GMRES, at most one per Newton iteration with it.
+  const long lcf = s["integrator_counters"]["linear_convergence_failures"].get<long>();
+  EXPECT_GE(lcf, 0);
+  EXPECT_LE(lcf, s["integrator_counters"]["newton_iterations"].get<long>());
+  if (s["integrator_counters"]["linear_iterations"].get<long>() == 0) EXPECT_EQ(lcf, 0);
   double w = 0;
   for (const StepRecord& st : run.result.step_log) {
     EXPECT_GE(st.wall_s, w);
