@@ -256,7 +256,7 @@ def kernels_section(d):
         sr, su = e.get("Solve_umfpack_reduced_s"), e.get("Solve_umfpack_s")
         e["Solve_umfpack_reduced_over_umfpack"] = sr / su if sr and su else None
         # a preconditioned GMRES solve (with its setup) against one UMFPACK factorisation plus solve
-        for pc in ("block_jacobi", "boomeramg", "boomeramg_systems"):
+        for pc in ("block_jacobi", "boomeramg", "boomeramg_systems", "ilu"):
             ps, pu = e.get(f"Precond_{pc}_s"), e.get(f"Precond_{pc}_setup_s")
             e[f"Precond_{pc}_with_setup_over_umfpack"] = (ps + pu) / (u + su) if ps and pu is not None and u and su \
                 else None
@@ -275,7 +275,7 @@ def kernels_markdown(k):
           "umfpack_reduced = the system reduced to its particle block, S = A - B W^-1 C (Schur = forming S), the "
           "solve being that of the full system through S; Precond_K = restarted GMRES on M scaled to a unit diagonal, "
           "preconditioned by K (block_jacobi per particle, boomeramg = hypre's AMG, one V-cycle, scalar or in its "
-          "systems form), to a relative "
+          "systems form; ilu = SuperLU's ILUTP), to a relative "
           "residual of 1e-8 in at most 1000 iterations, its setup apart; "
           f"ratios from this run). {process_text(k['process'])}.", "",
           "| quantity | " + " | ".join(f"N = {n}" for n in ns) + " |", "|---" * (len(ns) + 1) + "|"]
@@ -292,7 +292,9 @@ def kernels_markdown(k):
             "Precond_boomeramg_converged", "Precond_boomeramg_with_setup_over_umfpack",
             "Precond_boomeramg_systems_setup_s", "Precond_boomeramg_systems_s",
             "Precond_boomeramg_systems_gmres_iterations", "Precond_boomeramg_systems_converged",
-            "Precond_boomeramg_systems_with_setup_over_umfpack"]
+            "Precond_boomeramg_systems_with_setup_over_umfpack",
+            "Precond_ilu_setup_s", "Precond_ilu_s", "Precond_ilu_gmres_iterations", "Precond_ilu_converged",
+            "Precond_ilu_lu_nnz", "Precond_ilu_with_setup_over_umfpack"]
     for key in keys:
         md.append(f"| {key} | " + " | ".join(fmt(k["by_particles"][n].get(key)) if k["by_particles"][n].get(key)
                                              is not None else "—" for n in ns) + " |")
@@ -417,8 +419,8 @@ def targets(res):
              "block-Jacobi and hypre BoomerAMG measured, not adopted: the kernels Precond/K (GMRES to 1e-8 without a "
              "sparse LU; 2026-12-20): block-Jacobi does not converge at any N, scalar AMG only at N = 150, systems "
              "AMG in 80 / 182 / 450 iterations at N = 150 / 10^3 / 10^4, at N = 10^4 4.7x one UMFPACK "
-             "factorisation (README 'Linear algebra'; the kernels variant gives this run's figures); incomplete "
-             "factorisation not tried"),
+             "factorisation; SuperLU's ILUTP: at N = 150 7 iterations but L+U 1.75x the full LU's, unstable at "
+             "N = 10^3 (README 'Linear algebra'; the kernels variant gives this run's figures)"),
             ("threads for RHS / Jacobian assembly", "not tried (single-threaded)")):
         T.append({"target": f"factorisation floor: {what}", "benchmark": None, "reached": None, "state": st,
                   "figure": ""})

@@ -23,12 +23,13 @@
 //                    the reduction buys the sparse LU.
 //   Precond/K/N      restarted GMRES on the same matrix (symmetrically scaled to a unit diagonal) with the
 //                    preconditioner K, block_jacobi (per particle), boomeramg or boomeramg_systems (hypre's
-//                    algebraic multigrid, scalar or with one function per kind of component), to a
+//                    algebraic multigrid, scalar or with one function per kind of component), ilu (SuperLU's
+//                    threshold incomplete LU), to a
 //                    relative residual of 1e-8 (preconditioners.hpp): one solve, with counters setup_ms,
 //                    gmres_iterations and converged (at most 1 000 iterations). Against Factorise/umfpack +
 //                    Solve/umfpack of the same run: what a preconditioner without a sparse LU would buy
-//                    (block_jacobi and scalar boomeramg at N = 150 and 1000 only; boomeramg_systems, the
-//                    systems form of the AMG, also at 10^4).
+//                    (block_jacobi and scalar boomeramg at N = 150 and 1000 only, ilu at 150 only;
+//                    boomeramg_systems, the systems form of the AMG, also at 10^4).
 // N = 150 (the default case's agglomerate), 1000 and 10^4 (UMFPACK only: one KLU factorisation of the N = 10^4
 // matrix did not end within 6 minutes, README "Linear algebra"). OPENBLAS_NUM_THREADS sets UMFPACK's BLAS threads.
 // scripts/bench (variant kernels) runs this and reports the ratios umfpack / klu per N from one run.
@@ -285,8 +286,18 @@ void SolveReduced(benchmark::State& st) {
 /// GMRES on the scaled Newton matrix with the preconditioner `kind` (preconditioners.hpp); the timing is one
 /// solve from z = 0 with the preconditioner set up once (its setup time is the counter setup_ms). The benchmark
 /// reports an error when the residual recomputed from z disagrees with SPGMR's (a wrong matrix-vector product or
-/// preconditioner plumbing), not when GMRES does not converge: that is the measurement (counter converged).
+/// preconditioner plumbing) or the preconditioner fails, not when GMRES does not converge: that is the measurement
+/// (counter converged).
+void PrecondRun(benchmark::State& st, const std::string& kind);
 void Precond(benchmark::State& st, const std::string& kind) {
+  try {
+    PrecondRun(st, kind);
+  } catch (const std::exception& e) {
+    st.SkipWithError(e.what());
+  }
+}
+
+void PrecondRun(benchmark::State& st, const std::string& kind) {
   Fixture& fx = fixture(int(st.range(0)));
   Factored F;
   newtonMatrix(fx, F);
@@ -319,8 +330,8 @@ void Precond(benchmark::State& st, const std::string& kind) {
   KrylovResult r;
   for (auto _ : st) r = gmres.solve();
   if (!(r.true_residual <= 10 * std::max(r.reported_residual, PreconditionedGmres::kTol)))
-    st.SkipWithError(fmt::format("GMRES residual {:.3g} recomputed, {:.3g} reported", r.true_residual,
-                                 r.reported_residual).c_str());
+    st.SkipWithError(fmt::format("GMRES residual {:.3g} recomputed, {:.3g} reported ({} iterations, flag {})",
+                                 r.true_residual, r.reported_residual, r.iterations, r.flag).c_str());
   setCounters(st, fx);
   st.counters["setup_ms"] = 1e3 * setup_s;
   st.counters["gmres_iterations"] = double(r.iterations);
@@ -348,7 +359,9 @@ BENCHMARK_CAPTURE(Precond, block_jacobi, std::string("block_jacobi"))->Arg(150)-
 BENCHMARK_CAPTURE(Precond, boomeramg, std::string("boomeramg"))->Arg(150)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(Precond, boomeramg_systems, std::string("boomeramg_systems"))
     ->Arg(150)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(Precond, ilu, std::string("ilu"))->Arg(150)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+// At N = 150 only: at N = 1000 the ILU is unstable (GMRES's recursive residual reached 0 after 432 iterations while
+// the recomputed one was 2.2, which this benchmark reports as an error), README "Linear algebra".
+BENCHMARK_CAPTURE(Precond, ilu, std::string("ilu"))->Arg(150)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace ibond

@@ -18,7 +18,8 @@
 //                 that coarsening and interpolation couple only components of the same kind;
 //   ilu           SuperLU's threshold incomplete LU (ILUTP, Li & Shao 2011; Debian's libsuperlu, a dependency of
 //                 libhypre-dev) of S with its defaults (COLAMD ordering, equilibration, drop tolerance 1e-4,
-//                 fill factor 10): one forward/backward solve per application; counter lu_nnz = nnz(L) + nnz(U).
+//                 fill factor 10) but no MC64 row permutation (not in Debian's build): one forward/backward solve
+//                 per application; counter lu_nnz = nnz(L) + nnz(U).
 // Units: S and c are dimensionless up to the common factor of M (1/s).
 #pragma once
 #include <Eigen/Dense>
@@ -187,6 +188,7 @@ class SuperluIlu {
         perm_c_(n_), perm_r_(n_), etree_(n_), R_(n_), C_(n_), b_(n_), x_(n_) {
     ilu_set_default_options(&opt_);
     opt_.PrintStat = NO;
+    opt_.RowPerm = NOROWPERM;  // Debian's SuperLU has no MC64 (non-free); S has a unit diagonal already
     dCreate_CompCol_Matrix(&A_, n_, n_, int(vals_.size()), vals_.data(), rows_.data(), colptr_.data(), SLU_NC, SLU_D,
                            SLU_GE);
     dCreate_Dense_Matrix(&B_, n_, 0, b_.data(), n_, SLU_DN, SLU_D, SLU_GE);  // no right-hand side: factorise only
@@ -220,7 +222,11 @@ class SuperluIlu {
     int info = 0;
     dgsisx(&opt_, &A_, perm_c_.data(), perm_r_.data(), etree_.data(), equed_, R_.data(), C_.data(), &L_, &U_, nullptr,
            0, &B_, &X_, &rpg_, &rcond_, &glu_, &mem_, &stat_, &info);
-    if (info != 0 && info != n_ + 1) throw std::runtime_error("SuperLU dgsisx (ILU solve) failed");
+    if (info != 0 && info != n_ + 1) throw std::runtime_error("SuperLU dgsisx (ILU solve) failed: info " + std::to_string(info));
+    for (double v : x_)
+      if (!std::isfinite(v)) throw std::runtime_error("SuperLU ILU: a non-finite value in its solve (rcond " +
+                                                      std::to_string(rcond_) + ", pivot growth " +
+                                                      std::to_string(rpg_) + ")");
     std::copy(x_.begin(), x_.end(), z);
   }
 
@@ -247,6 +253,7 @@ struct KrylovResult {
   bool converged = false;
   double reported_residual = 0;  ///< SPGMR's ||c - S z||_2 / ||c||_2
   double true_residual = 0;      ///< recomputed from z
+  int flag = 0;                  ///< SUNLinSolSolve's return flag
 };
 
 class PreconditionedGmres {
@@ -270,7 +277,8 @@ class PreconditionedGmres {
       try {
         static_cast<PreconditionedGmres*>(p)->P_(N_VGetArrayPointer(r), N_VGetArrayPointer(z));
         return 0;
-      } catch (...) {
+      } catch (const std::exception& e) {
+        static_cast<PreconditionedGmres*>(p)->error_ = e.what();
         return -1;  // no exception into C
       }
     };
@@ -287,18 +295,21 @@ class PreconditionedGmres {
     KrylovResult r;
     r.iterations = SUNLinSolNumIters(ls_.get());
     r.converged = flag == 0;
+    r.flag = flag;
     r.reported_residual = SUNLinSolResNorm(ls_.get()) / cn;
     std::vector<double> sz(S_.n);
     S_.apply(N_VGetArrayPointer(z_.get()), sz.data());
     double rr = 0;
     for (Index k = 0; k < S_.n; ++k) rr += (S_.c[k] - sz[k]) * (S_.c[k] - sz[k]);
     r.true_residual = std::sqrt(rr) / cn;
+    if (!error_.empty()) throw std::runtime_error(error_);
     return r;
   }
 
  private:
   const ScaledSystem& S_;
   std::function<void(const double*, double*)> P_;
+  std::string error_;  // the preconditioner's exception, if it threw
   ContextPtr ctx_;
   VectorPtr z_, c_;
   LinSolPtr ls_;
