@@ -389,7 +389,8 @@ def targets(res):
                    "tuned, symbolic analysis reused)", "benchmark": "real-speed", "reached": None,
          "state": "partly: symbolic analysis reused between neighbour-list rebuilds; the GMRES path keeps its KLU "
                   "preconditioner while c_j stays within x100 (README 'Linear algebra'); msbp/dgmax (CVODES' "
-                  "heuristics) not tuned; no numeric target to mark"}
+                  "heuristics) measured on the inertial explicit_comparison case and left at SUNDIALS' defaults "
+                  "(at most 17 % faster with 9x the Newton failures, README 'Targets'); no numeric target to mark"}
     if rs:
         nc = rs["implicit_newton_cost"]
         t["figure"] = (f"{nc['integrator_klu_factorizations']} integrator factorisations for {nc['steps']} steps and "

@@ -7,8 +7,9 @@ target_compile_definitions(ibond_tests PRIVATE IBOND_SOURCE_DIR="${CMAKE_SOURCE_
 gtest_discover_tests(ibond_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1800)
 
 # Google Benchmark kernels (tests/benchmarks/kernels.cpp; scripts/bench variant "kernels"). CTest runs them once
-# each at N = 150 (bench.kernels_smoke): a run that errors (a failed factorisation, a solve residual above 1e-8)
-# fails the test; no time is asserted.
+# each at N = 150 (bench.kernels_smoke): a run that errors (a failed factorisation, a solve residual above 1e-8, a
+# preconditioned GMRES whose residual recomputed from its solution disagrees with its own) fails the test; no time
+# is asserted.
 find_package(benchmark REQUIRED)
 # The Precond kernels use hypre (libhypre-dev, a dependency of libsundials-dev), and so MPI, and SuperLU.
 find_package(MPI REQUIRED COMPONENTS CXX)

@@ -24,7 +24,7 @@ namespace ibond {
 struct IntegratorStats {
   long steps = 0, rhs_evals = 0, jac_evals = 0, lin_setups = 0, newton_iters = 0, newton_conv_fails = 0,
        err_test_fails = 0, root_evals = 0, reinits = 0, linear_iters = 0;
-  long linear_conv_fails = 0;  ///< GMRES solves that did not converge (each fails its Newton iteration)
+  long linear_conv_fails = 0;  ///< GMRES solves that ended unconverged (IDAS' ncfl; 0 on the direct paths)
 };
 
 /// Sums counters (a run that re-creates its integrator at a neighbour-list rebuild adds them up).

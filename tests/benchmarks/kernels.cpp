@@ -22,11 +22,11 @@
 //                    backward-error check on M. Against Factorise/umfpack and Solve/umfpack of the same run: what
 //                    the reduction buys the sparse LU.
 //   Precond/K/N      restarted GMRES on the same matrix (symmetrically scaled to a unit diagonal) with the
-//                    preconditioner K, block_jacobi (per particle), boomeramg or boomeramg_systems (hypre's
+//                    preconditioner K: block_jacobi (per particle), boomeramg or boomeramg_systems (hypre's
 //                    algebraic multigrid, scalar or with one function per kind of component), ilu (SuperLU's
-//                    threshold incomplete LU), to a
-//                    relative residual of 1e-8 (preconditioners.hpp): one solve, with counters setup_ms,
-//                    gmres_iterations and converged (at most 1 000 iterations). Against Factorise/umfpack +
+//                    threshold incomplete LU); to a relative residual of 1e-8 (preconditioners.hpp): one solve,
+//                    with counters setup_ms, gmres_iterations and converged (at most 1 000 iterations). Against
+//                    Factorise/umfpack +
 //                    Solve/umfpack of the same run: what a preconditioner without a sparse LU would buy
 //                    (block_jacobi and scalar boomeramg at N = 150 and 1000 only, ilu at 150 only;
 //                    boomeramg_systems, the systems form of the AMG, also at 10^4).
@@ -45,6 +45,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -321,9 +322,11 @@ void PrecondRun(benchmark::State& st, const std::string& kind) {
     for (Index k = 0; k < S.n; ++k) fn[k] = HYPRE_Int((k < np6 ? k : k - np6) % 6);
     amg = std::make_unique<BoomerAmg>(S, 6, fn);
     P = [&amg](const double* r, double* z) { amg->apply(r, z); };
-  } else {
+  } else if (kind == "boomeramg") {
     amg = std::make_unique<BoomerAmg>(S);
     P = [&amg](const double* r, double* z) { amg->apply(r, z); };
+  } else {
+    throw std::invalid_argument("Precond: no preconditioner '" + kind + "'");
   }
   const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   PreconditionedGmres gmres(S, P);
@@ -369,7 +372,10 @@ BENCHMARK_CAPTURE(Precond, ilu, std::string("ilu"))->Arg(150)->Unit(benchmark::k
 int main(int argc, char** argv) {
   MPI_Init(&argc, &argv);  // hypre's BoomerAMG (Precond/boomeramg) runs on MPI_COMM_WORLD, here one process
   benchmark::Initialize(&argc, argv);
-  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) {
+    MPI_Finalize();
+    return 1;
+  }
   benchmark::RunSpecifiedBenchmarks();
   benchmark::Shutdown();
   MPI_Finalize();

@@ -5,8 +5,9 @@
 //
 // The system M x = b (M = J - c_j I, kernels.cpp) is solved in its symmetrically scaled form
 //   S z = c,   S = -D^-1/2 M D^-1/2,   c = -D^-1/2 b,   x = D^-1/2 z,   D = |diag M|,
-// so that S has a unit diagonal whatever the units of the components (m, rad, the bonds' internal variables), by
-// SUNDIALS' SPGMR (restarted GMRES, Krylov dimension kDim, right preconditioning) to ||c - S z||_2 <= 1e-8 ||c||_2,
+// so that S has a unit diagonal (M_kk = J_kk - c_j < 0) whatever the units of the components (m, rad, the bonds'
+// internal variables), by SUNDIALS' SPGMR (restarted GMRES, PreconditionedGmres::kDim, right preconditioning) to
+// ||c - S z||_2 <= 1e-8 ||c||_2,
 // the tolerance of the event relaxation's GMRES (relaxation.cpp), from z = 0. Preconditioners P ~ S^-1:
 //   block_jacobi  the inverse of each particle's D x D diagonal block of S (dense LU), and 1 / S_kk on the other
 //                 components (slip states, the bonds' internal variables);
@@ -51,10 +52,10 @@ struct ScaledSystem {
   std::vector<double> v, d_inv_sqrt, c;  // S values; D^-1/2; the scaled right-hand side
 
   ScaledSystem(Index n_, const sunindextype* cp_, const sunindextype* ri_, const double* v_, const double* b)
-      : n(n_), cp(cp_, cp_ + n_ + 1), ri(ri_, ri_ + cp_[n_]), v(v_, v_ + cp_[n_]), d_inv_sqrt(n_), c(n_) {
+      : n(n_), cp(cp_, cp_ + n_ + 1), ri(ri_, ri_ + cp_[n_]), v(v_, v_ + cp_[n_]), d_inv_sqrt(n_, 1.0), c(n_) {
     for (Index col = 0; col < n; ++col)
       for (Index k = cp[col]; k < cp[col + 1]; ++k)
-        if (ri[k] == col) d_inv_sqrt[col] = 1.0 / std::sqrt(std::abs(v[k]));
+        if (ri[k] == col && v[k] != 0) d_inv_sqrt[col] = 1.0 / std::sqrt(std::abs(v[k]));
     for (Index col = 0; col < n; ++col)
       for (Index k = cp[col]; k < cp[col + 1]; ++k) v[k] *= -d_inv_sqrt[ri[k]] * d_inv_sqrt[col];
     for (Index k = 0; k < n; ++k) c[k] = -d_inv_sqrt[k] * b[k];
