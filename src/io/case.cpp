@@ -115,6 +115,7 @@ std::vector<Field> solverFields(SolverInput& s) {
       integer("max_newton_iterations", closed(0, 100), s.max_newton_iterations),
       boolean("relax_at_events", s.relax_at_events),
       boolean("relaxation_chord_steps", s.relaxation_chord_steps),
+      integer("relaxation_local_layers", closed(0, 10), s.relaxation_local_layers),
       boolean("remove_loose_particles", s.remove_loose_particles),
       choice<std::string>("klu_ordering", {{"auto", "auto"}, {"amd", "amd"}, {"colamd", "colamd"},
                                            {"natural", "natural"}, {"metis", "metis"}},

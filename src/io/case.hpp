@@ -111,6 +111,9 @@ struct SolverInput {
   int max_newton_iterations = 0;           ///< per step attempt; 0: the SUNDIALS default (CVODES 3, IDAS 4), 20 on the quasi-static IDAS GMRES path
   bool relax_at_events = true;             ///< quasi-static mode: Newton relaxation after breakage
   bool relaxation_chord_steps = true;      ///< the relaxation keeps its factorisation while it converges fast
+  /// > 0: each event relaxation starts with a local phase on the components within this many steps of the matrix
+  /// graph of those out of equilibrium, and converges on its step size (relaxation.hpp); 0: off
+  int relaxation_local_layers = 0;
   /// A particle without an intact bond (a rattler at the start, or freed by a breakage) leaves the simulation
   /// (system_loose.cpp); bonded representation, frictionless contact models only
   bool remove_loose_particles = false;

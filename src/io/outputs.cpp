@@ -140,6 +140,8 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
                  {"relaxation_iterations", r.relax_iterations},
                  {"relaxation_factorizations", r.relax_factorizations},
                  {"relaxation_krylov_iterations", r.relax_krylov_iterations},
+                 {"relaxation_local_iterations", r.relax_local_iterations},
+                 {"relaxation_local_factorizations", r.relax_local_factorizations},
                  {"relaxation_failures", r.relax_failures},
                  {"slow_manifold_starts", r.slow_manifold_starts},
                  {"integrator_recoveries", r.recoveries},

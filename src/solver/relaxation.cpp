@@ -1,6 +1,8 @@
 // Pseudo-transient relaxation to equilibrium at a quasi-static event (see relaxation.hpp).
 #include "solver/relaxation.hpp"
 
+#include "solver/local_block.hpp"
+
 #include <sunlinsol/sunlinsol_spgmr.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
@@ -24,12 +26,16 @@ constexpr double kKrylovTol = 1e-8;
 /// events, 16 bonds), Krylov dimension 10 without this rule -> 40 with it (and the integrator keeping its
 /// preconditioner, ida_integrator.cpp): event handling 52 s -> 37 s, relaxation factorisations 63 -> 31 (README).
 constexpr int kKrylovRefactorIters = 12;
+/// Local phase: at most this many iterations, and only while its active set is at most this fraction of the fast
+/// components (beyond it the sub-system is no longer cheap).
+constexpr int kMaxLocalIterations = 100;
+constexpr double kMaxLocalFraction = 0.25;
 }  // namespace
 
 Relaxer::Relaxer(System& sys, double rtol, std::vector<double> atol, const SparseLu& sparse_lu,
-                 bool chord_steps, bool krylov)
+                 bool chord_steps, bool krylov, int local_layers)
     : sys_(sys), rtol_(rtol), atol_(std::move(atol)), ns_(sys.fastComponents()), tmax_(sys.fastTimeScales()),
-      ctx_(makeContext()), chord_steps_(chord_steps), krylov_(krylov) {
+      ctx_(makeContext()), chord_steps_(chord_steps), krylov_(krylov), local_layers_(local_layers) {
   const Index n = sys.size();
   x_ = makeVector(n, ctx_.get());
   b_ = makeVector(n, ctx_.get());
@@ -90,14 +96,22 @@ bool Relaxer::krylovSolve(double t, const double* y, double dtau, double* x) {
   return true;
 }
 
-double Relaxer::norm(const double* v, const double* y, double scale) const {
+double Relaxer::weighted(Index k, double v, const double* y, double scale) const {
+  // A slip state relaxes within its slip time tau_s << h_ref: what it can still move is tau_s |dw/dt|.
+  const double sk = k < Index(tmax_.size()) ? std::min(scale, tmax_[k]) : scale;
+  return sk * v / (atol_[k] + rtol_ * std::abs(y[k]));
+}
+
+double Relaxer::norm(const double* v, const double* y, double scale, const std::vector<Index>* comps) const {
   double s = 0;
-  for (Index k = 0; k < ns_; ++k) {
-    // A slip state relaxes within its slip time tau_s << h_ref: what it can still move is tau_s |dw/dt|.
-    const double sk = k < Index(tmax_.size()) ? std::min(scale, tmax_[k]) : scale;
-    const double e = sk * v[k] / (atol_[k] + rtol_ * std::abs(y[k]));
+  const auto add = [&](Index k) {
+    const double e = weighted(k, v[k], y, scale);
     s += e * e;
-  }
+  };
+  if (comps)
+    for (Index k : *comps) add(k);
+  else
+    for (Index k = 0; k < ns_; ++k) add(k);
   return std::sqrt(s / double(ns_));
 }
 
@@ -137,42 +151,87 @@ void Relaxer::solve(double* x) {
 
 RelaxationStats Relaxer::relax(double t, double* y, double h_ref, double tol, int max_iter) {
   RelaxationStats st;
-  const Index n = sys_.size();
   krylov_iterations_ = 0;
+  if (local_layers_ > 0) {
+    particleRhs(t, y, f_.data());
+    std::vector<Index> active = activeComponents(y, h_ref, tol);
+    if (!active.empty()) {
+      LocalBlock block(sys_.pattern(), std::move(active), ctx_.get(), &timers_);
+      st.local_components = static_cast<long>(block.components().size());
+      iterate(t, y, h_ref, tol, kMaxLocalIterations, st, &block);
+      if (st.needs_rebuild || st.interrupted) {
+        st.krylov_iterations = krylov_iterations_;
+        return st;
+      }
+    }
+  }
+  st.converged = iterate(t, y, h_ref, tol, max_iter, st, nullptr);
+  st.krylov_iterations = krylov_iterations_;
+  return st;
+}
+
+std::vector<Index> Relaxer::activeComponents(const double* y, double h_ref, double tol) const {
+  std::vector<Index> seeds;
+  for (Index k = 0; k < ns_; ++k)
+    if (std::abs(weighted(k, f_[k], y, h_ref)) > tol) seeds.push_back(k);
+  if (seeds.empty() || double(seeds.size()) > kMaxLocalFraction * double(ns_)) return {};
+  std::vector<Index> active = dilateComponents(sys_.pattern(), ns_, seeds, local_layers_);
+  if (double(active.size()) > kMaxLocalFraction * double(ns_)) return {};
+  return active;
+}
+
+bool Relaxer::iterate(double t, double* y, double h_ref, double tol, int max_iter, RelaxationStats& st,
+                      LocalBlock* block) {
+  const Index n = sys_.size();
+  const std::vector<Index>* comps = block ? &block->components() : nullptr;
+  const double step_tol = local_layers_ > 0 ? tol : 0.0;  // the step-size test comes with the local phase
   particleRhs(t, y, f_.data());
-  double res = norm(f_.data(), y, h_ref);
+  double res = norm(f_.data(), y, h_ref, comps);
   double dtau = h_ref;   // the pseudo-time step of the next factorisation
   bool refactor = true;  // false: keep the factorisation (of an earlier y, at dtau_) for a chord step
+  bool converged = false;
+  bool small_step = false;  // the last accepted step moved every component by less than step_tol of its weight
   std::vector<double> delta(n);
-  while (st.iterations < max_iter) {
-    if (res < tol) {
-      st.converged = true;
+  int& iterations = block ? st.local_iterations : st.iterations;
+  for (int it = 0; it < max_iter; ++it) {
+    if (res < tol || small_step) {
+      converged = true;
       break;
     }
     if (wallClock() >= deadline_) {
       st.interrupted = true;
       break;
     }
-    ++st.iterations;
+    ++iterations;
     const bool fresh = refactor;
-    const bool tried_krylov = fresh && krylov_ && have_factor_ && !stale_factor_;
+    const bool tried_krylov = !block && fresh && krylov_ && have_factor_ && !stale_factor_;
     bool by_krylov = false;
     if (tried_krylov) {
       for (Index k = 0; k < n; ++k) delta[k] = dtau * f_[k];
       by_krylov = krylovSolve(t, y, dtau, delta.data());  // (I - dtau J(y)) delta = dtau f_s
     }
     if (fresh && !by_krylov) {
-      factor(t, y, dtau, /*jacobian_current=*/tried_krylov);
-      ++st.factorizations;
+      if (block) {
+        assembleJacobian(t, y);
+        block->factor(jac_.data(), dtau);
+        ++st.local_factorizations;
+      } else {
+        factor(t, y, dtau, /*jacobian_current=*/tried_krylov);
+        ++st.factorizations;
+      }
     }
     if (!by_krylov) {
-      for (Index k = 0; k < n; ++k) delta[k] = dtau_ * f_[k];
-      solve(delta.data());  // (I - dtau_ J) delta = dtau_ f_s
+      const double dt = block ? block->dtau() : dtau_;
+      for (Index k = 0; k < n; ++k) delta[k] = dt * f_[k];
+      if (block)
+        block->solve(delta.data());  // (I - dtau J)_AA delta_A = dtau f_A, delta = 0 elsewhere
+      else
+        solve(delta.data());  // (I - dtau_ J) delta = dtau_ f_s
     }
     const auto trial = [&](double alpha) {  // residual at y + alpha delta (particle rows), into ytry_ / ftry_
       for (Index k = 0; k < n; ++k) ytry_[k] = y[k] + (k < ns_ ? alpha * delta[k] : 0.0);
       particleRhs(t, ytry_.data(), ftry_.data());
-      const double r = norm(ftry_.data(), ytry_.data(), h_ref);
+      const double r = norm(ftry_.data(), ytry_.data(), h_ref, comps);
       return std::isfinite(r) ? r : HUGE_VAL;
     };
     double rtry = trial(1.0);
@@ -191,7 +250,7 @@ RelaxationStats Relaxer::relax(double t, double* y, double h_ref, double tol, in
     }
     if (accept && sys_.neighbourRoot(ytry_.data()) < 0) {  // cut back to the list's validity boundary
       double lo = 0, hi = 1;  // fraction of the step alpha delta; the valid set along it is an interval from 0
-      for (int it = 0; it < 40; ++it) {
+      for (int bis = 0; bis < 40; ++bis) {
         const double mid = 0.5 * (lo + hi);
         for (Index k = 0; k < ns_; ++k) ytry_[k] = y[k] + mid * alpha * delta[k];
         (sys_.neighbourRoot(ytry_.data()) >= 0 ? lo : hi) = mid;
@@ -204,6 +263,21 @@ RelaxationStats Relaxer::relax(double t, double* y, double h_ref, double tol, in
       break;
     }
     if (accept) {
+      const double step_dtau = by_krylov ? dtau : (block ? block->dtau() : dtau_);
+      // The step-size test (local_layers > 0, relaxation.hpp): a contracting step at dtau >= h_ref, measured in the
+      // error weights of the state it starts from.
+      if (step_tol > 0 && rtry < res && step_dtau >= h_ref) {
+        double s2 = 0;
+        const auto add = [&](Index k) {
+          const double e = alpha * delta[k] / (atol_[k] + rtol_ * std::abs(y[k]));
+          s2 += e * e;
+        };
+        if (comps)
+          for (Index k : *comps) add(k);
+        else
+          for (Index k = 0; k < ns_; ++k) add(k);
+        small_step = std::sqrt(s2 / double(ns_)) < step_tol;
+      }
       std::copy(ytry_.begin(), ytry_.end(), y);
       std::copy(ftry_.begin(), ftry_.end(), f_.begin());
       if (fresh) {
@@ -222,8 +296,7 @@ RelaxationStats Relaxer::relax(double t, double* y, double h_ref, double tol, in
     }
   }
   st.residual = res;
-  st.krylov_iterations = krylov_iterations_;
-  return st;
+  return converged;
 }
 
 bool Relaxer::startOnSlowManifold(double t, double* y, double h_ref) {

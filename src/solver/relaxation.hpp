@@ -22,6 +22,20 @@
 // the list there and relaxes on. Without this, a fragment freed by a breakage could be relaxed through an
 // unlisted neighbour: measured on the default case with relaxation_time_s = 1e-6, an overlap of ~6 um found at
 // the next rebuild, whose Hertz energy (2.4e-6 J, 70 times the plate work) the drag then dissipated.
+// Local relaxation (solver.relaxation_local_layers = L > 0; off by default). After one bond breaks, the residual
+// is large only at its two particles. The relaxation then starts with a local phase: the components whose
+// residual exceeds the tolerance, and those within L steps of the matrix graph of them (local_block.hpp), are
+// relaxed by the same iteration on their own KLU factorisation, the others held; it is skipped when they are more
+// than a quarter of the fast components. The global iteration follows from there. With it comes a second
+// convergence test: a contracting step, at a pseudo-time step of at least h_ref, that moves every fast component
+// by less than tol of its error weight (WRMS) ends the iteration. The residual test alone weighs the residual
+// velocity over h_ref, i.e. the stiff far-field displacements of the load the broken bond leaves behind at
+// h_ref / t_relax (~10^3) times below the error weights, which no local phase can reach; with the step-size test
+// the state is within tol of the error weights of its equilibrium and the integrator's Newton iteration takes the
+// rest. Measured on the N = 1000 scaling template with L = 2 (150 s runs, README "Status"): 14.6 global + 3.6
+// local iterations per broken bond against 18.4 global (per converged relaxation 6.9 + 3.6 against 12.4, in runs
+// beside another job); the local phase without the step-size test saved 10 % of the global iterations. The
+// simulated time reached stayed within the run-to-run spread, so the option is off by default.
 // Slow-manifold start: at equilibrium f_s = 0, but the loaded solution drifts, ydot_s = -J_ss^-1 (df_s/dt + J_sw
 // w'). The state is shifted by J_ss^-1 (ydot_s - v_bg - f_s) so that the rate v_bg + f_s(y0) equals that drift: the
 // BDF first predictor is then right and BDF restarts at a large step instead of climbing back from ~t_relax.
@@ -33,6 +47,8 @@
 #include "solver/system.hpp"
 
 namespace ibond {
+
+class LocalBlock;
 
 struct RelaxationStats {
   int iterations = 0;
@@ -46,14 +62,18 @@ struct RelaxationStats {
   /// Stopped because the wall clock passed the relaxer's deadline (setDeadline; the run's wall-time budget).
   bool interrupted = false;
   double residual = 0;  ///< final || h_ref f_s ||_WRMS
+  int local_iterations = 0;      ///< iterations of the local phase (not in `iterations`)
+  int local_factorizations = 0;  ///< factorisations of its sub-system (not in `factorizations`)
+  long local_components = 0;     ///< size of its active set (0: no local phase)
 };
 
 class Relaxer {
  public:
   /// chord_steps: keep the factorisation while it converges fast (false: one factorisation per iteration).
   /// krylov: fresh steps by preconditioned GMRES before refactorising (see above).
+  /// local_layers > 0 (solver.relaxation_local_layers): the local phase and the step-size test (see above).
   Relaxer(System& sys, double rtol, std::vector<double> atol, const SparseLu& sparse_lu,
-          bool chord_steps = true, bool krylov = false);
+          bool chord_steps = true, bool krylov = false, int local_layers = 0);
   Relaxer(const Relaxer&) = delete;  // the timed linear solver points at timers_
   Relaxer& operator=(const Relaxer&) = delete;
   /// From the wall-clock time `wall_s` (wallClock()) on, relax() stops before its next iteration (interrupted).
@@ -68,7 +88,15 @@ class Relaxer {
   const Timers& timers() const { return timers_; }
 
  private:
-  double norm(const double* v, const double* y, double scale) const;  // WRMS over particle components
+  /// Component k of v (a residual) in units of its error weight, scaled by the time `scale` (see norm).
+  double weighted(Index k, double v, const double* y, double scale) const;
+  /// WRMS over the fast components, normalised by their number also when summed over a subset `comps` only.
+  double norm(const double* v, const double* y, double scale, const std::vector<Index>* comps = nullptr) const;
+  /// The local phase's active set at the residual f_ (empty: nothing above the tolerance, or too many).
+  std::vector<Index> activeComponents(const double* y, double h_ref, double tol) const;
+  /// The pseudo-transient iteration from y, on the sub-system of `block` when given (the other components held);
+  /// true when converged (over the block's components for a block).
+  bool iterate(double t, double* y, double h_ref, double tol, int max_iter, RelaxationStats& st, LocalBlock* block);
   /// Factorises I - dtau J(t, y); jacobian_current: jac_ already holds J(t, y) (krylovSolve assembled it).
   void factor(double t, const double* y, double dtau, bool jacobian_current = false);
   void solve(double* x);  // in place: x <- M^-1 x
@@ -94,6 +122,7 @@ class Relaxer {
   double deadline_ = HUGE_VAL;
   bool chord_steps_ = true;
   bool krylov_ = false;
+  int local_layers_ = 0;
   bool have_factor_ = false;
   bool stale_factor_ = false;  // the last GMRES solve on the kept factorisation was slow: refactor next
   double dtau_krylov_ = 0;

@@ -177,7 +177,8 @@ class Runner {
     // The inertial mode starts from s.start_state, settled on a quasi-static twin (settle.hpp).
     if (relaxer_) carried_relax_timers_ += relaxer_->timers();
     if (sys_.mode() == SolverMode::QuasiStatic)
-      relaxer_.emplace(sys_, s_.solver.rtol, atol, sparse_lu_, s_.solver.relaxation_chord_steps, krylov_);
+      relaxer_.emplace(sys_, s_.solver.rtol, atol, sparse_lu_, s_.solver.relaxation_chord_steps, krylov_,
+                       s_.solver.relaxation_local_layers);
     if (relaxer_) relaxer_->setDeadline(s_.wall_deadline);
   }
 
@@ -487,6 +488,8 @@ class Runner {
         R_.relax_iterations += rs.iterations;
         R_.relax_factorizations += rs.factorizations;
         R_.relax_krylov_iterations += rs.krylov_iterations;
+        R_.relax_local_iterations += rs.local_iterations;
+        R_.relax_local_factorizations += rs.local_factorizations;
         return rs;
       };
       int rebuilds = 0;

@@ -4,6 +4,7 @@
 // I - gamma J in place and needs them).
 #pragma once
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace ibond {
@@ -13,6 +14,8 @@ using Index = std::int64_t;  // SUNDIALS' sunindextype on Debian (KLU runs as kl
 class SparsePattern {
  public:
   explicit SparsePattern(Index n = 0) : n_(n) {}
+  SparsePattern(Index n, std::vector<Index> colptr, std::vector<Index> rows)
+      : n_(n), colptr_(std::move(colptr)), rows_(std::move(rows)) {}
   /// Declares a dense block rows [r0, r0 + nr) x cols [c0, c0 + nc). Call before finalize().
   void addBlock(Index r0, Index nr, Index c0, Index nc);
   /// Builds the CSC arrays (adds the diagonal, sorts, removes duplicates).

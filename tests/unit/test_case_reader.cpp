@@ -206,7 +206,8 @@ TEST(CaseReader, ErrorsNameFileLineKeyAndRange) {
   EXPECT_EQ(err("[solver]\n\nfoo = 1\n"), f + ":13: solver.foo: unknown key (allowed: mode, rtol, atol_position_m, "
                                                "atol_angle_rad, atol_velocity_m_per_s, atol_angular_velocity_rad_per_s, "
                                                "max_step_s, relaxation_time_s, drag_frame, max_order, integrator, "
-                                               "max_newton_iterations, relax_at_events, relaxation_chord_steps, remove_loose_particles, "
+                                               "max_newton_iterations, relax_at_events, relaxation_chord_steps, relaxation_local_layers, "
+                                               "remove_loose_particles, "
                                                "klu_ordering, linear_solver, sparse_lu, neighbour_skin_ratio, max_steps, explicit_safety_factor)");
   EXPECT_EQ(err("[contact]\nmodel = \"hertz\"\nstiffness = 1\n"),
             f + ":13: contact: unknown key 'stiffness' for model 'hertz' (allowed: damping_ratio, restitution_coefficient, "
