@@ -41,7 +41,6 @@
 
 #include <chrono>
 #include <cmath>
-#include <filesystem>
 #include <functional>
 #include <map>
 #include <memory>
@@ -55,6 +54,7 @@
 #include "solver/sundials_handles.hpp"
 #include "solver/system.hpp"
 #include "solver/umfpack_solver.hpp"
+#include "../scaling_template_case.hpp"
 #include "preconditioners.hpp"
 #include "schur_reduction.hpp"
 
@@ -75,12 +75,7 @@ Fixture& fixture(int n) {
   static std::map<int, std::unique_ptr<Fixture>> cache;
   auto& slot = cache[n];
   if (slot) return *slot;
-  const double s = std::cbrt(n / 150.0);
-  const std::vector<CaseOverride> o = {{"agglomerate.generate.count", double(n), "kernels"},
-                                       {"agglomerate.generate.radius_m", 50e-6 * s, "kernels"},
-                                       {"pin.radius_m", 30e-6 * s, "kernels"},
-                                       {"plate.preload_displacement_m", 0.05e-6 * s, "kernels"}};
-  const Case c = readCase(std::filesystem::path(IBOND_SOURCE_DIR) / "scripts" / "bench_scaling.toml", o);
+  const Case c = scalingTemplateCase(n, "kernels");
   auto fx = std::make_unique<Fixture>();
   fx->agglomerate = loadAgglomerate(c);
   const Setup setup = makeSetup(c, fx->agglomerate);

@@ -20,10 +20,10 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
-#include <filesystem>
 #include <random>
 #include <vector>
 
+#include "../scaling_template_case.hpp"
 #include "io/agglomerate_input.hpp"
 #include "io/case.hpp"
 #include "io/setup.hpp"
@@ -87,13 +87,7 @@ TEST(LocalRelaxation, BlockSolvesThePrincipalSubSystem) {
 }
 
 TEST(LocalRelaxation, EndsWithinTheErrorWeightsOfAnEquilibrium) {
-  const int N = 400;
-  const double s = std::cbrt(N / 150.0);
-  const std::vector<CaseOverride> o = {{"agglomerate.generate.count", double(N), "test"},
-                                       {"agglomerate.generate.radius_m", 50e-6 * s, "test"},
-                                       {"pin.radius_m", 30e-6 * s, "test"},
-                                       {"plate.preload_displacement_m", 0.05e-6 * s, "test"}};
-  const Case c = readCase(std::filesystem::path(IBOND_SOURCE_DIR) / "scripts" / "bench_scaling.toml", o);
+  const Case c = scalingTemplateCase(400, "test");
   const Agglomerate a = loadAgglomerate(c);
   const ibond::Setup setup = makeSetup(c, a);
   System sys(a, setup.config);
