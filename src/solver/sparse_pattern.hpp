@@ -14,6 +14,7 @@ using Index = std::int64_t;  // SUNDIALS' sunindextype on Debian (KLU runs as kl
 class SparsePattern {
  public:
   explicit SparsePattern(Index n = 0) : n_(n) {}
+  /// A finalised pattern from CSC arrays (colptr of n + 1 entries; per column sorted rows, the diagonal among them).
   SparsePattern(Index n, std::vector<Index> colptr, std::vector<Index> rows)
       : n_(n), colptr_(std::move(colptr)), rows_(std::move(rows)) {}
   /// Declares a dense block rows [r0, r0 + nr) x cols [c0, c0 + nc). Call before finalize().
