@@ -223,6 +223,10 @@ def peer_section(spec):
             "process": process(run)}
 
 
+# the Precond/K kernels (tests/benchmarks/preconditioners.hpp), in the order of the report's rows
+PRECONDITIONERS = ("block_jacobi", "boomeramg", "boomeramg_systems", "ilu")
+
+
 def kernels_section(d):
     """Google Benchmark's JSON (tests/benchmarks/kernels.cpp) as a table per N, with UMFPACK / KLU ratios."""
     with open(os.path.join(d, "kernels.json")) as f:
@@ -256,7 +260,7 @@ def kernels_section(d):
         sr, su = e.get("Solve_umfpack_reduced_s"), e.get("Solve_umfpack_s")
         e["Solve_umfpack_reduced_over_umfpack"] = sr / su if sr and su else None
         # a preconditioned GMRES solve (with its setup) against one UMFPACK factorisation plus solve
-        for pc in ("block_jacobi", "boomeramg", "boomeramg_systems", "ilu"):
+        for pc in PRECONDITIONERS:
             ps, pu = e.get(f"Precond_{pc}_s"), e.get(f"Precond_{pc}_setup_s")
             e[f"Precond_{pc}_with_setup_over_umfpack"] = (ps + pu) / (u + su) if ps and pu is not None and u and su \
                 else None
@@ -285,16 +289,10 @@ def kernels_markdown(k):
             "Factorise_umfpack_lu_nnz", "Solve_klu_s", "Solve_umfpack_s", "Solve_umfpack_over_klu",
             "Schur_s", "Factorise_umfpack_reduced_s", "Factorise_umfpack_reduced_lu_nnz",
             "Factorise_umfpack_reduced_with_Schur_over_umfpack", "Solve_umfpack_reduced_s",
-            "Solve_umfpack_reduced_over_umfpack",
-            "Precond_block_jacobi_setup_s", "Precond_block_jacobi_s", "Precond_block_jacobi_gmres_iterations",
-            "Precond_block_jacobi_converged", "Precond_block_jacobi_with_setup_over_umfpack",
-            "Precond_boomeramg_setup_s", "Precond_boomeramg_s", "Precond_boomeramg_gmres_iterations",
-            "Precond_boomeramg_converged", "Precond_boomeramg_with_setup_over_umfpack",
-            "Precond_boomeramg_systems_setup_s", "Precond_boomeramg_systems_s",
-            "Precond_boomeramg_systems_gmres_iterations", "Precond_boomeramg_systems_converged",
-            "Precond_boomeramg_systems_with_setup_over_umfpack",
-            "Precond_ilu_setup_s", "Precond_ilu_s", "Precond_ilu_gmres_iterations", "Precond_ilu_converged",
-            "Precond_ilu_lu_nnz", "Precond_ilu_with_setup_over_umfpack"]
+            "Solve_umfpack_reduced_over_umfpack"]
+    for pc in PRECONDITIONERS:
+        keys += [f"Precond_{pc}_{q}" for q in ("setup_s", "s", "gmres_iterations", "converged")
+                 + (("lu_nnz",) if pc == "ilu" else ()) + ("with_setup_over_umfpack",)]
     for key in keys:
         md.append(f"| {key} | " + " | ".join(fmt(k["by_particles"][n].get(key)) if k["by_particles"][n].get(key)
                                              is not None else "—" for n in ns) + " |")

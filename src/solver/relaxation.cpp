@@ -102,16 +102,20 @@ double Relaxer::weighted(Index k, double v, const double* y, double scale) const
   return sk * v / (atol_[k] + rtol_ * std::abs(y[k]));
 }
 
+template <class F>
+void Relaxer::forEachFast(const std::vector<Index>* comps, F f) const {
+  if (comps)
+    for (Index k : *comps) f(k);
+  else
+    for (Index k = 0; k < ns_; ++k) f(k);
+}
+
 double Relaxer::norm(const double* v, const double* y, double scale, const std::vector<Index>* comps) const {
   double s = 0;
-  const auto add = [&](Index k) {
+  forEachFast(comps, [&](Index k) {
     const double e = weighted(k, v[k], y, scale);
     s += e * e;
-  };
-  if (comps)
-    for (Index k : *comps) add(k);
-  else
-    for (Index k = 0; k < ns_; ++k) add(k);
+  });
   return std::sqrt(s / double(ns_));
 }
 
@@ -152,8 +156,8 @@ void Relaxer::solve(double* x) {
 RelaxationStats Relaxer::relax(double t, double* y, double h_ref, double tol, int max_iter) {
   RelaxationStats st;
   krylov_iterations_ = 0;
+  particleRhs(t, y, f_.data());  // iterate() keeps f_ the residual at y from here on
   if (local_layers_ > 0) {
-    particleRhs(t, y, f_.data());
     std::vector<Index> active = activeComponents(y, h_ref, tol);
     if (!active.empty()) {
       LocalBlock block(sys_.pattern(), std::move(active), ctx_.get(), &timers_);
@@ -185,8 +189,7 @@ bool Relaxer::iterate(double t, double* y, double h_ref, double tol, int max_ite
   const Index n = sys_.size();
   const std::vector<Index>* comps = block ? &block->components() : nullptr;
   const double step_tol = local_layers_ > 0 ? tol : 0.0;  // the step-size test comes with the local phase
-  particleRhs(t, y, f_.data());
-  double res = norm(f_.data(), y, h_ref, comps);
+  double res = norm(f_.data(), y, h_ref, comps);  // f_: the residual at y (relax(); kept so on every update below)
   double dtau = h_ref;   // the pseudo-time step of the next factorisation
   bool refactor = true;  // false: keep the factorisation (of an earlier y, at dtau_) for a chord step
   bool converged = false;
@@ -268,14 +271,10 @@ bool Relaxer::iterate(double t, double* y, double h_ref, double tol, int max_ite
       // error weights of the state it starts from.
       if (step_tol > 0 && rtry < res && step_dtau >= h_ref) {
         double s2 = 0;
-        const auto add = [&](Index k) {
+        forEachFast(comps, [&](Index k) {
           const double e = alpha * delta[k] / (atol_[k] + rtol_ * std::abs(y[k]));
           s2 += e * e;
-        };
-        if (comps)
-          for (Index k : *comps) add(k);
-        else
-          for (Index k = 0; k < ns_; ++k) add(k);
+        });
         small_step = std::sqrt(s2 / double(ns_)) < step_tol;
       }
       std::copy(ytry_.begin(), ytry_.end(), y);

@@ -90,12 +90,15 @@ class Relaxer {
  private:
   /// Component k of v (a residual) in units of its error weight, scaled by the time `scale` (see norm).
   double weighted(Index k, double v, const double* y, double scale) const;
+  /// f(k) for each component of `comps`, or for every fast component when comps is null.
+  template <class F>
+  void forEachFast(const std::vector<Index>* comps, F f) const;
   /// WRMS over the fast components, normalised by their number also when summed over a subset `comps` only.
   double norm(const double* v, const double* y, double scale, const std::vector<Index>* comps = nullptr) const;
   /// The local phase's active set at the residual f_ (empty: nothing above the tolerance, or too many).
   std::vector<Index> activeComponents(const double* y, double h_ref, double tol) const;
   /// The pseudo-transient iteration from y, on the sub-system of `block` when given (the other components held);
-  /// true when converged (over the block's components for a block).
+  /// true when converged (over the block's components for a block). f_ is the residual at y on entry and on exit.
   bool iterate(double t, double* y, double h_ref, double tol, int max_iter, RelaxationStats& st, LocalBlock* block);
   /// Factorises I - dtau J(t, y); jacobian_current: jac_ already holds J(t, y) (krylovSolve assembled it).
   void factor(double t, const double* y, double dtau, bool jacobian_current = false);

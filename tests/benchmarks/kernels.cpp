@@ -26,8 +26,7 @@
 //                    algebraic multigrid, scalar or with one function per kind of component), ilu (SuperLU's
 //                    threshold incomplete LU); to a relative residual of 1e-8 (preconditioners.hpp): one solve,
 //                    with counters setup_ms, gmres_iterations and converged (at most 1 000 iterations). Against
-//                    Factorise/umfpack +
-//                    Solve/umfpack of the same run: what a preconditioner without a sparse LU would buy
+//                    Factorise/umfpack + Solve/umfpack of the same run: what a preconditioner without a sparse LU would buy
 //                    (block_jacobi and scalar boomeramg at N = 150 and 1000 only, ilu at 150 only;
 //                    boomeramg_systems, the systems form of the AMG, also at 10^4).
 // N = 150 (the default case's agglomerate), 1000 and 10^4 (UMFPACK only: one KLU factorisation of the N = 10^4
@@ -218,9 +217,9 @@ std::unique_ptr<ReducedFactored> reducedFactored(Fixture& fx, benchmark::State& 
                                           SUNSparseMatrix_Data(A));
   const auto& S = F->R->S;
   SUNContext ctx = F->full.ctx.get();
-  F->S.reset(SUNSparseMatrix(ns, ns, S.nonZeros(), CSC_MAT, ctx));
-  std::copy(S.outerIndexPtr(), S.outerIndexPtr() + ns + 1, SUNSparseMatrix_IndexPointers(F->S.get()));
-  std::copy(S.innerIndexPtr(), S.innerIndexPtr() + S.nonZeros(), SUNSparseMatrix_IndexValues(F->S.get()));
+  F->S = makeSparseMatrix(SparsePattern(ns, {S.outerIndexPtr(), S.outerIndexPtr() + ns + 1},
+                                        {S.innerIndexPtr(), S.innerIndexPtr() + S.nonZeros()}),
+                          ctx);
   F->copyValues();
   F->xs = makeVector(ns, ctx);
   F->bs = makeVector(ns, ctx);
@@ -284,15 +283,6 @@ void SolveReduced(benchmark::State& st) {
 /// reports an error when the residual recomputed from z disagrees with SPGMR's (a wrong matrix-vector product or
 /// preconditioner plumbing) or the preconditioner fails, not when GMRES does not converge: that is the measurement
 /// (counter converged).
-void PrecondRun(benchmark::State& st, const std::string& kind);
-void Precond(benchmark::State& st, const std::string& kind) {
-  try {
-    PrecondRun(st, kind);
-  } catch (const std::exception& e) {
-    st.SkipWithError(e.what());
-  }
-}
-
 void PrecondRun(benchmark::State& st, const std::string& kind) {
   Fixture& fx = fixture(int(st.range(0)));
   Factored F;
@@ -336,6 +326,14 @@ void PrecondRun(benchmark::State& st, const std::string& kind) {
   st.counters["converged"] = r.converged ? 1.0 : 0.0;
   st.counters["relative_residual"] = r.true_residual;
   if (ilu) st.counters["lu_nnz"] = double(ilu->luNnz());
+}
+
+void Precond(benchmark::State& st, const std::string& kind) {
+  try {
+    PrecondRun(st, kind);
+  } catch (const std::exception& e) {
+    st.SkipWithError(e.what());
+  }
 }
 
 BENCHMARK(Rhs)->Arg(150)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);

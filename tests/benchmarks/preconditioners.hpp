@@ -49,10 +49,11 @@ namespace ibond {
 struct ScaledSystem {
   Index n = 0;
   std::vector<Index> cp, ri;
-  std::vector<double> v, d_inv_sqrt, c;  // S values; D^-1/2; the scaled right-hand side
+  std::vector<double> v, c;  // S values; the scaled right-hand side
 
   ScaledSystem(Index n_, const sunindextype* cp_, const sunindextype* ri_, const double* v_, const double* b)
-      : n(n_), cp(cp_, cp_ + n_ + 1), ri(ri_, ri_ + cp_[n_]), v(v_, v_ + cp_[n_]), d_inv_sqrt(n_, 1.0), c(n_) {
+      : n(n_), cp(cp_, cp_ + n_ + 1), ri(ri_, ri_ + cp_[n_]), v(v_, v_ + cp_[n_]), c(n_) {
+    std::vector<double> d_inv_sqrt(n, 1.0);  // D^-1/2
     for (Index col = 0; col < n; ++col)
       for (Index k = cp[col]; k < cp[col + 1]; ++k)
         if (ri[k] == col && v[k] != 0) d_inv_sqrt[col] = 1.0 / std::sqrt(std::abs(v[k]));

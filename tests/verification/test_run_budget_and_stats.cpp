@@ -45,7 +45,9 @@ void expectPlausibleStats(const CaseRun& run) {
   const long lcf = s["integrator_counters"]["linear_convergence_failures"].get<long>();
   EXPECT_GE(lcf, 0);
   EXPECT_LE(lcf, s["integrator_counters"]["newton_iterations"].get<long>());
-  if (s["integrator_counters"]["linear_iterations"].get<long>() == 0) EXPECT_EQ(lcf, 0);
+  if (s["integrator_counters"]["linear_iterations"].get<long>() == 0) {
+    EXPECT_EQ(lcf, 0);
+  }
   double w = 0;
   for (const StepRecord& st : run.result.step_log) {
     EXPECT_GE(st.wall_s, w);
