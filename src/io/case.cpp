@@ -116,6 +116,7 @@ std::vector<Field> solverFields(SolverInput& s) {
       boolean("relax_at_events", s.relax_at_events),
       boolean("relaxation_chord_steps", s.relaxation_chord_steps),
       integer("relaxation_local_layers", closed(0, 10), s.relaxation_local_layers),
+      integer("relaxation_max_iterations", closed(1, 10000), s.relaxation_max_iterations),
       boolean("remove_loose_particles", s.remove_loose_particles),
       choice<std::string>("klu_ordering", {{"auto", "auto"}, {"amd", "amd"}, {"colamd", "colamd"},
                                            {"natural", "natural"}, {"metis", "metis"}},

@@ -114,6 +114,9 @@ struct SolverInput {
   /// > 0: each event relaxation starts with a local phase on the components within this many steps of the matrix
   /// graph of those out of equilibrium, and converges on its step size (relaxation.hpp); 0: off
   int relaxation_local_layers = 0;
+  /// Iterations an event relaxation may take before the state is handed, as far as it relaxed, to the integrator
+  /// (relaxation.hpp; README "Two formulations")
+  int relaxation_max_iterations = 50;
   /// A particle without an intact bond (a rattler at the start, or freed by a breakage) leaves the simulation
   /// (system_loose.cpp); bonded representation, frictionless contact models only
   bool remove_loose_particles = false;

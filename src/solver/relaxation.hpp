@@ -50,6 +50,9 @@ namespace ibond {
 
 class LocalBlock;
 
+/// The convergence tolerance of relax(): || h_ref f_s ||_WRMS below it (see above).
+constexpr double kRelaxationTolerance = 1e-2;
+
 struct RelaxationStats {
   int iterations = 0;
   int factorizations = 0;
@@ -79,7 +82,8 @@ class Relaxer {
   /// From the wall-clock time `wall_s` (wallClock()) on, relax() stops before its next iteration (interrupted).
   void setDeadline(double wall_s) { deadline_ = wall_s; }
   /// Relaxes y in place to equilibrium at time t (plate at its position at t).
-  RelaxationStats relax(double t, double* y, double h_ref, double tol = 1e-2, int max_iter = 200);
+  /// At most max_iter iterations (solver.relaxation_max_iterations at events; not converged after them).
+  RelaxationStats relax(double t, double* y, double h_ref, double tol = kRelaxationTolerance, int max_iter = 200);
   /// Shifts the (relaxed) y onto the slow manifold of the running plate (see header comment). Returns false and
   /// leaves y unchanged when the computed shift is not small against the error weights.
   bool startOnSlowManifold(double t, double* y, double h_ref);

@@ -481,9 +481,10 @@ class Runner {
     bool relaxed = false;
     if (relax) {
       std::vector<double> y_before;
-      const auto relaxOnce = [&] {  // from y_, kept in y_before for an unconverged relaxation
+      const auto relaxOnce = [&] {  // from y_, kept in y_before for a relaxation the wall-time budget interrupts
         y_before = y_;
-        const RelaxationStats rs = relaxer_->relax(t, y_.data(), h_ref);
+        const RelaxationStats rs =
+            relaxer_->relax(t, y_.data(), h_ref, kRelaxationTolerance, s_.solver.relaxation_max_iterations);
         cost.relax_iterations += rs.iterations;
         R_.relax_iterations += rs.iterations;
         R_.relax_factorizations += rs.factorizations;
@@ -511,14 +512,14 @@ class Runner {
           R_.stopped_inside_event = true;
           break;
         }
-        if (!rs.converged) {  // keep the unrelaxed state: the integrator resolves the transient
-          y_ = y_before;
-          ++R_.relax_failures;
-          break;
-        }
+        // Not converged within relaxation_max_iterations (a mechanism of the frictionless contacts: a fragment
+        // tipping or squeezed out): the state is kept as far as it relaxed, its energy change booked, and the
+        // cascade goes on from it (a bond overloaded there breaks now, since a root already past cannot be
+        // located); the integrator resolves what is left of the transient.
+        if (!rs.converged) ++R_.relax_failures;
         e = storedEnergy(t, y_.data());
         event_loss_ += e0 - e;
-        relaxed = true;
+        relaxed = rs.converged;
         const auto [b, shear] = mostOverloaded(t);
         if (b < 0) break;
         e = breakBond(t, b, shear, generation, e);

@@ -130,7 +130,7 @@ struct RunResult {
   long relax_krylov_iterations = 0;  ///< GMRES iterations of the event relaxations (each one KLU solve)
   long relax_local_iterations = 0;      ///< iterations of their local phases (solver.relaxation_local_layers)
   long relax_local_factorizations = 0;  ///< factorisations of the local phases' sub-systems
-  long relax_failures = 0;  ///< event relaxations that did not converge (state kept unrelaxed)
+  long relax_failures = 0;  ///< event relaxations that did not converge (state kept as far as relaxed)
   long slow_manifold_starts = 0;  ///< breakage events restarted on the slow manifold (relaxation.hpp)
   double first_break_plate_force = std::numeric_limits<double>::quiet_NaN();  ///< at the first breakage [N]
   long recoveries = 0;  ///< integrator convergence failures recovered by a relaxation (simulation.cpp)

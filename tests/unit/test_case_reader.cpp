@@ -207,6 +207,7 @@ TEST(CaseReader, ErrorsNameFileLineKeyAndRange) {
                                                "atol_angle_rad, atol_velocity_m_per_s, atol_angular_velocity_rad_per_s, "
                                                "max_step_s, relaxation_time_s, drag_frame, max_order, integrator, "
                                                "max_newton_iterations, relax_at_events, relaxation_chord_steps, relaxation_local_layers, "
+                                               "relaxation_max_iterations, "
                                                "remove_loose_particles, "
                                                "klu_ordering, linear_solver, sparse_lu, neighbour_skin_ratio, max_steps, explicit_safety_factor)");
   EXPECT_EQ(err("[contact]\nmodel = \"hertz\"\nstiffness = 1\n"),
