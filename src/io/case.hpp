@@ -115,7 +115,7 @@ struct SolverInput {
   /// graph of those out of equilibrium, and converges on its step size (relaxation.hpp); 0: off
   int relaxation_local_layers = 0;
   /// Iterations an event relaxation may take before the state is handed, as far as it relaxed, to the integrator
-  /// (relaxation.hpp; README "Two formulations")
+  /// (simulation.cpp, topologyChange; README "Two formulations")
   int relaxation_max_iterations = 50;
   /// A particle without an intact bond (a rattler at the start, or freed by a breakage) leaves the simulation
   /// (system_loose.cpp); bonded representation, frictionless contact models only

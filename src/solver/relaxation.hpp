@@ -15,7 +15,9 @@
 // I whatever the two dtau, so GMRES converges in a few iterations; only when it does not is the matrix
 // factorised again. Converged when || h_ref f_s ||_WRMS < tol, i.e. the residual velocity moves no component by
 // more than tol of its error weight within the first restart step h_ref (a contact slip state: within its slip
-// time tau_s, all it can move).
+// time tau_s, all it can move). Not converged after max_iter iterations: the caller decides (at an event,
+// simulation.cpp keeps the state as far as it relaxed and lets the integrator resolve the rest; settle.hpp accepts
+// a residual below 1 and throws above).
 // Neighbour list: the relaxation sees only the pairs of the list, which is valid while every particle stays
 // within h of its position at the build (System::neighbourRoot >= 0). A step that would leave that region is cut
 // back to its boundary (bisection along the step) and the relaxation returns needs_rebuild; the caller rebuilds
