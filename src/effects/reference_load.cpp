@@ -54,7 +54,7 @@ ReferenceLoad computeReferenceLoad(const Case& c) {
   for (int k = 1; k <= kIncrements; ++k) {
     const double d = ref.displacement_m * k / kIncrements;
     sys.plate() = {0.0, d, 0.0};
-    const RelaxationStats st = relaxer.relax(0.0, y.data(), c.solver.max_step_s, 1e-2, 500);
+    const RelaxationStats st = relaxer.relax(0.0, y.data(), c.solver.max_step_s, kRelaxationTolerance, 500);
     if (!st.converged && !(st.residual < 1.0))
       throw SolverError(fmt::format("reference load: the relaxation at plate displacement {} m did not converge "
                                     "(residual {})", d, st.residual));

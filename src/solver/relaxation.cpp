@@ -99,7 +99,7 @@ bool Relaxer::krylovSolve(double t, const double* y, double dtau, double* x) {
 double Relaxer::weighted(Index k, double v, const double* y, double scale) const {
   // A slip state relaxes within its slip time tau_s << h_ref: what it can still move is tau_s |dw/dt|.
   const double sk = k < Index(tmax_.size()) ? std::min(scale, tmax_[k]) : scale;
-  return sk * v / (atol_[k] + rtol_ * std::abs(y[k]));
+  return sk * v / errorWeight(k, y);
 }
 
 template <class F>
@@ -223,9 +223,11 @@ bool Relaxer::iterate(double t, double* y, double h_ref, double tol, int max_ite
         ++st.factorizations;
       }
     }
+    // The pseudo-time step of this iteration's step: GMRES's, or that of the factorisation used (a chord step's is
+    // an earlier one).
+    const double step_dtau = by_krylov ? dtau : (block ? block->dtau() : dtau_);
     if (!by_krylov) {
-      const double dt = block ? block->dtau() : dtau_;
-      for (Index k = 0; k < n; ++k) delta[k] = dt * f_[k];
+      for (Index k = 0; k < n; ++k) delta[k] = step_dtau * f_[k];
       if (block)
         block->solve(delta.data());  // (I - dtau J)_AA delta_A = dtau f_A, delta = 0 elsewhere
       else
@@ -266,13 +268,12 @@ bool Relaxer::iterate(double t, double* y, double h_ref, double tol, int max_ite
       break;
     }
     if (accept) {
-      const double step_dtau = by_krylov ? dtau : (block ? block->dtau() : dtau_);
       // The step-size test (local_layers > 0, relaxation.hpp): a contracting step at dtau >= h_ref, measured in the
       // error weights of the state it starts from.
       if (step_tol > 0 && rtry < res && step_dtau >= h_ref) {
         double s2 = 0;
         forEachFast(comps, [&](Index k) {
-          const double e = alpha * delta[k] / (atol_[k] + rtol_ * std::abs(y[k]));
+          const double e = alpha * delta[k] / errorWeight(k, y);
           s2 += e * e;
         });
         small_step = std::sqrt(s2 / double(ns_)) < step_tol;

@@ -96,6 +96,8 @@ class Relaxer {
  private:
   /// Component k of v (a residual) in units of its error weight, scaled by the time `scale` (see norm).
   double weighted(Index k, double v, const double* y, double scale) const;
+  /// atol_k + rtol |y_k|: the error weight of component k, as the integrators' WRMS norm.
+  double errorWeight(Index k, const double* y) const { return atol_[k] + rtol_ * std::abs(y[k]); }
   /// f(k) for each component of `comps`, or for every fast component when comps is null.
   template <class F>
   void forEachFast(const std::vector<Index>* comps, F f) const;

@@ -9,7 +9,7 @@
 namespace ibond {
 
 RelaxationStats settleOnce(Relaxer& relaxer, double t, double* y, double h_ref) {
-  return relaxer.relax(t, y, h_ref, 1e-2, 200);
+  return relaxer.relax(t, y, h_ref, kRelaxationTolerance, 200);
 }
 
 void checkSettled(const RelaxationStats& rs) {
