@@ -9,7 +9,7 @@
 namespace ibond {
 
 RelaxationStats settleOnce(Relaxer& relaxer, double t, double* y, double h_ref) {
-  return relaxer.relax(t, y, h_ref, kRelaxationTolerance, 200);
+  return relaxer.relax(t, y, h_ref, kRelaxationTolerance, kSettleMaxIterations);
 }
 
 void checkSettled(const RelaxationStats& rs) {
@@ -26,7 +26,10 @@ void checkSettled(const RelaxationStats& rs) {
   // h_ref — the integrator resolves it like any slow drift.
   if (!rs.converged && !(rs.residual < 1.0))
     throw SolverError("settling under the preload did not converge (residual " + std::to_string(rs.residual) +
-                      " after " + std::to_string(rs.iterations) + " iterations)");
+                      " after " + std::to_string(rs.iterations) +
+                      " iterations): the agglomerate has no stable rest on the pin under [plate] "
+                      "preload_displacement_m; try a contact model with friction, another [agglomerate.placement] "
+                      "or a larger preload");
 }
 
 long settleUnderPreload(Relaxer& relaxer, double t, double* y, double h_ref) {

@@ -22,9 +22,16 @@ namespace ibond {
 
 class Relaxer;
 
+/// Iterations of one settling relaxation. Settling runs once per run, so its cap is generous: a slow mechanism of
+/// the frictionless pin and plate (the agglomerate tipping on its two contacts) is a soft mode that pseudo-transient
+/// continuation follows at a pseudo-time step that grows only by the residual's ratio per iteration. Measured on
+/// the N = 1 000 scaling template with seed 9 (README, Status): the residual stalled near 250 for ~150 iterations
+/// and converged after 290 (about 20 s); with the earlier cap of 200 the run failed with residual 137.
+constexpr int kSettleMaxIterations = 1000;
+
 /// One settling relaxation of y in place to equilibrium at t under the plate position at t (tolerance 1e-2, at most
-/// 200 iterations). It stops early with needs_rebuild when a particle reaches the neighbour list's validity radius
-/// (relaxation.hpp): the quasi-static run then rebuilds the list there and settles on (Simulation's settle).
+/// kSettleMaxIterations). It stops early with needs_rebuild when a particle reaches the neighbour list's validity
+/// radius (relaxation.hpp): the quasi-static run then rebuilds the list there and settles on (Simulation's settle).
 RelaxationStats settleOnce(Relaxer& relaxer, double t, double* y, double h_ref);
 
 /// Throws SolverError when a settling did not converge: not to 1e-2 and not below 1 either (below 1 what still
