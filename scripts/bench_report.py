@@ -479,8 +479,9 @@ def main():
         md += [f"## Quasi-static solver variants: {case_file}", "",
                "Variants (scripts/bench): cvode = CVODES, all components under the error test; ida-no-chord = IDAS "
                "with the slaved coordinates out of the error test, one factorisation per event-relaxation iteration; "
-               "ida-gmres = IDAS with KLU-preconditioned GMRES (factorisations kept across steps); ida = IDAS with KLU "
-               f"at every linear setup and chord steps in the event relaxation. Ratios are against `{ref}`.", "",
+               "ida-gmres = IDAS with KLU-preconditioned GMRES (factorisations kept across steps); ida-residual = ida "
+               "with the relaxations on the residual merit alone; ida = IDAS with KLU at every linear setup, chord "
+               f"steps and the energy merit in the event relaxation. Ratios are against `{ref}`.", "",
                "| quantity | " + " | ".join(names) + " |", "|---" * (len(names) + 1) + "|"]
         md += [f"| {k} | " + " | ".join(fmt(rows[n][k]) for n in names) + " |" for k in keys]
         md.append("")

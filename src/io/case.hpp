@@ -95,6 +95,10 @@ enum class DragFrame { Affine, Rest };
 /// test), CVODES in the inertial mode.
 /// explicit = velocity-Verlet DEM stepping of the inertial mode (solver/explicit_integrator.hpp).
 enum class IntegratorChoice { Auto, Cvode, Ida, Explicit };
+/// What the event relaxation's pseudo-transient iteration accepts a step on and grows its pseudo-time step by
+/// (relaxation.hpp): energy = the potential energy of the loads where they have one (System::hasPotential; else
+/// as residual), residual = the WRMS residual alone.
+enum class RelaxationMerit { Energy, Residual };
 
 struct SolverInput {
   SolverMode mode = SolverMode::QuasiStatic;
@@ -111,6 +115,7 @@ struct SolverInput {
   int max_newton_iterations = 0;           ///< per step attempt; 0: the SUNDIALS default (CVODES 3, IDAS 4), 20 on the quasi-static IDAS GMRES path
   bool relax_at_events = true;             ///< quasi-static mode: Newton relaxation after breakage
   bool relaxation_chord_steps = true;      ///< the relaxation keeps its factorisation while it converges fast
+  RelaxationMerit relaxation_merit = RelaxationMerit::Energy;  ///< the relaxation's step acceptance (above)
   /// > 0: each event relaxation starts with a local phase on the components within this many steps of the matrix
   /// graph of those out of equilibrium, and converges on its step size (relaxation.hpp); 0: off
   int relaxation_local_layers = 0;

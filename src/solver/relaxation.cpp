@@ -30,12 +30,15 @@ constexpr int kKrylovRefactorIters = 12;
 /// components (beyond it the sub-system is no longer cheap).
 constexpr int kMaxLocalIterations = 100;
 constexpr double kMaxLocalFraction = 0.25;
+/// Energy merit: after a fresh step that lowered the potential, dtau grows by at least this factor (relaxation.hpp).
+constexpr double kEnergyGrowth = 2.0;
 }  // namespace
 
 Relaxer::Relaxer(System& sys, double rtol, std::vector<double> atol, const SparseLu& sparse_lu,
-                 bool chord_steps, bool krylov, int local_layers)
+                 bool chord_steps, bool krylov, int local_layers, RelaxationMerit merit)
     : sys_(sys), rtol_(rtol), atol_(std::move(atol)), ns_(sys.fastComponents()), tmax_(sys.fastTimeScales()),
-      ctx_(makeContext()), chord_steps_(chord_steps), krylov_(krylov), local_layers_(local_layers) {
+      ctx_(makeContext()), energy_merit_(merit == RelaxationMerit::Energy && sys.hasPotential()),
+      chord_steps_(chord_steps), krylov_(krylov), local_layers_(local_layers) {
   const Index n = sys.size();
   x_ = makeVector(n, ctx_.get());
   b_ = makeVector(n, ctx_.get());
@@ -119,13 +122,18 @@ double Relaxer::norm(const double* v, const double* y, double scale, const std::
   return std::sqrt(s / double(ns_));
 }
 
-void Relaxer::particleRhs(double t, const double* y, double* f, bool with_flow) {
-  sys_.rhs(t, y, f);
+double Relaxer::particleRhs(double t, const double* y, double* f, bool with_flow) {
+  double U = 0;
+  if (energy_merit_)
+    U = sys_.rhsWithPotential(t, y, f);
+  else
+    sys_.rhs(t, y, f);
   if (!with_flow) sys_.addBackgroundFlow(t, y, f, -1.0);  // the residual of F = 0: F / c
   std::fill(f + ns_, f + sys_.size(), 0.0);  // Maxwell variables are frozen during the relaxation (slip states relax)
   const int D = sys_.dofs();
   for (int p = 0; p < sys_.numParticles(); ++p)  // prescribed particles stay where they are at time t
     if (sys_.isPrescribed(p)) std::fill(f + Index(p) * D, f + Index(p + 1) * D, 0.0);
+  return U;
 }
 
 void Relaxer::assembleJacobian(double t, const double* y) {
@@ -156,7 +164,7 @@ void Relaxer::solve(double* x) {
 RelaxationStats Relaxer::relax(double t, double* y, double h_ref, double tol, int max_iter) {
   RelaxationStats st;
   krylov_iterations_ = 0;
-  particleRhs(t, y, f_.data());  // iterate() keeps f_ the residual at y from here on
+  u_ = particleRhs(t, y, f_.data());  // iterate() keeps f_ the residual at y (u_ its potential) from here on
   if (local_layers_ > 0) {
     std::vector<Index> active = activeComponents(y, h_ref, tol);
     if (!active.empty()) {
@@ -233,12 +241,15 @@ bool Relaxer::iterate(double t, double* y, double h_ref, double tol, int max_ite
       else
         solve(delta.data());  // (I - dtau_ J) delta = dtau_ f_s
     }
+    double utry = 0;  // the potential at the trial (energy merit)
     const auto trial = [&](double alpha) {  // residual at y + alpha delta (particle rows), into ytry_ / ftry_
       for (Index k = 0; k < n; ++k) ytry_[k] = y[k] + (k < ns_ ? alpha * delta[k] : 0.0);
-      particleRhs(t, ytry_.data(), ftry_.data());
+      utry = particleRhs(t, ytry_.data(), ftry_.data());
       const double r = norm(ftry_.data(), ytry_.data(), h_ref, comps);
       return std::isfinite(r) ? r : HUGE_VAL;
     };
+    // Energy merit: the trial lowered the potential without a blow-up of the residual (relaxation.hpp).
+    const auto lowered = [&](double r) { return energy_merit_ && r < 10 * res && utry < u_; };
     double rtry = trial(1.0);
     // Fresh factorisation: switched evolution relaxation (SER), accept unless the residual blows up; the next
     // dtau follows the residual ratio (so a mechanism, a fragment or the whole body rolling into a new contact,
@@ -247,12 +258,19 @@ bool Relaxer::iterate(double t, double* y, double h_ref, double tol, int max_ite
     // only if no fraction lowers the residual is dtau cut x10. While a step contracts the
     // residual by kChordContraction or better, the factorisation is kept for chord (modified-Newton) steps at
     // the same dtau; the first chord step that contracts less is discarded and redone on a fresh factorisation.
+    // With the energy merit, a fresh step (or a backtracked fraction of it) is taken when it lowers the potential
+    // with the residual below x10 of the last, or lowers the residual; after one that lowered the potential, dtau
+    // grows at least x kEnergyGrowth (relaxation.hpp).
     double alpha = 1.0;
-    bool accept = fresh ? rtry < 10 * res : rtry < kChordContraction * res;
+    bool accept = !fresh             ? rtry < kChordContraction * res
+                  : energy_merit_ ? lowered(rtry) || rtry < res
+                                  : rtry < 10 * res;
     while (fresh && !accept && alpha > kMinBacktrack) {
       alpha *= 0.5;
-      accept = (rtry = trial(alpha)) < res;
+      rtry = trial(alpha);
+      accept = lowered(rtry) || rtry < res;
     }
+    const bool went_down = fresh && accept && lowered(rtry);
     if (accept && sys_.neighbourRoot(ytry_.data()) < 0) {  // cut back to the list's validity boundary
       double lo = 0, hi = 1;  // fraction of the step alpha delta; the valid set along it is an interval from 0
       for (int bis = 0; bis < 40; ++bis) {
@@ -264,6 +282,7 @@ bool Relaxer::iterate(double t, double* y, double h_ref, double tol, int max_ite
       std::copy(ytry_.begin(), ytry_.end(), y);
       std::copy(ftry_.begin(), ftry_.end(), f_.begin());
       res = rtry;
+      u_ = utry;
       st.needs_rebuild = true;
       break;
     }
@@ -280,8 +299,9 @@ bool Relaxer::iterate(double t, double* y, double h_ref, double tol, int max_ite
       }
       std::copy(ytry_.begin(), ytry_.end(), y);
       std::copy(ftry_.begin(), ftry_.end(), f_.begin());
+      u_ = utry;
       if (fresh) {
-        const double ratio = alpha < 1 ? alpha : res / rtry;
+        const double ratio = alpha < 1 ? alpha : went_down ? std::max(res / rtry, kEnergyGrowth) : res / rtry;
         dtau = std::clamp(dtau * ratio, dtau / 10, std::min(dtau * 10, 1e12 * h_ref));
       }
       // Chord steps only on a factorisation of this dtau (after a GMRES step the kept one is of an older dtau).

@@ -18,6 +18,16 @@
 // time tau_s, all it can move). Not converged after max_iter iterations: the caller decides (at an event,
 // simulation.cpp keeps the state as far as it relaxed and lets the integrator resolve the rest; settle.hpp accepts
 // a residual below 1 and throws above).
+// Merit (solver.relaxation_merit, default energy). With the Maxwell variables, contact states and plate held, the
+// particle loads of a system without friction and external torques derive from a potential U (bond, contact and
+// rig energy minus the work of constant external forces; System::hasPotential, rhsWithPotential), and every step
+// of the iteration at a small enough dtau goes down it (dU/dtau = -sum |F|^2 / c). The energy merit accepts a fresh
+// step that lowers U or the residual (a residual above x10 of the last one is a blow-up in either case) and grows
+// dtau at least x2 after a step that lowered U. The residual merit (below, and where U does not exist) follows
+// the residual ratio alone, and a soft mode starves it: the N = 1 000 scaling template with seed 9 settled
+// in 290 iterations, ~150 of them at a residual near 250 that fell by 0.5 % per iteration while dtau grew by the
+// same 0.5 %; with the energy merit it settled in 19 (README "Two formulations"). The convergence test stays the
+// residual's.
 // Neighbour list: the relaxation sees only the pairs of the list, which is valid while every particle stays
 // within h of its position at the build (System::neighbourRoot >= 0). A step that would leave that region is cut
 // back to its boundary (bisection along the step) and the relaxation returns needs_rebuild; the caller rebuilds
@@ -77,8 +87,10 @@ class Relaxer {
   /// chord_steps: keep the factorisation while it converges fast (false: one factorisation per iteration).
   /// krylov: fresh steps by preconditioned GMRES before refactorising (see above).
   /// local_layers > 0 (solver.relaxation_local_layers): the local phase and the step-size test (see above).
+  /// merit (solver.relaxation_merit): energy applies where sys.hasPotential(), else the residual merit.
   Relaxer(System& sys, double rtol, std::vector<double> atol, const SparseLu& sparse_lu,
-          bool chord_steps = true, bool krylov = false, int local_layers = 0);
+          bool chord_steps = true, bool krylov = false, int local_layers = 0,
+          RelaxationMerit merit = RelaxationMerit::Energy);
   Relaxer(const Relaxer&) = delete;  // the timed linear solver points at timers_
   Relaxer& operator=(const Relaxer&) = delete;
   /// From the wall-clock time `wall_s` (wallClock()) on, relax() stops before its next iteration (interrupted).
@@ -114,7 +126,8 @@ class Relaxer {
   /// x <- (I - dtau J(t, y))^-1 x by GMRES preconditioned with the kept factorisation; false if not converged.
   bool krylovSolve(double t, const double* y, double dtau, double* x);
   /// f_s (w rows zero): F / c, the residual of the equilibrium; with_flow: the rate v_bg + F / c (system.hpp).
-  void particleRhs(double t, const double* y, double* f, bool with_flow = false);
+  /// Returns the potential U at y from the same pass with the energy merit on (see above), else 0.
+  double particleRhs(double t, const double* y, double* f, bool with_flow = false);
   /// jac_ <- the Jacobian of particleRhs (w rows frozen, no background flow).
   void assembleJacobian(double t, const double* y);
 
@@ -129,6 +142,8 @@ class Relaxer {
   MatrixPtr A_;
   LinSolPtr ls_;
   std::vector<double> jac_, f_, ytry_, ftry_;
+  bool energy_merit_ = false;  // solver.relaxation_merit = energy and the loads have a potential
+  double u_ = 0;               // with it: the potential at the iterate (as f_ is its residual)
   double dtau_ = 0;
   double deadline_ = HUGE_VAL;
   bool chord_steps_ = true;

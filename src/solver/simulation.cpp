@@ -178,7 +178,7 @@ class Runner {
     if (relaxer_) carried_relax_timers_ += relaxer_->timers();
     if (sys_.mode() == SolverMode::QuasiStatic)
       relaxer_.emplace(sys_, s_.solver.rtol, atol, sparse_lu_, s_.solver.relaxation_chord_steps, krylov_,
-                       s_.solver.relaxation_local_layers);
+                       s_.solver.relaxation_local_layers, s_.solver.relaxation_merit);
     if (relaxer_) relaxer_->setDeadline(s_.wall_deadline);
   }
 

@@ -165,6 +165,14 @@ class System {
   void quadratureRates(double t, const double* y, double* qdot);
   /// rhs and quadratureRates from one load pass (the explicit integrator's one force evaluation per step).
   void rhsWithQuadratures(double t, const double* y, double* ydot, double* qdot);
+  /// rhs and, from the same load pass, the potential energy [J] of the loads at (t, y) with the internal
+  /// variables, contact states and plate position held: bond + contact + rig energy - sum_p F_ext,p . x_p.
+  /// Where hasPotential(), the particle loads are its negative gradient (F = -dU/dx, T = -dU/dtheta).
+  double rhsWithPotential(double t, const double* y, double* ydot);
+  /// True when the loads with the non-particle states held derive from rhsWithPotential's U: no friction (its
+  /// slip states relax along with the particles, not down a potential) and no external torque (a constant torque
+  /// has no potential in the rotation coordinates).
+  bool hasPotential() const;
   /// The quasi-static background flow v_bg(x, t) [m/s] (header; zero without it: drag_frame = rest, the inertial
   /// mode, no walls) and its only derivative dv_bg,z/dz [1/s].
   Vec3 backgroundVelocity(double t, const Vec3& x) const;

@@ -1,5 +1,6 @@
 // Hot paths of the ODE system: right-hand side, analytic Jacobian, root functions, energy rates
 // (equations in system.hpp; force laws in models/).
+#include <algorithm>
 #include <cmath>
 
 #include "models/rigid_body.hpp"
@@ -144,6 +145,19 @@ void System::rhsWithQuadratures(double t, const double* y, double* ydot, double*
   Tally tl;
   rhsPass(t, y, ydot, tl);
   quadraturesFromTally(t, tl, y, q);
+}
+
+double System::rhsWithPotential(double t, const double* y, double* ydot) {
+  Tally tl;
+  rhsPass(t, y, ydot, tl);
+  double U = tl.bond_energy + tl.contact_energy;
+  if (rig_ >= 0) U += rigEnergy(rig_law_, y[rig_]);
+  for (std::size_t p = 0; p < fext_.size(); ++p) U -= fext_[p].dot(Map3(y + Index(p) * D_));
+  return U;
+}
+
+bool System::hasPotential() const {
+  return !friction_ && std::all_of(text_.begin(), text_.end(), [](const Vec3& T) { return T.isZero(0.0); });
 }
 
 template <class Tl>

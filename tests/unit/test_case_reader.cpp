@@ -206,7 +206,7 @@ TEST(CaseReader, ErrorsNameFileLineKeyAndRange) {
   EXPECT_EQ(err("[solver]\n\nfoo = 1\n"), f + ":13: solver.foo: unknown key (allowed: mode, rtol, atol_position_m, "
                                                "atol_angle_rad, atol_velocity_m_per_s, atol_angular_velocity_rad_per_s, "
                                                "max_step_s, relaxation_time_s, drag_frame, max_order, integrator, "
-                                               "max_newton_iterations, relax_at_events, relaxation_chord_steps, relaxation_local_layers, "
+                                               "max_newton_iterations, relax_at_events, relaxation_chord_steps, relaxation_merit, relaxation_local_layers, "
                                                "relaxation_max_iterations, "
                                                "remove_loose_particles, "
                                                "klu_ordering, linear_solver, sparse_lu, neighbour_skin_ratio, max_steps, explicit_safety_factor)");

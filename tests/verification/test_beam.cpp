@@ -4,9 +4,11 @@
 // convention: L0 = centre distance = 2 r, beam length L = n L0 from the clamped centre (particle 0, prescribed
 // at rest: position and rotation fixed) to the loaded tip centre (particle n). Elastic bonds, E = 2e9 Pa,
 // nu = 0.25; A = pi R_b^2, I = pi R_b^4 / 4, J = 2 I, G = E / (2 (1 + nu)). Static equilibrium by
-// Relaxer::relax (quasi-static mode, h_ref = 1e-2 s; converged flag checked), in its three variants: plain
+// Relaxer::relax (quasi-static mode, h_ref = 1e-2 s; converged flag checked), in four variants: plain
 // pseudo-transient continuation (one factorisation per iteration), with chord steps on a kept factorisation (the
-// default), and with preconditioned GMRES for fresh steps (linear_solver = gmres); all three must meet the same
+// default), with preconditioned GMRES for fresh steps (linear_solver = gmres), each on the energy merit (the
+// default; the tip force has the potential -F . x, the tip torque none, so the torsion cases run on the residual
+// merit), and chord steps on the residual merit (relaxation_merit = "residual"); all four must meet the same
 // tolerances. Loads are small (tip deflection 1e-3 L).
 //   transverse tip force F:  Timoshenko cantilever with shear factor kappa = 1 (a bond's shear spring is
 //       G A / L0, no section correction):  delta = F L^3 / (3 E I) + F L / (G A);   tip rotation F L^2 / (2 E I).
@@ -70,9 +72,12 @@ struct Solved {
 };
 
 /// The relaxation variants under test (relaxation.hpp).
-enum class RelaxVariant { Plain, Chord, ChordGmres };
+enum class RelaxVariant { Plain, Chord, ChordGmres, ChordResidual };
 const char* variantName(RelaxVariant v) {
-  return v == RelaxVariant::Plain ? "plain" : v == RelaxVariant::Chord ? "chord" : "chord+gmres";
+  return v == RelaxVariant::Plain            ? "plain"
+         : v == RelaxVariant::Chord          ? "chord"
+         : v == RelaxVariant::ChordGmres     ? "chord+gmres"
+                                             : "chord, residual merit";
 }
 
 Solved solveStatic(const Chain& c, RelaxVariant v) {
@@ -93,7 +98,8 @@ Solved solveStatic(const Chain& c, RelaxVariant v) {
   si.atol_angle_rad = 1e-14 / kR;
   std::vector<double> atol(sys.size());
   sys.absoluteTolerances(si, atol.data());
-  Relaxer relaxer(sys, si.rtol, atol, SparseLu{}, v != RelaxVariant::Plain, v == RelaxVariant::ChordGmres);
+  Relaxer relaxer(sys, si.rtol, atol, SparseLu{}, v != RelaxVariant::Plain, v == RelaxVariant::ChordGmres, 0,
+                  v == RelaxVariant::ChordResidual ? RelaxationMerit::Residual : RelaxationMerit::Energy);
   s.st = relaxer.relax(0.0, s.y.data(), /*h_ref=*/1e-2, /*tol=*/1e-2, /*max_iter=*/60);
   return s;
 }
@@ -165,14 +171,15 @@ TEST_P(BeamChain, TorsionTipTorque) {
 INSTANTIATE_TEST_SUITE_P(Beam, BeamChain,
                          ::testing::Combine(::testing::Values(10, 20),
                                             ::testing::Values(RelaxVariant::Plain, RelaxVariant::Chord,
-                                                              RelaxVariant::ChordGmres)),
+                                                              RelaxVariant::ChordGmres, RelaxVariant::ChordResidual)),
                          [](const auto& info) {
                            const RelaxVariant v = std::get<1>(info.param);
                            std::string name(1, 'n');  // (operator+ on a literal trips GCC 12 -Wrestrict)
                            name += std::to_string(std::get<0>(info.param));
-                           name += v == RelaxVariant::Plain   ? "_Plain"
-                                   : v == RelaxVariant::Chord ? "_Chord"
-                                                              : "_ChordGmres";
+                           name += v == RelaxVariant::Plain        ? "_Plain"
+                                   : v == RelaxVariant::Chord      ? "_Chord"
+                                   : v == RelaxVariant::ChordGmres ? "_ChordGmres"
+                                                                   : "_ChordResidual";
                            return name;
                          });
 
