@@ -27,7 +27,7 @@ void checkSettled(const RelaxationStats& rs) {
   if (!rs.converged && !(rs.residual < 1.0))
     throw SolverError("settling under the preload did not converge (residual " + std::to_string(rs.residual) +
                       " after " + std::to_string(rs.iterations) +
-                      " iterations): the agglomerate has no stable rest on the pin under [plate] "
+                      " iterations): the agglomerate found no rest on the pin under [plate] "
                       "preload_displacement_m; try a contact model with friction, another [agglomerate.placement] "
                       "or a larger preload");
 }

@@ -23,10 +23,11 @@ namespace ibond {
 class Relaxer;
 
 /// Iterations of one settling relaxation. Settling runs once per run, so its cap is generous: a slow mechanism of
-/// the frictionless pin and plate (the agglomerate tipping on its two contacts) is a soft mode that pseudo-transient
-/// continuation follows at a pseudo-time step that grows only by the residual's ratio per iteration. Measured on
-/// the N = 1 000 scaling template with seed 9 (README, Status): the residual stalled near 250 for ~150 iterations
-/// and converged after 290 (about 20 s); with the earlier cap of 200 the run failed with residual 137.
+/// the frictionless pin and plate (the agglomerate tipping on its two contacts) is a soft mode, which the residual
+/// merit (solver.relaxation_merit = residual) follows at a pseudo-time step that grows only by the residual's ratio
+/// per iteration. Measured on the N = 1 000 scaling template with seed 9 (README, Status): on the residual merit
+/// the residual stalled near 250 for ~150 iterations and converged after 290 (about 20 s; with the earlier cap of
+/// 200 the run failed with residual 137); on the energy merit (the default) it settled in 19.
 constexpr int kSettleMaxIterations = 1000;
 
 /// One settling relaxation of y in place to equilibrium at t under the plate position at t (tolerance 1e-2, at most
