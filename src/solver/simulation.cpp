@@ -642,9 +642,12 @@ class Runner {
     long broken = 0;
     for (double bt : R_.bond_break_time) broken += !std::isnan(bt);
     const IntegratorStats st = totalStats();
-    std::fprintf(stderr, "[%5.1f%%] t = %.4g s, d = %.4g m, bonds broken %ld, steps %zu (h = %.2g s, Newton "
+    // An integrator just re-initialised or re-created (at an event, a rebuild) has no step yet (lastStep 0).
+    char h[32] = "restarting";
+    if (integ_->lastStep() > 0) std::snprintf(h, sizeof h, "%.2g s", integ_->lastStep());
+    std::fprintf(stderr, "[%5.1f%%] t = %.4g s, d = %.4g m, bonds broken %ld, steps %zu (h = %s, Newton "
                  "failures %ld), events %zu, elapsed %.1f s\n", 100 * (t - t0) / (t1 - t0), t,
-                 sys_.plate().displacement(t), broken, st.steps, integ_->lastStep(), st.newton_conv_fails,
+                 sys_.plate().displacement(t), broken, st.steps, h, st.newton_conv_fails,
                  R_.events.size(), now - start_wall_);
   }
 
