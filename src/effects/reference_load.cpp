@@ -49,8 +49,7 @@ ReferenceLoad computeReferenceLoad(const Case& c) {
   std::vector<double> y(sys.size()), atol(sys.size());
   sys.initialState(y.data());
   sys.absoluteTolerances(c.solver, atol.data());
-  Relaxer relaxer(sys, c.solver.rtol, atol, c.solver.sparseLu(sys.size()), c.solver.relaxation_chord_steps,
-                  /*krylov=*/false, /*local_layers=*/0, c.solver.relaxation_merit);
+  Relaxer relaxer(sys, c.solver, atol);
   constexpr int kIncrements = 20;
   for (int k = 1; k <= kIncrements; ++k) {
     const double d = ref.displacement_m * k / kIncrements;

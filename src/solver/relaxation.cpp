@@ -78,6 +78,10 @@ Relaxer::Relaxer(System& sys, double rtol, std::vector<double> atol, const Spars
   }
 }
 
+Relaxer::Relaxer(System& sys, const SolverInput& solver, std::vector<double> atol)
+    : Relaxer(sys, solver.rtol, std::move(atol), solver.sparseLu(sys.size()), solver.relaxation_chord_steps,
+              /*krylov=*/false, /*local_layers=*/0, solver.relaxation_merit) {}
+
 bool Relaxer::krylovSolve(double t, const double* y, double dtau, double* x) {
   const Index n = sys_.size();
   assembleJacobian(t, y);

@@ -91,6 +91,9 @@ class Relaxer {
   Relaxer(System& sys, double rtol, std::vector<double> atol, const SparseLu& sparse_lu,
           bool chord_steps = true, bool krylov = false, int local_layers = 0,
           RelaxationMerit merit = RelaxationMerit::Energy);
+  /// With the case's settings (solver: rtol, the sparse LU for this size, chord steps, merit), a direct LU and no
+  /// local phase: the settling under the preload and the reference-load relaxations.
+  Relaxer(System& sys, const SolverInput& solver, std::vector<double> atol);
   Relaxer(const Relaxer&) = delete;  // the timed linear solver points at timers_
   Relaxer& operator=(const Relaxer&) = delete;
   /// From the wall-clock time `wall_s` (wallClock()) on, relax() stops before its next iteration (interrupted).

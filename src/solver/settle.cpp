@@ -49,8 +49,7 @@ std::vector<double> settledInertialStart(const Agglomerate& agglomerate, const S
   if (solver.remove_loose_particles) removeLooseParticles(twin, first.t_start, yq.data());  // as the run does
   target.initialState(y.data());
   twin.absoluteTolerances(solver, atol.data());
-  Relaxer relaxer(twin, solver.rtol, atol, solver.sparseLu(twin.size()), solver.relaxation_chord_steps,
-                  /*krylov=*/false, /*local_layers=*/0, solver.relaxation_merit);
+  Relaxer relaxer(twin, solver, atol);
   settleUnderPreload(relaxer, first.t_start, yq.data(), solver.max_step_s);
   const int Dq = twin.dofs(), Dt = target.dofs();
   for (int p = 0; p < twin.numParticles(); ++p)

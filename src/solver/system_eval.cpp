@@ -21,6 +21,9 @@ struct Tally {
   double maxwell_power = 0, damping_power = 0, friction_power = 0;
   int contacts = 0;
 };
+/// The stored energies only (rhsWithPotential, the merit of every event-relaxation trial): the power terms, which
+/// evaluate the internal rates a second time per bond, are skipped.
+struct PotentialTally : Tally {};
 
 }  // namespace
 
@@ -35,6 +38,7 @@ void System::resetLoads() {
 template <class Tl>
 void System::accumulateLoads(double t, const double* y, double* ydot, Tl& tally) {
   constexpr bool kTally = !std::is_same_v<Tl, std::nullptr_t>;
+  constexpr bool kPowers = kTally && !std::is_same_v<Tl, PotentialTally>;
   const bool inertial = D_ == 12;
   const int np = numParticles();
   resetLoads();
@@ -59,8 +63,10 @@ void System::accumulateLoads(double t, const double* y, double* ydot, Tl& tally)
     }
     if constexpr (kTally) {
       tally.bond_energy += bondStoredEnergy(law_[b], kin.u, w);
-      if (nw > 0) tally.maxwell_power += internalDissipation(law_[b], kin.u, w, internalRates(law_[b], kin.u, w));
-      if (inertial) tally.damping_power += (law_[b].C.array() * (kin.B * V).array().square()).sum();
+      if constexpr (kPowers) {
+        if (nw > 0) tally.maxwell_power += internalDissipation(law_[b], kin.u, w, internalRates(law_[b], kin.u, w));
+        if (inertial) tally.damping_power += (law_[b].C.array() * (kin.B * V).array().square()).sum();
+      }
     }
   }
 
@@ -77,7 +83,7 @@ void System::accumulateLoads(double t, const double* y, double* ydot, Tl& tally)
     if constexpr (kTally) {
       (is_pin ? tally.pin_force : tally.plate_force) += is_pin ? F * c.normal.z() : F;
       tally.contact_energy += normalEnergy(ncm_, law, st, c.delta);
-      tally.damping_power += normalDampingPower(ncm_, law, c.delta, rate);
+      if constexpr (kPowers) tally.damping_power += normalDampingPower(ncm_, law, c.delta, rate);
       tally.contacts += (c.delta > 0 || F != 0.0);
     }
   };
@@ -118,7 +124,7 @@ void System::accumulateLoads(double t, const double* y, double* ydot, Tl& tally)
     F_[j] += F * n, F_[i] -= F * n;
     if constexpr (kTally) {
       tally.contact_energy += normalEnergy(ncm_, pair_law_[k], pair_cs_[k], delta);
-      tally.damping_power += normalDampingPower(ncm_, pair_law_[k], delta, rate);
+      if constexpr (kPowers) tally.damping_power += normalDampingPower(ncm_, pair_law_[k], delta, rate);
       tally.contacts += (delta > 0 || F != 0.0);
     }
   }
@@ -148,7 +154,7 @@ void System::rhsWithQuadratures(double t, const double* y, double* ydot, double*
 }
 
 double System::rhsWithPotential(double t, const double* y, double* ydot) {
-  Tally tl;
+  PotentialTally tl;
   rhsPass(t, y, ydot, tl);
   double U = tl.bond_energy + tl.contact_energy;
   if (rig_ >= 0) U += rigEnergy(rig_law_, y[rig_]);

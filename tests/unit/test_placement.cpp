@@ -93,8 +93,7 @@ TEST(Placement, IrregularAgglomerateSettlesOnPinFaceAndRimInEquilibrium) {
   std::vector<double> y(sys.size()), atol(sys.size());
   sys.initialState(y.data());
   sys.absoluteTolerances(c.solver, atol.data());
-  Relaxer relaxer(sys, c.solver.rtol, atol, c.solver.sparseLu(sys.size()), c.solver.relaxation_chord_steps,
-                  /*krylov=*/false, /*local_layers=*/0, c.solver.relaxation_merit);
+  Relaxer relaxer(sys, c.solver, atol);
   settleUnderPreload(relaxer, first.t_start, y.data(), c.solver.max_step_s);
   const auto j = placementReport(c, sys, y, setup.config.plate_z0_m - first.d_start, rep.placement);
   const double preload = j["plate_force_N"].get<double>(), rel = j["net_force_relative_to_preload"].get<double>();
