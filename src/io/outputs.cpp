@@ -149,6 +149,8 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
   j["neighbour_list"] = {{"skin_m", sys.neighbourSkin()},
                          {"rebuilds", r.neighbour_rebuilds},
                          {"rebuilds_with_new_candidates", r.neighbour_restarts},
+                         {"rebuilds_pattern_kept", r.neighbour_patterns_kept},
+                         {"pattern_completions", r.neighbour_pattern_completions},
                          {"pair_candidates_initial", r.pair_candidates_initial},
                          {"pair_candidates_final", r.pair_candidates_final},
                          {"pair_candidates_max", r.pair_candidates_max}};

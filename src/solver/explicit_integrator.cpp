@@ -102,6 +102,15 @@ class ExplicitIntegrator final : public Integrator {
   void interpolateQuadratures(double t, double* q) const override { lerp(t, qp_, q_, q); }
   std::vector<int> rootsFound() const override { return found_; }
   double lastStep() const override { return h_last_; }
+  void setRoots(int num_roots, const std::vector<int>& directions) override {
+    opt_.num_roots = num_roots;
+    g_.assign(num_roots, 0.0);
+    g_new_.assign(num_roots, 0.0);
+    found_.assign(num_roots, 0);
+    dirs_ = directions;
+    dirs_.resize(g_.size(), 0);
+    roots_stale_ = true;
+  }
   const std::vector<double>& weightedLocalErrors() override {
     weighted_.assign(n_, 0.0);  // no error estimate: the step is set by stability
     return weighted_;

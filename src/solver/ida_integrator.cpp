@@ -88,11 +88,7 @@ class IdaIntegrator final : public Integrator {
     call(IDASetInitStep(mem_, firstStep()), "IDASetInitStep");
     if (opt_.max_newton_iterations > 0)
       call(IDASetMaxNonlinIters(mem_, opt_.max_newton_iterations), "IDASetMaxNonlinIters");
-    if (opt_.num_roots > 0 && cb_.roots) {
-      call(IDARootInit(mem_, opt_.num_roots, rootC), "IDARootInit");
-      if (!opt_.root_directions.empty())
-        call(IDASetRootDirection(mem_, opt_.root_directions.data()), "IDASetRootDirection");
-    }
+    initRoots();
     if (opt_.num_quadratures > 0 && cb_.quadratures) {
       q_ = makeVector(opt_.num_quadratures, ctx_.get());
       call(IDAQuadInit(mem_, quadC, q_.get()), "IDAQuadInit");
@@ -157,6 +153,12 @@ class IdaIntegrator final : public Integrator {
     return h;
   }
 
+  void setRoots(int num_roots, const std::vector<int>& directions) override {
+    opt_.num_roots = num_roots;
+    opt_.root_directions = directions;
+    initRoots();
+  }
+
   const std::vector<double>& weightedLocalErrors() override {
     return weightedErrorsWith(IDAGetEstLocalErrors, IDAGetErrWeights, mem_, mask_);
   }
@@ -179,6 +181,14 @@ class IdaIntegrator final : public Integrator {
     double h = 1e-3;
     if (opt_.max_step > 0) h = std::min(h, opt_.max_step);
     return norm * h > 0.5 ? 0.5 / norm : h;
+  }
+
+  /// IDARootInit with the options' roots (0 roots: root finding off).
+  void initRoots() {
+    if (!cb_.roots) return;
+    call(IDARootInit(mem_, opt_.num_roots, opt_.num_roots > 0 ? rootC : nullptr), "IDARootInit");
+    if (opt_.num_roots > 0 && !opt_.root_directions.empty())
+      call(IDASetRootDirection(mem_, opt_.root_directions.data()), "IDASetRootDirection");
   }
 
   IntegratorStats current() const override {

@@ -78,6 +78,9 @@ class Integrator {
   virtual void interpolateQuadratures(double t, double* q) const = 0;
   virtual std::vector<int> rootsFound() const = 0;
   virtual double lastStep() const = 0;
+  /// Replaces the root functions by num_roots new ones with these directions (a neighbour-list rebuild that kept
+  /// the pattern and layout; the callback then returns the new set). Call before reinit().
+  virtual void setRoots(int num_roots, const std::vector<int>& directions) = 0;
   /// The message of the last failure the package reported (ConvergenceFailure).
   const std::string& lastFailure() const { return last_message_; }
   /// Local error estimate of the last step times the error weights, per component (|.| > 1 limits the step;

@@ -311,6 +311,12 @@ bool Relaxer::iterate(double t, double* y, double h_ref, double tol, int max_ite
       // Chord steps only on a factorisation of this dtau (after a GMRES step the kept one is of an older dtau).
       refactor = by_krylov || !chord_steps_ || !(rtry < kChordContraction * res);
       res = rtry;
+      // A candidate without pattern blocks came within range (its Jacobian blocks are missing): the caller
+      // rebuilds the pattern and relaxes on (system_neighbours.cpp, "Pattern kept").
+      if (sys_.hasUnpatternedContact(y)) {
+        st.needs_rebuild = true;
+        break;
+      }
     } else {
       if (fresh) {
         dtau /= 10;

@@ -28,11 +28,12 @@
 // in 290 iterations, ~150 of them at a residual near 250 that fell by 0.5 % per iteration while dtau grew by the
 // same 0.5 %; with the energy merit it settled in 19 (README "Two formulations"). The convergence test stays the
 // residual's.
-// Neighbour list: the relaxation sees only the pairs of the list, which is valid while every particle stays
-// within h of its position at the build (System::neighbourRoot >= 0). A step that would leave that region is cut
-// back to its boundary (bisection along the step) and the relaxation returns needs_rebuild; the caller rebuilds
-// the list there and relaxes on. Without this, a fragment freed by a breakage could be relaxed through an
-// unlisted neighbour: measured on the default case with relaxation_time_s = 1e-6, an overlap of ~6 um found at
+// Neighbour list: the relaxation sees only the pairs of the list, which is valid while the two largest particle
+// displacements since the build add up to less than the skin (System::neighbourRoot >= 0). A step that would
+// leave that region is cut back to its boundary (bisection along the step) and the relaxation returns
+// needs_rebuild; the caller rebuilds the list there and relaxes on (the same after a step that brings a
+// candidate the pattern does not hold yet within range: System::hasUnpatternedContact). Without this, a fragment
+// freed by a breakage could be relaxed through an unlisted neighbour: measured on the default case with relaxation_time_s = 1e-6, an overlap of ~6 um found at
 // the next rebuild, whose Hertz energy (2.4e-6 J, 70 times the plate work) the drag then dissipated.
 // Local relaxation (solver.relaxation_local_layers = L > 0; off by default). After one bond breaks, the residual
 // is large only at its two particles. The relaxation then starts with a local phase: the components whose
@@ -70,9 +71,10 @@ struct RelaxationStats {
   int factorizations = 0;
   long krylov_iterations = 0;  ///< GMRES iterations (each one KLU solve)
   bool converged = false;
-  /// Stopped where a particle reached the neighbour list's validity radius (System::neighbourRoot = 0): the
-  /// caller rebuilds the list and relaxes on. The last step was shortened to end there, so that no particle
-  /// passes through a pair the list does not hold.
+  /// Stopped where the particles reached the neighbour list's validity bound (System::neighbourRoot = 0; the last
+  /// step was shortened to end there, so that no particle passes through a pair the list does not hold), or
+  /// after a step that brought a candidate without pattern blocks within range (System::hasUnpatternedContact):
+  /// the caller rebuilds the list and relaxes on.
   bool needs_rebuild = false;
   /// Stopped because the wall clock passed the relaxer's deadline (setDeadline; the run's wall-time budget).
   bool interrupted = false;

@@ -189,25 +189,33 @@ class Runner {
     return st;
   }
 
-  /// Neighbour-list rebuild at t (root NeighbourRebuild, or a particle moved half the skin within an event
-  /// relaxation). Returns true when the candidates changed: the state is then mapped into the new layout and the
-  /// integrator and relaxer are re-created (the caller re-initialises); false: the same candidates, only the root's
-  /// reference positions moved (the caller re-initialises all the same, see handleRoots).
-  bool rebuildNeighbours(double t) {
+  /// Neighbour-list rebuild at t (root NeighbourRebuild, an event relaxation reached the list's validity bound, or
+  /// a candidate without pattern blocks touches). The caller re-initialises in every case (see handleRoots).
+  ///   Same:       the same candidates, only the root's reference positions moved;
+  ///   Candidates: new candidates and roots on the same pattern and layout: the integrator gets the new root
+  ///               functions and keeps its preconditioner, the relaxer its factorisation (system_neighbours.cpp);
+  ///   Pattern, PatternCompleted: the state is mapped into the new layout and the integrator and relaxer are
+  ///               re-created.
+  void rebuildNeighbours(double t) {
     rebuild_requested_ = false;
     std::vector<double> y_new;
-    const bool changed = sys_.rebuildNeighbours(y_.data(), y_new);
+    const System::NeighbourChange change = sys_.rebuildNeighbours(y_.data(), y_new);
     ++R_.neighbour_rebuilds;
     R_.events.push_back({t, sys_.plate().displacement(t), "neighbour_rebuild", sys_.numPairCandidates(), -1,
                          "pairs", 0, 0, 0});
-    if (!changed) return false;
-    ++R_.neighbour_restarts;
+    if (change == System::NeighbourChange::Same) return;
+    R_.pair_candidates_max = std::max<long>(R_.pair_candidates_max, sys_.numPairCandidates());
+    if (change == System::NeighbourChange::PatternCompleted) ++R_.neighbour_pattern_completions;
+    else ++R_.neighbour_restarts;
+    if (change == System::NeighbourChange::Candidates) {
+      ++R_.neighbour_patterns_kept;
+      integ_->setRoots(sys_.numRoots(), sys_.rootDirections());
+      return;
+    }
     y_ = std::move(y_new);
     n_ = sys_.size();
     ys_.assign(n_, 0.0);
-    R_.pair_candidates_max = std::max<long>(R_.pair_candidates_max, sys_.numPairCandidates());
     createSolvers(t);
-    return true;
   }
 
   void runSegment(std::size_t k, double& t) {
@@ -413,6 +421,8 @@ class Runner {
           jump = jump || sys_.contactOnsetDiscontinuous();
           const bool touching = sys_.toggleContact(r);
           logContact(t, r, touching);
+          // a candidate that joined at a rebuild that kept the pattern touches: rebuild the pattern now
+          if (touching && r.kind == RootKind::PairContact && !sys_.pairPatterned(r.index)) rebuild_requested_ = true;
           released = released || !touching;  // may leave a loose particle unloaded (removeLooseNow below)
           break;
         }
@@ -569,11 +579,12 @@ class Runner {
   }
 
   /// Every re-initialisation: rebase the orientations (and re-anchor the friction measures), rebuild the neighbour
-  /// list when its root fired or a relaxation moved a particle half the skin, bring the stick/slip
+  /// list when its root fired or a relaxation reached its validity bound, bring the stick/slip
   /// flags in line with the (possibly relaxed) state, logging each change as an event, restart the integrator.
   void reinit(double t, double h0) {
     sys_.rebase(y_.data());
-    if (rebuild_requested_ || sys_.neighbourRoot(y_.data()) <= 0) rebuildNeighbours(t);
+    if (rebuild_requested_ || sys_.neighbourRoot(y_.data()) <= 0 || sys_.hasUnpatternedContact(y_.data()))
+      rebuildNeighbours(t);
     for (const auto& [r, touching] : sys_.syncContacts(t, y_.data())) logContact(t, r, touching);
     removeLooseNow(t);  // e.g. a sphere an event relaxation pushed out of its cradle
     const double e_before = storedEnergy(t, y_.data());

@@ -20,9 +20,12 @@
 //    and the integrator restarts at the step it had before the event. In the inertial mode the ringing is
 //    physical and CVODES restarts from its own initial-step estimate;
 //  - rotation rebase (|g| = 1) and protocol segment ends (plate velocity jumps): re-initialisation;
-//  - neighbour-list rebuild (a particle moved half the skin, system_neighbours.cpp): new sphere–sphere candidates,
-//    the state mapped into the new layout, the integrator and relaxer re-created on the new pattern (a new KLU
-//    symbolic analysis), first step = the step before, as at a rebase.
+//  - neighbour-list rebuild (the two largest particle displacements add up to the skin, system_neighbours.cpp):
+//    new sphere–sphere candidates. Without slip states the pattern and layout are kept: the integrator gets the
+//    new root functions and keeps its preconditioner, the relaxer its factorisation; once a candidate without
+//    pattern blocks touches, the pattern is rebuilt. Otherwise (and then) the state is mapped into the new layout
+//    and the integrator and relaxer are re-created on the new pattern (a new symbolic analysis). First step = the
+//    step before, as at a rebase.
 //  - loose particles (solver.remove_loose_particles): a particle without an intact bond leaves the run once it
 //    carries no load (system_loose.cpp; at the start, after a breakage, a contact release, a re-initialisation or
 //    a step), logged as particle_removed, its stored energy booked as removed; a removal outside an event
@@ -137,7 +140,11 @@ struct RunResult {
   long removed_particles = 0;  ///< loose particles removed (solver.remove_loose_particles)
   std::optional<ExplicitStats> explicit_stats;  ///< solver.integrator = "explicit" only
   long neighbour_rebuilds = 0;  ///< neighbour-list rebuilds (system_neighbours.cpp)
-  long neighbour_restarts = 0;  ///< of which changed the candidates (new layout, integrator re-created)
+  long neighbour_restarts = 0;  ///< of which changed the candidates
+  /// of those, how many kept the Jacobian pattern, integrator and relaxer (System::NeighbourChange::Candidates)
+  long neighbour_patterns_kept = 0;
+  /// rebuilds with the same candidates that rebuilt the pattern for a candidate without blocks that touches
+  long neighbour_pattern_completions = 0;
   long pair_candidates_initial = 0, pair_candidates_final = 0, pair_candidates_max = 0;  ///< sphere–sphere candidates
   StepLimiters limiters;
   /// Wall-time budget (RunSettings::wall_deadline): the protocol time at which the run stopped because the budget

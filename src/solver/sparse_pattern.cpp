@@ -27,6 +27,11 @@ void SparsePattern::finalize() {
   entries_.shrink_to_fit();
 }
 
+bool SparsePattern::has(Index row, Index col) const {
+  const auto b = rows_.begin() + colptr_[col], e = rows_.begin() + colptr_[col + 1];
+  return std::binary_search(b, e, row);
+}
+
 Index SparsePattern::slot(Index row, Index col) const {
   const auto b = rows_.begin() + colptr_[col], e = rows_.begin() + colptr_[col + 1];
   const auto it = std::lower_bound(b, e, row);

@@ -23,6 +23,8 @@ class SparsePattern {
   void finalize();
   /// Slot of entry (row, col); throws if absent. Build-time only (binary search).
   Index slot(Index row, Index col) const;
+  /// Whether entry (row, col) is in the finalised pattern (binary search).
+  bool has(Index row, Index col) const;
 
   Index size() const { return n_; }
   Index nnz() const { return static_cast<Index>(rows_.size()); }

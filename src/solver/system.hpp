@@ -94,7 +94,7 @@ enum class RootKind {
   PairSwitch, PinSwitch, PlateSwitch,        ///< normal-law state: jkr attach/detach, thornton_ning load/unload,
                                              ///< dmt tail cut (system_contacts.cpp)
   PairBridge, PinBridge, PlateBridge,        ///< liquid bridge formation / rupture
-  NeighbourRebuild  ///< a particle has moved half the skin since the last neighbour-list build (index 0)
+  NeighbourRebuild  ///< the two largest particle displacements since the last neighbour-list build add up to the skin (index 0)
 };
 struct RootId {
   RootKind kind;
@@ -273,16 +273,28 @@ class System {
   // --- neighbour list of the sphere–sphere candidates (system_neighbours.cpp)
   /// Skin s [m]: unbonded pairs with surface gap < s are candidates at a build.
   double neighbourSkin() const { return skin_; }
-  /// Largest displacement |x_p - x_p(last build)| of any particle at state y [m].
-  double maxDisplacementSinceBuild(const double* y) const;
-  /// Root value of the rebuild, 1 - (max_p |x_p - x_p(build)| / h)^2 with h = (s - range) / 2 (range: distance at
-  /// which a new pair starts to interact, newContactRange()); <= 0: the list may miss a contact, rebuild.
+  /// m1 + m2: the sum of the two largest displacements of distinct particles since the last build [m] (the most
+  /// any pair's gap can have shrunk).
+  double twoLargestDisplacementsSinceBuild(const double* y) const;
+  /// Root value of the rebuild, 1 - ((m1 + m2) / (s - range))^2 (range: distance at which a new pair starts to
+  /// interact, newContactRange()); <= 0: the list may miss a contact, rebuild.
   double neighbourRoot(const double* y) const;
+  /// What a rebuild changed (system_neighbours.cpp, "Pattern kept").
+  enum class NeighbourChange {
+    Same,        ///< the same candidates: only the reference positions of the root moved
+    Candidates,  ///< new candidates, roots and slots; the state layout and the Jacobian pattern are kept
+    Pattern,     ///< new candidates; the Jacobian pattern (and, with hertz_mindlin, the state layout) rebuilt
+    PatternCompleted  ///< the same candidates; the pattern rebuilt because one without blocks touches
+  };
   /// Rebuilds the candidates at state y (bonded pairs + pairs with gap < s + pairs whose contact state must be
-  /// kept) and moves the reference positions of the root to y. Returns false when the candidates are the same
-  /// (nothing else changes); true when they changed: candidates present before keep their flags and states, y_new
-  /// receives y in the new layout (its size changes with hertz_mindlin), pattern, slots and root table are rebuilt.
-  bool rebuildNeighbours(const double* y, std::vector<double>& y_new);
+  /// kept) and moves the reference positions of the root to y. Candidates present before keep their flags and
+  /// states; y_new receives y in the (new) layout unless Same (its size changes with hertz_mindlin).
+  NeighbourChange rebuildNeighbours(const double* y, std::vector<double>& y_new);
+  /// Candidate k has its blocks in the Jacobian pattern (false: it joined at a rebuild that kept the pattern).
+  bool pairPatterned(int k) const;
+  /// Some candidate without pattern blocks is touching (its flag) or within its contact range at y: its
+  /// Jacobian blocks are missing, the next rebuild must rebuild the pattern.
+  bool hasUnpatternedContact(const double* y) const;
 
  private:
   struct Slots;  // CSC slots of one two-particle interaction
@@ -290,7 +302,13 @@ class System {
     double energy = 0, slip_power = 0, damping_power = 0;
     double pin_fz = 0, plate_fz = 0;  // z force of the pin on the particles, of the particles on the plate [N]
   };
+  /// The Jacobian pattern of the current layout and candidates, then buildSlots().
   void buildPattern();
+  /// CSC slots of every interaction in the current pattern (a candidate without blocks there: slots -1).
+  void buildSlots();
+  /// Whether a change of candidates can keep the pattern: no slip states (the layout would change) and no reach
+  /// of a fresh pair beyond contact (dmt), so that a candidate without blocks exerts no force until it touches.
+  bool canKeepPattern() const { return !friction_ && newContactRange() == 0; }
   /// State offsets from the current candidates: pair slip states, wall slip states, rig, bond w; sets n_, fast_.
   void buildLayout();
   /// The root table from the current candidates (order in the RootKind comment).

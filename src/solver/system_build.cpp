@@ -239,8 +239,13 @@ void System::buildPattern() {
   if (rig_ >= 0)  // the pin force on every particle depends on z_r, and dz_r/dt on every particle position
     for (int p = 0; p < np; ++p) pattern_.addBlock(Index(p) * D_, D_, rig_, 1), pattern_.addBlock(rig_, 1, Index(p) * D_, D_);
   pattern_.finalize();
+  buildSlots();
+}
 
-  // Slots: bonds first, then pair candidates (a bonded candidate reuses its bond's particle blocks).
+void System::buildSlots() {
+  const int np = numParticles();
+  // Slots: bonds first, then pair candidates (a bonded candidate reuses its bond's particle blocks; one that
+  // joined at a rebuild that kept the pattern has none: -1).
   const std::size_t ninter = bi_.size() + ci_.size();
   slots_.assign(ninter * kSlotStride, -1);
   auto fill = [&](Index* s, int i, int j, Index woff, int nw) {
@@ -265,7 +270,8 @@ void System::buildPattern() {
       s[slotWOff(q++)] = pattern_.slot(woff_[b] + e.row, woff_[b] + e.col);
   }
   for (std::size_t k = 0; k < ci_.size(); ++k)
-    fill(&slots_[(bi_.size() + k) * kSlotStride], ci_[k], cj_[k], -1, 0);
+    if (pattern_.has(Index(ci_[k]) * D_, Index(cj_[k]) * D_))
+      fill(&slots_[(bi_.size() + k) * kSlotStride], ci_[k], cj_[k], -1, 0);
   diag_slots_.resize(Index(np) * D_);
   for (int p = 0; p < np; ++p)
     for (int c = 0; c < D_; ++c) diag_slots_[Index(p) * D_ + c] = pattern_.slot(Index(p) * D_, Index(p) * D_ + c);

@@ -358,6 +358,9 @@ void System::jacobian(double t, const double* y, double* vals, bool freeze_inter
       dFv = -cd * nv * nv.transpose();
     }
     const Index* s = &slots_[(bi_.size() + k) * kSlotStride];
+    // A candidate without pattern blocks (joined at a rebuild that kept the pattern) within its range: its blocks
+    // are left out until the run rebuilds the pattern (hasUnpatternedContact; system_neighbours.cpp).
+    if (s[slotPair(0, 1, 0)] < 0) continue;
     for (int a = 0; a < 2; ++a) {
       const double sign = a == 1 ? 1.0 : -1.0, sc = sign / (inertial ? m_[ends[a]] : c_[ends[a]]);
       for (int bb = 0; bb < 2; ++bb)

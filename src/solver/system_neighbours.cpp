@@ -6,21 +6,31 @@
 //            + every earlier candidate whose contact state would be lost (touching, jkr attached, bridged,
 //              thornton_ning plastic history).
 // Verlet's criterion: a pair's gap shrinks by at most |dx_i| + |dx_j| since the build, so no pair outside the
-// list can come within the range rho of a new contact (0; the dmt tail: vdw_range_m) while every particle has
-// moved less than h = (s - rho) / 2. The root
-//     g = 1 - (max_p |x_p - x_p(build)| / h)^2
-// (one root, decreasing) stops the integrator there and the run rebuilds. When the new list holds the same pairs,
-// only the reference positions move (no layout change; the run still re-initialises, simulation.cpp). Otherwise pairs that stay
-// candidates keep their
-// touching flags, ContactState, and with hertz_mindlin their slip states, stick flags and tangential references; a
-// new candidate starts untouched with u = w = 0. The state layout changes with hertz_mindlin (2 slip states per
-// candidate): the old state is mapped into the new one; pattern, slots and roots are rebuilt, and the run
-// re-creates the integrator (simulation.cpp).
+// list can come within the range rho of a new contact (0; the dmt tail: vdw_range_m) while m1 + m2 < s - rho,
+// m1 >= m2 the two largest displacements of distinct particles since the build. The root
+//     g = 1 - ((m1 + m2) / (s - rho))^2
+// (one root, decreasing) stops the integrator there and the run rebuilds. (The common form 2 m1 < s - rho is
+// the same bound with m2 replaced by m1: it rebuilds when a single particle, a sphere squeezed out of a cascade,
+// has moved (s - rho) / 2 while the others stayed; the two-largest form lets it move up to s - rho.) When the new list holds the same pairs,
+// only the reference positions move (no layout change; the run still re-initialises, simulation.cpp). Otherwise
+// pairs that stay candidates keep their touching flags, ContactState, and with hertz_mindlin their slip states,
+// stick flags and tangential references; a new candidate starts untouched with u = w = 0.
+// Pattern kept (NeighbourChange::Candidates). A new candidate is, by the criterion above, farther apart than its
+// contact range at the rebuild, so it exerts no force and has no Jacobian entries until it touches. Without slip
+// states (no hertz_mindlin: the layout is the same) and without a range beyond contact (no dmt tail), the rebuild
+// keeps the pattern: candidates that left stay in it as explicit zeros, new ones get slots -1 (their blocks are
+// left out of the Jacobian), and only the roots and slots are rebuilt. The run then keeps its integrator and event
+// relaxer with their symbolic analyses and factorisations (simulation.cpp). Once a candidate without blocks
+// touches (its contact root, or within range in an event relaxation: hasUnpatternedContact), the next rebuild
+// builds the pattern of the current candidates (NeighbourChange::Pattern). With hertz_mindlin the state layout
+// changes (2 slip states per candidate): the old state is mapped into the new one, pattern, slots and roots are
+// rebuilt, and the run re-creates the integrator (simulation.cpp).
 #include <algorithm>
 #include <cmath>
 
 #include "core/neighbour_list.hpp"
 #include "solver/system.hpp"
+#include "solver/system_slots.hpp"
 
 namespace ibond {
 namespace {
@@ -41,10 +51,14 @@ void remap(V& v, const std::vector<int>& from, F&& fresh) {
 
 }  // namespace
 
-double System::maxDisplacementSinceBuild(const double* y) const {
-  double m2 = 0;
-  for (int p = 0; p < numParticles(); ++p) m2 = std::max(m2, (Map3(y + Index(p) * D_) - x_built_[p]).squaredNorm());
-  return std::sqrt(m2);
+double System::twoLargestDisplacementsSinceBuild(const double* y) const {
+  double a = 0, b = 0;  // the largest and second largest |x_p - x_p(build)|^2
+  for (int p = 0; p < numParticles(); ++p) {
+    const double d2 = (Map3(y + Index(p) * D_) - x_built_[p]).squaredNorm();
+    if (d2 > a) b = a, a = d2;
+    else if (d2 > b) b = d2;
+  }
+  return std::sqrt(a) + std::sqrt(b);
 }
 
 double System::newContactRange() const {
@@ -52,10 +66,8 @@ double System::newContactRange() const {
 }
 
 double System::neighbourRoot(const double* y) const {
-  const double h = 0.5 * (skin_ - newContactRange());
-  double m2 = 0;
-  for (int p = 0; p < numParticles(); ++p) m2 = std::max(m2, (Map3(y + Index(p) * D_) - x_built_[p]).squaredNorm());
-  return 1.0 - m2 / (h * h);
+  const double m = twoLargestDisplacementsSinceBuild(y) / (skin_ - newContactRange());
+  return 1.0 - m * m;
 }
 
 bool System::candidateHasState(int k) const {
@@ -64,7 +76,20 @@ bool System::candidateHasState(int k) const {
          s.delta_max > 0;
 }
 
-bool System::rebuildNeighbours(const double* y, std::vector<double>& y_new) {
+bool System::pairPatterned(int k) const { return slots_[(bi_.size() + k) * kSlotStride + slotPair(0, 1, 0)] >= 0; }
+
+bool System::hasUnpatternedContact(const double* y) const {
+  const int pair0 = 2 * numWallContacts();
+  for (int k = 0; k < numPairCandidates(); ++k) {
+    if (pairPatterned(k) || !pairInteracts(k)) continue;
+    if (touching_[pair0 + k]) return true;
+    const double L = (Map3(y + Index(cj_[k]) * D_) - Map3(y + Index(ci_[k]) * D_)).norm();
+    if (r_[ci_[k]] + r_[cj_[k]] - L > -contactReach(ncm_, pair_law_[k], pair_cs_[k])) return true;
+  }
+  return false;
+}
+
+System::NeighbourChange System::rebuildNeighbours(const double* y, std::vector<double>& y_new) {
   const int np = numParticles(), nb = numBonds(), nc = numPairCandidates();
   std::vector<Vec3> x(np);
   for (int p = 0; p < np; ++p) x[p] = Map3(y + Index(p) * D_);
@@ -87,7 +112,10 @@ bool System::rebuildNeighbours(const double* y, std::vector<double>& y_new) {
   if (want.size() == old.size() &&
       std::equal(want.begin(), want.end(), old.begin(), [](const Key& a, const auto& b) { return a == b.first; })) {
     x_built_ = x;  // the same candidates: only the reference positions of the root move
-    return false;
+    if (!hasUnpatternedContact(y)) return NeighbourChange::Same;
+    y_new.assign(y, y + n_);
+    buildPattern();  // a candidate without blocks touches: complete the pattern
+    return NeighbourChange::PatternCompleted;
   }
   std::vector<int> from(nb);  // old index of every new candidate, -1: new
   for (int b = 0; b < nb; ++b) from[b] = b;
@@ -116,10 +144,11 @@ bool System::rebuildNeighbours(const double* y, std::vector<double>& y_new) {
     }
   }
 
-  // The state in the new layout.
-  const Index old_pair_soff = pair_soff_, old_wall_soff = wall_soff_, old_rig = rig_;
+  // The state in the new layout (the same layout without slip states).
+  const Index old_pair_soff = pair_soff_, old_wall_soff = wall_soff_, old_rig = rig_, old_n = n_;
   const std::vector<Index> old_woff = woff_;
   buildLayout();
+  const bool keep_pattern = canKeepPattern() && n_ == old_n;
   std::vector<double>& yn = y_new;
   yn.assign(n_, 0.0);
   std::copy(y, y + Index(np) * D_, yn.begin());
@@ -134,10 +163,14 @@ bool System::rebuildNeighbours(const double* y, std::vector<double>& y_new) {
   for (int b = 0; b < nb; ++b)
     if (woff_[b] >= 0) std::copy(y + old_woff[b], y + old_woff[b] + law_[b].nw, yn.begin() + woff_[b]);
 
-  buildPattern();
   buildRoots();
   x_built_ = x;
-  return true;
+  if (keep_pattern) {  // the new candidates are not within range (the list was valid), nor in the pattern yet
+    buildSlots();
+    if (!hasUnpatternedContact(y_new.data())) return NeighbourChange::Candidates;
+  }
+  buildPattern();
+  return NeighbourChange::Pattern;
 }
 
 }  // namespace ibond

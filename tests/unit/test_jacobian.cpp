@@ -1048,7 +1048,7 @@ void checkAssembled(std::uint64_t seed, const RigOptions& o, bool freeze, const 
       for (int p = 0; p < sys.numParticles(); ++p)
         for (int c = 0; c < 3; ++c) yc[p * D0 + c] = y[c] + 0.6 * (y[p * D0 + c] - y[c]) + uni(rng, -0.05, 0.05) * kR;
       std::vector<double> yn;
-      EXPECT_TRUE(sys.rebuildNeighbours(yc.data(), yn)) << what;
+      EXPECT_NE(sys.rebuildNeighbours(yc.data(), yn), System::NeighbourChange::Same) << what;
       std::copy(y.begin(), y.begin() + Index(sys.numParticles()) * D0, yn.begin());
       y = yn;
       EXPECT_GT(sys.numPairCandidates(), nc) << what << ": the rebuild added no candidate";

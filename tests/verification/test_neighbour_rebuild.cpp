@@ -1,9 +1,10 @@
 // The neighbour-list rebuild as a root-found event (solver/system_neighbours.cpp) in the run loop.
 //
-// 1. Root time. Particle 0 is prescribed at constant velocity v; the others (a bonded pair far away) are at rest.
-//    The rebuild root g = 1 - (max_p |x_p - x_p(build)| / h)^2, h = s / 2 (skin s = ratio x mean radius), fires
-//    when particle 0 has moved h since the last build: at t_k = k h / |v| exactly (each rebuild resets the
-//    reference). Tolerance 1e-9 relative (the root finder locates to ~1e-13 of t).
+// 1. Root time. Particle 0 is prescribed at constant velocity v0, particle 3 at v3 (or at rest); the others (a
+//    bonded pair far away) are at rest. The rebuild root g = 1 - ((m1 + m2) / s)^2 (m1 >= m2 the two largest
+//    displacements since the last build, skin s = ratio x mean radius) fires when m1 + m2 = s: at
+//    t_k = k s / (|v0| + |v3|) exactly (each rebuild resets the reference). Tolerance 1e-9 relative (the root
+//    finder locates to ~1e-13 of t).
 // 2. A contact that exists only thanks to rebuilds. Sphere A is prescribed at rest, sphere B (free, overdamped)
 //    sits above it with a surface gap of 0.45 r, the plate 0.05 r above B moves down by 0.51 r. With skin 0.2 r
 //    the pair A-B is no candidate at t = 0; it enters the list at the rebuild after B has moved > 0.25 r (several
@@ -14,6 +15,8 @@
 //    1e-3: the drag lag c v / F ~ 1e-5). Without the rebuild B would pass through A and the force would stay ~c v.
 //    Run for the frictionless hertz and for hertz_mindlin (whose state layout changes at a rebuild that changes the
 //    candidates: 2 slip states per candidate are mapped into the new layout; see the test for its set-up).
+//    Frictionless, the rebuild that adds A-B keeps the Jacobian pattern (A-B has no blocks in it) and the contact
+//    onset rebuilds the pattern: counted, one completion; with friction neither happens.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -66,17 +69,19 @@ std::vector<const EventRecord*> eventsOf(const RunResult& r, const std::string& 
   return out;
 }
 
-TEST(NeighbourRebuild, RootFiresWhenAPrescribedParticleHasMovedHalfTheSkin) {
+/// Particles 0 and 3 prescribed at constant velocities v0, v3 (3 at rest when v3 = 0), a bonded pair 1-2 at rest
+/// far away: the rebuild root fires when |v0| t + |v3| t = s since the last build, at t_k = k s / (|v0| + |v3|).
+void expectRebuildsAtTheSkin(const Vec3& v0, const Vec3& v3) {
   Agglomerate a;
-  a.particles = {{0, Vec3(0, 0, 0), kR}, {1, Vec3(20 * kR, 0, 0), kR}, {2, Vec3(22 * kR, 0, 0), kR}};
+  a.particles = {{0, Vec3(0, 0, 0), kR}, {1, Vec3(20 * kR, 0, 0), kR}, {2, Vec3(22 * kR, 0, 0), kR},
+                 {3, Vec3(0, 20 * kR, 0), kR}};
   a.bonds = {{1, 2, 0.5 * kR}};
   SystemConfig c = baseConfig("hertz", 0.2);
   c.walls = false;
-  c.prescribed = {1, 0, 0};
-  const Vec3 v(3e-7, -4e-7, 0);  // |v| = 5e-7 m/s
-  c.prescribed_velocity = {v, Vec3::Zero(), Vec3::Zero()};
+  c.prescribed = {1, 0, 0, 1};
+  c.prescribed_velocity = {v0, Vec3::Zero(), Vec3::Zero(), v3};
   System sys(a, c);
-  const double h = 0.5 * sys.neighbourSkin(), tk = h / v.norm();
+  const double tk = sys.neighbourSkin() / (v0.norm() + v3.norm());
   EXPECT_DOUBLE_EQ(sys.neighbourSkin(), 0.2 * kR);
   const RunResult r = runSimulation(sys, {{"hold", 0.0, 3.5 * tk, 0.0, 0.0}}, tightSettings(0.05 * tk));
   const auto ev = eventsOf(r, "neighbour_rebuild");
@@ -86,9 +91,17 @@ TEST(NeighbourRebuild, RootFiresWhenAPrescribedParticleHasMovedHalfTheSkin) {
     worst = std::max(worst, std::abs(ev[k]->t - (k + 1) * tk) / tk);
     EXPECT_EQ(ev[k]->id_a, 1);  // the bonded pair is the only candidate
   }
-  std::cout << "[neighbour rebuild] root times vs k h / |v|: max relative error " << worst << "\n";
+  std::cout << "[neighbour rebuild] root times vs k s / (|v0| + |v3|): max relative error " << worst << "\n";
   EXPECT_LT(worst, 1e-9);
   EXPECT_EQ(r.neighbour_rebuilds, 3);
+}
+
+TEST(NeighbourRebuild, RootFiresWhenAPrescribedParticleHasMovedTheSkin) {
+  expectRebuildsAtTheSkin(Vec3(3e-7, -4e-7, 0), Vec3::Zero());  // m1 = |v0| t, m2 = 0
+}
+
+TEST(NeighbourRebuild, RootFiresWhenTheTwoLargestDisplacementsAddUpToTheSkin) {
+  expectRebuildsAtTheSkin(Vec3(3e-7, -4e-7, 0), Vec3(0, 0, 2e-7));  // m1 = |v0| t, m2 = |v3| t
 }
 
 struct Column {
@@ -155,6 +168,19 @@ void compareWithReference(const std::string& contact, double skin_ratio, double 
   if (offset == 0) {
     EXPECT_NEAR(F_end, F, 1e-3 * F);
   }
+  // Frictionless: A-B joins the list at a rebuild that keeps the pattern (no blocks for it), and its contact
+  // onset then rebuilds the pattern (system_neighbours.cpp, "Pattern kept"). With friction the layout changes at
+  // every rebuild with new candidates: nothing is kept.
+  std::cout << "[neighbour rebuild] " << contact << ": " << small.r.neighbour_patterns_kept
+            << " rebuilds kept the pattern, " << small.r.neighbour_pattern_completions << " pattern completions\n";
+  if (contact == "hertz") {
+    EXPECT_EQ(small.r.neighbour_patterns_kept, small.r.neighbour_restarts);
+    EXPECT_GE(small.r.neighbour_patterns_kept, 1);
+    EXPECT_EQ(small.r.neighbour_pattern_completions, 1);
+  } else {
+    EXPECT_EQ(small.r.neighbour_patterns_kept, 0);
+    EXPECT_EQ(small.r.neighbour_pattern_completions, 0);
+  }
 }
 
 TEST(NeighbourRebuild, ContactFoundOnlyByRebuildsEqualsAnIndependentRunHertz) {
@@ -176,10 +202,10 @@ TEST(NeighbourRebuild, ContactFoundOnlyByRebuildsEqualsAnIndependentRunHertzMind
 namespace ibond {
 namespace {
 
-// 3. Settling under a preload that moves a particle past the list's validity radius: the column of test 2 (A
+// 3. Settling under a preload that moves a particle past the list's validity bound: the column of test 2 (A
 //    prescribed, B free 0.45 r above it, the plate 0.05 r above B), but the plate starts lowered by the preload
-//    0.51 r and the protocol only holds. The settling carries B 0.45 r down onto A, through several validity radii
-//    (skin 0.2 r: h = 0.1 r); each time the relaxation stops there, the list is rebuilt and the settling goes on
+//    0.51 r and the protocol only holds. The settling carries B 0.45 r down onto A, through several validity bounds
+//    (skin 0.2 r: B alone moves, m1 + m2 = |dx_B| < 0.2 r); each time the relaxation stops there, the list is rebuilt and the settling goes on
 //    (Simulation's settle; before, the run stopped with "settling under the preload did not converge"). Settled,
 //    the two Hertz contacts in series carry the analytic force of test 2 at d = 0.51 r (tolerance 1e-6: the
 //    settling converges to 1e-2 of the position weights, here 1e-18 m).

@@ -5,7 +5,7 @@
 // 0.6 r to B at rest). The state is then set with B pulled up to z = 7 r, above A (gap 0.4 r), and the list is
 // built there with skin 0.2 r: A-B is no candidate. Relaxed, B is pulled back towards C and must stop on A.
 //   - A relaxation on a list that misses A-B would pull B through A to its rest position z = 2 r (the relaxation
-//     sees only listed pairs). Instead, the first relax() stops where B has moved h = 0.1 r (the validity radius
+//     sees only listed pairs). Instead, the first relax() stops where B has moved s = 0.2 r (the validity bound
 //     of the list: neighbourRoot = 0 to the bisection's precision) with needs_rebuild set.
 //   - Rebuilding and relaxing on (as Simulation::topologyChange does) converges with B resting on A. Equilibrium
 //     along the axis: K_n (z_B - L0) = k_H delta^(3/2), delta = 2 r - (z_B - z_A), K_n = E_b pi R_b^2 / L0,
@@ -55,7 +55,7 @@ std::unique_ptr<System> pulledPastA(std::vector<double>& y) {
   y.assign(sys->size(), 0.0);
   sys->initialState(y.data());
   y[sys->dofs() + 2] = 7 * kR;  // B pulled up above A
-  if (sys->rebuildNeighbours(y.data(), y_new)) y = y_new;
+  if (sys->rebuildNeighbours(y.data(), y_new) != System::NeighbourChange::Same) y = y_new;
   return sys;
 }
 
@@ -91,12 +91,12 @@ TEST(RelaxationNeighbours, AFragmentPulledPastAnUnlistedSphereStopsOnIt) {
   const double root = sys.neighbourRoot(y.data());
   EXPECT_GE(root, 0.0);
   EXPECT_LT(root, 1e-6);
-  EXPECT_NEAR(7 * kR - y[D + 2], 0.1 * kR, 1e-6 * kR);  // moved exactly h = skin / 2 along the axis
+  EXPECT_NEAR(7 * kR - y[D + 2], 0.2 * kR, 1e-6 * kR);  // moved exactly s: m1 + m2 = s, A and C at rest
 
   int rebuilds = 0;
   while (st.needs_rebuild && rebuilds < 50) {
     ++rebuilds;
-    if (sys.rebuildNeighbours(y.data(), y_new)) y = y_new;
+    if (sys.rebuildNeighbours(y.data(), y_new) != System::NeighbourChange::Same) y = y_new;
     relaxOnce(st);
   }
   ASSERT_TRUE(st.converged);
