@@ -385,7 +385,8 @@ def targets(res):
     T.append(t)
     t = {"target": "Jacobian evaluations / factorisations as few as the integrator's heuristics allow (msbp/dgmax "
                    "tuned, symbolic analysis reused)", "benchmark": "real-speed", "reached": None,
-         "state": "partly: symbolic analysis reused between neighbour-list rebuilds; the GMRES path keeps its KLU "
+         "state": "partly: symbolic analysis reused between pattern changes (a neighbour-list rebuild without slip "
+                  "states keeps the pattern, README 'Neighbour list'); the GMRES path keeps its KLU "
                   "preconditioner while c_j stays within x100 (README 'Linear algebra'); msbp/dgmax (CVODES' "
                   "heuristics) measured on the inertial explicit_comparison case and left at SUNDIALS' defaults "
                   "(at most 17 % faster with 9x the Newton failures, README 'Targets'); no numeric target to mark"}

@@ -11,8 +11,9 @@
 //     g = 1 - ((m1 + m2) / (s - rho))^2
 // (one root, decreasing) stops the integrator there and the run rebuilds. (The common form 2 m1 < s - rho is
 // the same bound with m2 replaced by m1: it rebuilds when a single particle, a sphere squeezed out of a cascade,
-// has moved (s - rho) / 2 while the others stayed; the two-largest form lets it move up to s - rho.) When the new list holds the same pairs,
-// only the reference positions move (no layout change; the run still re-initialises, simulation.cpp). Otherwise
+// has moved (s - rho) / 2 while the others stayed; the two-largest form lets it move up to s - rho.) When the
+// new list holds the same pairs, only the reference positions move (no layout change; the run still
+// re-initialises, simulation.cpp). Otherwise
 // pairs that stay candidates keep their touching flags, ContactState, and with hertz_mindlin their slip states,
 // stick flags and tangential references; a new candidate starts untouched with u = w = 0.
 // Pattern kept (NeighbourChange::Candidates). A new candidate is, by the criterion above, farther apart than its
