@@ -136,7 +136,8 @@ struct SolverInput {
   /// kGmresAutoEquations equations on under IDAS, klu otherwise)
   std::string linear_solver = "auto";
   /// sphere–sphere contact candidates besides bonded pairs: the neighbour list of pairs with surface gap below the
-  /// skin = ratio x mean particle radius, rebuilt when the two largest particle displacements add up to the skin (system_neighbours.cpp)
+  /// skin = ratio x mean particle radius, rebuilt when the two largest particle displacements add up to the skin
+  /// (system_neighbours.cpp)
   double neighbour_skin_ratio = 0.5;
   long max_steps = 2000000;
   /// integrator = "explicit": S of the step h = S sqrt(m_min / K_max), K_max over bonds and current contacts

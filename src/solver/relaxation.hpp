@@ -33,8 +33,9 @@
 // leave that region is cut back to its boundary (bisection along the step) and the relaxation returns
 // needs_rebuild; the caller rebuilds the list there and relaxes on (the same after a step that brings a
 // candidate the pattern does not hold yet within range: System::hasUnpatternedContact). Without this, a fragment
-// freed by a breakage could be relaxed through an unlisted neighbour: measured on the default case with relaxation_time_s = 1e-6, an overlap of ~6 um found at
-// the next rebuild, whose Hertz energy (2.4e-6 J, 70 times the plate work) the drag then dissipated.
+// freed by a breakage could be relaxed through an unlisted neighbour: measured on the default case with
+// relaxation_time_s = 1e-6, an overlap of ~6 um found at the next rebuild, whose Hertz energy (2.4e-6 J, 70 times
+// the plate work) the drag then dissipated.
 // Local relaxation (solver.relaxation_local_layers = L > 0; off by default). After one bond breaks, the residual
 // is large only at its two particles. The relaxation then starts with a local phase: the components whose
 // residual exceeds the tolerance, and those within L steps of the matrix graph of them (local_block.hpp), are

@@ -94,7 +94,7 @@ enum class RootKind {
   PairSwitch, PinSwitch, PlateSwitch,        ///< normal-law state: jkr attach/detach, thornton_ning load/unload,
                                              ///< dmt tail cut (system_contacts.cpp)
   PairBridge, PinBridge, PlateBridge,        ///< liquid bridge formation / rupture
-  NeighbourRebuild  ///< the two largest particle displacements since the last neighbour-list build add up to the skin (index 0)
+  NeighbourRebuild  ///< the two largest particle displacements since the last list build add up to the skin (index 0)
 };
 struct RootId {
   RootKind kind;
