@@ -234,3 +234,85 @@ TEST(NeighbourRebuild, SettlingUnderAPreloadRebuildsTheListOnTheWay) {
 
 }  // namespace
 }  // namespace ibond
+
+namespace ibond {
+namespace {
+
+// 4. The kept pattern at the System level (system_neighbours.cpp, "Pattern kept"). Spheres A, B (no bond, no
+//    walls, skin 0.2 r; a bonded pair far away sets the drag) start 0.4 r apart: no A-B candidate. B is moved to a gap of 0.1 r and the list rebuilt there:
+//    frictionless, the rebuild adds A-B and keeps the pattern (same nnz; A-B has no blocks, and nothing touches).
+//    B is then moved into an overlap of 0.01 r: A-B is an unpatterned contact, and the next rebuild (same
+//    candidates) completes the pattern. On it, the assembled A-B block d(dx_B/dt)/dx_A equals central differences
+//    of rhs (tolerance 1e-6 of the block's largest entry; Hertz at 0.01 r overlap is smooth on the 1e-6 r step).
+//    With hertz_mindlin the rebuild that adds A-B rebuilds the pattern (its layout changes) and A-B has blocks.
+void expectPatternKeptThenCompleted(const std::string& contact) {
+  Agglomerate a;
+  // + a bonded pair far away: its bond sets the explicit critical step and so the drag of every particle
+  a.particles = {{0, Vec3(0, 0, 0), kR}, {1, Vec3(2.4 * kR, 0, 0), kR}, {2, Vec3(0, 20 * kR, 0), kR},
+                 {3, Vec3(2 * kR, 20 * kR, 0), kR}};
+  a.bonds = {{2, 3, 0.5 * kR}};
+  SystemConfig c = baseConfig(contact, 0.2);
+  c.walls = false;
+  System sys(a, c);
+  const int D = sys.dofs();
+  ASSERT_EQ(sys.numPairCandidates(), 1);  // the bonded pair (a contact once its bond breaks)
+  std::vector<double> y(sys.size()), y_new;
+  sys.initialState(y.data());
+  const Index nnz0 = sys.pattern().nnz();
+
+  y[D] = 2.1 * kR;  // gap 0.1 r < skin
+  const System::NeighbourChange c1 = sys.rebuildNeighbours(y.data(), y_new);
+  ASSERT_EQ(sys.numPairCandidates(), 2);
+  y = y_new;
+  const int ab = 1;  // A-B: candidates are the bonded pairs first, then the new ones
+  ASSERT_EQ(sys.pairEnds(ab), std::make_pair(0, 1));
+  if (contact != "hertz") {
+    EXPECT_EQ(c1, System::NeighbourChange::Pattern);
+    EXPECT_TRUE(sys.pairPatterned(ab));
+    return;
+  }
+  EXPECT_EQ(c1, System::NeighbourChange::Candidates);
+  EXPECT_FALSE(sys.pairPatterned(ab));
+  EXPECT_EQ(sys.pattern().nnz(), nnz0);
+  EXPECT_FALSE(sys.pattern().has(D, 0));  // no (rows of B, columns of A) block
+  EXPECT_FALSE(sys.hasUnpatternedContact(y.data()));
+
+  y[D] = 1.99 * kR;  // overlap 0.01 r
+  EXPECT_TRUE(sys.hasUnpatternedContact(y.data()));
+  EXPECT_EQ(sys.rebuildNeighbours(y.data(), y_new), System::NeighbourChange::PatternCompleted);
+  y = y_new;
+  EXPECT_TRUE(sys.pairPatterned(ab));
+  EXPECT_GT(sys.pattern().nnz(), nnz0);
+  EXPECT_TRUE(sys.pattern().has(D, 0));
+  EXPECT_FALSE(sys.hasUnpatternedContact(y.data()));
+
+  std::vector<double> vals(sys.pattern().nnz(), 0.0), fp(sys.size()), fm(sys.size());
+  sys.jacobian(0.0, y.data(), vals.data());
+  const double h = 1e-6 * kR;
+  double worst = 0, scale = 0;
+  for (int l = 0; l < 3; ++l) {  // column x_A,l
+    std::vector<double> yp = y, ym = y;
+    yp[l] += h, ym[l] -= h;
+    sys.rhs(0.0, yp.data(), fp.data());
+    sys.rhs(0.0, ym.data(), fm.data());
+    for (int k = 0; k < 3; ++k) {  // row x_B,k
+      const double fd = (fp[D + k] - fm[D + k]) / (2 * h);
+      const double an = vals[sys.pattern().slot(D + k, l)];
+      worst = std::max(worst, std::abs(an - fd));
+      scale = std::max(scale, std::abs(fd));
+    }
+  }
+  std::cout << "[neighbour rebuild] kept pattern, completed: A-B block vs FD " << worst / scale << " of its largest entry "
+            << scale << " 1/s\n";
+  ASSERT_TRUE(std::isfinite(scale) && scale > 0) << scale;
+  EXPECT_LT(worst, 1e-6 * scale);
+}
+
+TEST(NeighbourRebuild, FrictionlessRebuildKeepsThePatternUntilTheNewPairTouches) {
+  expectPatternKeptThenCompleted("hertz");
+}
+
+TEST(NeighbourRebuild, FrictionRebuildRebuildsThePattern) { expectPatternKeptThenCompleted("hertz_mindlin"); }
+
+}  // namespace
+}  // namespace ibond
