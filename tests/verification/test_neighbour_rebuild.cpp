@@ -204,11 +204,11 @@ namespace {
 
 // 3. Settling under a preload that moves a particle past the list's validity bound: the column of test 2 (A
 //    prescribed, B free 0.45 r above it, the plate 0.05 r above B), but the plate starts lowered by the preload
-//    0.51 r and the protocol only holds. The settling carries B 0.45 r down onto A, through several validity bounds
-//    (skin 0.2 r: B alone moves, m1 + m2 = |dx_B| < 0.2 r); each time the relaxation stops there, the list is rebuilt and the settling goes on
-//    (Simulation's settle; before, the run stopped with "settling under the preload did not converge"). Settled,
-//    the two Hertz contacts in series carry the analytic force of test 2 at d = 0.51 r (tolerance 1e-6: the
-//    settling converges to 1e-2 of the position weights, here 1e-18 m).
+//    0.51 r and the protocol only holds. The settling carries B 0.45 r down onto A, through several validity
+//    bounds (skin 0.2 r: B alone moves, m1 + m2 = |dx_B| < 0.2 r); each time the relaxation stops there, the list
+//    is rebuilt and the settling goes on (Simulation's settle; before, the run stopped with "settling under the
+//    preload did not converge"). Settled, the two Hertz contacts in series carry the analytic force of test 2 at
+//    d = 0.51 r (tolerance 1e-6: the settling converges to 1e-2 of the position weights, here 1e-18 m).
 TEST(NeighbourRebuild, SettlingUnderAPreloadRebuildsTheListOnTheWay) {
   Agglomerate a;
   const double gap_ab = 0.45 * kR, gap_plate = 0.05 * kR, d0 = 0.51 * kR;
@@ -239,11 +239,12 @@ namespace ibond {
 namespace {
 
 // 4. The kept pattern at the System level (system_neighbours.cpp, "Pattern kept"). Spheres A, B (no bond, no
-//    walls, skin 0.2 r; a bonded pair far away sets the drag) start 0.4 r apart: no A-B candidate. B is moved to a gap of 0.1 r and the list rebuilt there:
-//    frictionless, the rebuild adds A-B and keeps the pattern (same nnz; A-B has no blocks, and nothing touches).
-//    B is then moved into an overlap of 0.01 r: A-B is an unpatterned contact, and the next rebuild (same
-//    candidates) completes the pattern. On it, the assembled A-B block d(dx_B/dt)/dx_A equals central differences
-//    of rhs (tolerance 1e-6 of the block's largest entry; Hertz at 0.01 r overlap is smooth on the 1e-6 r step).
+//    walls, skin 0.2 r; a bonded pair far away sets the drag) start 0.4 r apart: no A-B candidate. B is moved to
+//    a gap of 0.1 r and the list rebuilt there: frictionless, the rebuild adds A-B and keeps the pattern (same
+//    nnz; A-B has no blocks, and nothing touches). B is then moved into an overlap of 0.01 r: A-B is an
+//    unpatterned contact, and the next rebuild (same candidates) completes the pattern. On it, the assembled A-B
+//    block d(dx_B/dt)/dx_A equals central differences of rhs (tolerance 1e-6 of the block's largest entry; Hertz
+//    at 0.01 r overlap is smooth on the 1e-6 r step).
 //    With hertz_mindlin the rebuild that adds A-B rebuilds the pattern (its layout changes) and A-B has blocks.
 void expectPatternKeptThenCompleted(const std::string& contact) {
   Agglomerate a;
@@ -302,8 +303,8 @@ void expectPatternKeptThenCompleted(const std::string& contact) {
       scale = std::max(scale, std::abs(fd));
     }
   }
-  std::cout << "[neighbour rebuild] kept pattern, completed: A-B block vs FD " << worst / scale << " of its largest entry "
-            << scale << " 1/s\n";
+  std::cout << "[neighbour rebuild] kept pattern, completed: A-B block vs FD " << worst / scale
+            << " of its largest entry " << scale << " 1/s\n";
   ASSERT_TRUE(std::isfinite(scale) && scale > 0) << scale;
   EXPECT_LT(worst, 1e-6 * scale);
 }
