@@ -34,7 +34,7 @@ class CvodeIntegrator final : public Integrator {
     call(CVodeSetJacFn(mem_, jacC), "CVodeSetJacFn");
     if (opt_.max_newton_iterations > 0)
       call(CVodeSetMaxNonlinIters(mem_, opt_.max_newton_iterations), "CVodeSetMaxNonlinIters");
-    initRoots();
+    applyRoots();
     if (opt_.num_quadratures > 0 && cb_.quadratures) {
       q_ = makeVector(opt_.num_quadratures, ctx_.get());
       call(CVodeQuadInit(mem_, quadC, q_.get()), "CVodeQuadInit");
@@ -92,19 +92,13 @@ class CvodeIntegrator final : public Integrator {
     return h;
   }
 
-  void setRoots(int num_roots, const std::vector<int>& directions) override {
-    opt_.num_roots = num_roots;
-    opt_.root_directions = directions;
-    initRoots();
-  }
-
   const std::vector<double>& weightedLocalErrors() override {
     return weightedErrorsWith(CVodeGetEstLocalErrors, CVodeGetErrWeights, mem_, {});
   }
 
  private:
   /// CVodeRootInit with the options' roots (0 roots: root finding off).
-  void initRoots() {
+  void applyRoots() override {
     if (!cb_.roots) return;
     call(CVodeRootInit(mem_, opt_.num_roots, opt_.num_roots > 0 ? rootC : nullptr), "CVodeRootInit");
     if (opt_.num_roots > 0 && !opt_.root_directions.empty())

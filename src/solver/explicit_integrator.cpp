@@ -102,12 +102,11 @@ class ExplicitIntegrator final : public Integrator {
   void interpolateQuadratures(double t, double* q) const override { lerp(t, qp_, q_, q); }
   std::vector<int> rootsFound() const override { return found_; }
   double lastStep() const override { return h_last_; }
-  void setRoots(int num_roots, const std::vector<int>& directions) override {
-    opt_.num_roots = num_roots;
-    g_.assign(num_roots, 0.0);
-    g_new_.assign(num_roots, 0.0);
-    found_.assign(num_roots, 0);
-    dirs_ = directions;
+  void applyRoots() override {  // the root functions are the System's: re-size for its new set
+    g_.assign(opt_.num_roots, 0.0);
+    g_new_.assign(opt_.num_roots, 0.0);
+    found_.assign(opt_.num_roots, 0);
+    dirs_ = opt_.root_directions;
     dirs_.resize(g_.size(), 0);
     roots_stale_ = true;
   }

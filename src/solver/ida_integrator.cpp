@@ -88,7 +88,7 @@ class IdaIntegrator final : public Integrator {
     call(IDASetInitStep(mem_, firstStep()), "IDASetInitStep");
     if (opt_.max_newton_iterations > 0)
       call(IDASetMaxNonlinIters(mem_, opt_.max_newton_iterations), "IDASetMaxNonlinIters");
-    initRoots();
+    applyRoots();
     if (opt_.num_quadratures > 0 && cb_.quadratures) {
       q_ = makeVector(opt_.num_quadratures, ctx_.get());
       call(IDAQuadInit(mem_, quadC, q_.get()), "IDAQuadInit");
@@ -153,12 +153,6 @@ class IdaIntegrator final : public Integrator {
     return h;
   }
 
-  void setRoots(int num_roots, const std::vector<int>& directions) override {
-    opt_.num_roots = num_roots;
-    opt_.root_directions = directions;
-    initRoots();
-  }
-
   const std::vector<double>& weightedLocalErrors() override {
     return weightedErrorsWith(IDAGetEstLocalErrors, IDAGetErrWeights, mem_, mask_);
   }
@@ -184,7 +178,7 @@ class IdaIntegrator final : public Integrator {
   }
 
   /// IDARootInit with the options' roots (0 roots: root finding off).
-  void initRoots() {
+  void applyRoots() override {
     if (!cb_.roots) return;
     call(IDARootInit(mem_, opt_.num_roots, opt_.num_roots > 0 ? rootC : nullptr), "IDARootInit");
     if (opt_.num_roots > 0 && !opt_.root_directions.empty())

@@ -80,7 +80,11 @@ class Integrator {
   virtual double lastStep() const = 0;
   /// Replaces the root functions by num_roots new ones with these directions (a neighbour-list rebuild that kept
   /// the pattern and layout; the callback then returns the new set). Call before reinit().
-  virtual void setRoots(int num_roots, const std::vector<int>& directions) = 0;
+  void setRoots(int num_roots, const std::vector<int>& directions) {
+    opt_.num_roots = num_roots;
+    opt_.root_directions = directions;
+    applyRoots();
+  }
   /// The message of the last failure the package reported (ConvergenceFailure).
   const std::string& lastFailure() const { return last_message_; }
   /// Local error estimate of the last step times the error weights, per component (|.| > 1 limits the step;
@@ -94,6 +98,8 @@ class Integrator {
  protected:
   Integrator(const SparsePattern& pattern, Callbacks cb, Options opt);
   virtual IntegratorStats current() const = 0;  ///< counters since the last re-initialisation
+  /// (Re-)registers opt_.num_roots / root_directions with the package (setRoots, and the construction).
+  virtual void applyRoots() = 0;
   /// Runs f inside a C callback: 0 on success, -1 (unrecoverable) with the exception kept for call().
   template <class F>
   int guard(F&& f) {

@@ -84,8 +84,8 @@ bool System::hasUnpatternedContact(const double* y) const {
   for (int k = 0; k < numPairCandidates(); ++k) {
     if (pairPatterned(k) || !pairInteracts(k)) continue;
     if (touching_[pair0 + k]) return true;
-    const double L = (Map3(y + Index(cj_[k]) * D_) - Map3(y + Index(ci_[k]) * D_)).norm();
-    if (r_[ci_[k]] + r_[cj_[k]] - L > -contactReach(ncm_, pair_law_[k], pair_cs_[k])) return true;
+    const double delta = contactDeltaRate({RootKind::PairSwitch, k}, 0.0, y, nullptr).first;  // the pair's overlap
+    if (delta > -contactReach(ncm_, pair_law_[k], pair_cs_[k])) return true;
   }
   return false;
 }
