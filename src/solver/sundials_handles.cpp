@@ -2,6 +2,7 @@
 // for linear solvers.
 #include "solver/sundials_handles.hpp"
 
+#include "solver/fast_reductions.hpp"
 #include "solver/umfpack_solver.hpp"
 
 #include <cvodes/cvodes.h>
@@ -26,6 +27,7 @@ ContextPtr makeContext() {
 VectorPtr makeVector(Index n, SUNContext ctx) {
   N_Vector v = N_VNew_Serial(n, ctx);
   if (!v) throw SolverError("N_VNew_Serial failed");
+  useFastReductions(v);  // inherited by the integrators' and GMRES's clones
   N_VConst(0.0, v);
   return VectorPtr(v);
 }

@@ -27,6 +27,7 @@ using MatrixPtr = std::unique_ptr<std::remove_pointer_t<SUNMatrix>, MatrixDelete
 using LinSolPtr = std::unique_ptr<std::remove_pointer_t<SUNLinearSolver>, LinSolDeleter>;
 
 ContextPtr makeContext();
+/// A serial N_Vector of length n, zeroed, with the vectorised reductions of fast_reductions.hpp.
 VectorPtr makeVector(Index n, SUNContext ctx);
 /// A CSC SUNSparseMatrix with the pattern copied in.
 MatrixPtr makeSparseMatrix(const SparsePattern& p, SUNContext ctx);
