@@ -4,8 +4,8 @@
 // without -ffast-math, so they run at one element per floating-point add latency (~4 cycles). GMRES's modified
 // Gram-Schmidt calls the dot product k times at its k-th iteration: in a `perf` profile of the default case
 // N_VDotProd_Serial took 15.7 % of the run (8.9 % at N = 1 000). These kernels go through Eigen's packet
-// reductions (several accumulators, SIMD), which sum in another order: the results agree with the serial ones to
-// round-off (test_fast_reductions.cpp), not bit for bit.
+// reductions (SIMD partial sums combined at the end), which sum in another order: the results agree with the
+// serial ones to round-off (test_fast_reductions.cpp), not bit for bit.
 #pragma once
 #include <sundials/sundials_nvector.h>
 

@@ -1,8 +1,8 @@
 // The vectorised N_Vector reductions (solver/fast_reductions.hpp) against SUNDIALS' own serial kernels on the same
 // data, and against sums in long double: equal to round-off (they sum in another order), for lengths that leave
-// every SIMD remainder (1..9) and for the default case's size (3 456 equations), with a mask of about half the
-// components; and vectors cloned from one made by makeVector (as the integrators' and GMRES's work vectors are)
-// carry the same kernels.
+// every SIMD remainder (1..9) and for the sizes of the default case (3 456 equations) and of the N = 1 000 template
+// (23 820), with a mask of about half the components; and vectors cloned from one made by makeVector (as the
+// integrators' and GMRES's work vectors are) carry the same kernels.
 #include <gtest/gtest.h>
 #include <nvector/nvector_serial.h>
 
