@@ -311,19 +311,13 @@ void readProtocol(const Source& src, const toml::array& segments, std::vector<Se
   }
 }
 
-/// solver.integrator = "explicit" needs the inertial mode; solver.linear_solver = "gmres" exists for the IDAS
-/// integrator only (ida_integrator.cpp); UMFPACK (solver.sparse_lu) takes the orderings amd and metis only.
+/// solver.integrator = "explicit" needs the inertial mode; UMFPACK (solver.sparse_lu) takes the orderings amd and
+/// metis only.
 void checkSolverChoices(const Source& src, const toml::table& t, const SolverInput& s) {
-  const bool ida = s.integrator == IntegratorChoice::Ida ||
-                   (s.integrator == IntegratorChoice::Auto && s.mode == SolverMode::QuasiStatic);
   if (s.integrator == IntegratorChoice::Explicit && s.mode != SolverMode::Inertial)
     src.fail(t.get("integrator") ? lineOf(*t.get("integrator")) : lineOf(t), "solver.integrator",
              "\"explicit\" integrates the inertial mode, but solver.mode is \"quasi-static\"",
              "auto, cvode, ida; explicit with solver.mode = \"inertial\"");
-  if (s.linear_solver == "gmres" && !ida && s.integrator != IntegratorChoice::Explicit)  // explicit: no linear solver
-    src.fail(lineOf(*t.get("linear_solver")), "solver.linear_solver",
-             "\"gmres\" needs the IDAS integrator",
-             "auto, klu, or gmres with integrator = ida (or auto in the quasi-static mode)");
   if (s.sparse_lu == "umfpack" && s.klu_ordering != "amd" && s.klu_ordering != "metis" && s.klu_ordering != "auto")
     src.fail(lineOf(*t.get("klu_ordering")), "solver.klu_ordering",
              fmt::format("\"{}\" is a KLU-only ordering, but solver.sparse_lu is \"umfpack\"", s.klu_ordering),

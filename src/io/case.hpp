@@ -132,7 +132,7 @@ struct SolverInput {
   /// (solver/sparse_lu.hpp); umfpack takes klu_ordering amd | metis | auto
   std::string sparse_lu = "auto";
   SparseLu sparseLu(long equations) const { return chooseSparseLu(sparse_lu, klu_ordering, equations); }
-  /// klu (direct) | gmres (KLU-preconditioned GMRES with the factorisation kept; IDAS only) | auto (gmres from
+  /// klu (direct) | gmres (KLU-preconditioned GMRES with the factorisation kept; IDAS and CVODES) | auto (gmres from
   /// kGmresAutoEquations equations on under IDAS, klu otherwise)
   std::string linear_solver = "auto";
   /// sphere–sphere contact candidates besides bonded pairs: the neighbour list of pairs with surface gap below the

@@ -1,11 +1,24 @@
 // CVODES wrapper: y' = f(t, y), BDF + Newton + KLU, one internal step per step() (CV_ONE_STEP). See integrator.hpp.
+//   iteration matrix   M = I - gamma J,   J = df/dy (the system's analytic Jacobian), gamma = h / l1
+//   linear solver      Options::krylov false (klu): KLU factorises M at every CVODES linear setup (gamma changed by
+//                      more than dgmax = 30 %, every msbp = 20 steps, a Newton failure);
+//                      true (gmres): GMRES (SPGMR) on the exact operator (CVODES' difference-quotient J v),
+//                      left-preconditioned by P = I - gamma_f J(y_f) factorised by KLU at an earlier state y_f and
+//                      gamma_f, kept while 1/kKeepRatio < gamma / gamma_f < kKeepRatio and Newton has not failed
+//                      since. Measured on cases/explicit_comparison.toml (inertial, 936 equations; README "Linear
+//                      algebra"): the KLU setups were ~2/3 of the run, one per 3.8 steps.
 #include <cvodes/cvodes.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include "solver/integrator.hpp"
 
 namespace ibond {
 namespace {
+
+/// krylov: the preconditioner is kept while gamma stays within this factor of its gamma_f.
+constexpr double kKeepRatio = 10.0;
+constexpr int kKrylovDim = 20;  ///< krylov: GMRES Krylov subspace dimension
 
 class CvodeIntegrator final : public Integrator {
  public:
@@ -30,8 +43,17 @@ class CvodeIntegrator final : public Integrator {
     if (opt_.max_step > 0) call(CVodeSetMaxStep(mem_, opt_.max_step), "CVodeSetMaxStep");
     A_ = makeSparseMatrix(pattern_, ctx_.get());
     ls_ = makeTimedSolver(makeSparseLu(y_.get(), A_.get(), opt_.sparse_lu, ctx_.get()), &timers_, ctx_.get());
-    call(CVodeSetLinearSolver(mem_, ls_.get(), A_.get()), "CVodeSetLinearSolver");
-    call(CVodeSetJacFn(mem_, jacC), "CVodeSetJacFn");
+    if (opt_.krylov) {
+      diag_ = pattern_.diagonalSlots();
+      call(SUNLinSolInitialize(ls_.get()), "SUNLinSolInitialize (KLU preconditioner)");
+      gmres_.reset(SUNLinSol_SPGMR(y_.get(), SUN_PREC_LEFT, kKrylovDim, ctx_.get()));
+      if (!gmres_) throw SolverError("SUNLinSol_SPGMR failed");
+      call(CVodeSetLinearSolver(mem_, gmres_.get(), nullptr), "CVodeSetLinearSolver (SPGMR)");
+      call(CVodeSetPreconditioner(mem_, psetupC, psolveC), "CVodeSetPreconditioner");
+    } else {
+      call(CVodeSetLinearSolver(mem_, ls_.get(), A_.get()), "CVodeSetLinearSolver");
+      call(CVodeSetJacFn(mem_, jacC), "CVodeSetJacFn");
+    }
     if (opt_.max_newton_iterations > 0)
       call(CVodeSetMaxNonlinIters(mem_, opt_.max_newton_iterations), "CVodeSetMaxNonlinIters");
     applyRoots();
@@ -63,6 +85,10 @@ class CvodeIntegrator final : public Integrator {
 
   void reinit(double t, const double* y, const double* q, double h0) override {
     finishInterval();
+    // CVodeReInit zeroes CVODES' counters: the per-interval counters here start again with them. The kept
+    // preconditioner stays (the pattern never changes); a topology change shows up as a Newton failure.
+    preconditioner_factorizations_ = 0;
+    ncf_at_factor_ = 0;
     std::copy(y, y + n_, N_VGetArrayPointer(y_.get()));
     call(CVodeReInit(mem_, t, y_.get()), "CVodeReInit");
     if (q_) {
@@ -115,6 +141,11 @@ class CvodeIntegrator final : public Integrator {
     CVodeGetNumNonlinSolvIters(mem_, &s.newton_iters);
     CVodeGetNumNonlinSolvConvFails(mem_, &s.newton_conv_fails);
     CVodeGetNumErrTestFails(mem_, &s.err_test_fails);
+    if (opt_.krylov) {
+      CVodeGetNumLinIters(mem_, &s.linear_iters);
+      CVodeGetNumLinConvFails(mem_, &s.linear_conv_fails);
+      s.jac_evals = preconditioner_factorizations_;
+    }
     if (opt_.num_roots > 0) CVodeGetNumGEvals(mem_, &nge);
     s.root_evals = nge;
     return s;
@@ -138,6 +169,39 @@ class CvodeIntegrator final : public Integrator {
     s->timers_.jacobian += wallClock() - t0;
     return r;
   }
+  /// krylov: refactor the preconditioner only when it is missing, gamma left [gamma_f / kKeepRatio, gamma_f
+  /// kKeepRatio] or Newton failed since the last factorisation; otherwise keep it (GMRES absorbs the difference).
+  static int psetupC(double t, N_Vector y, N_Vector, booleantype, booleantype* jcur, double gamma, void* p) {
+    CvodeIntegrator* s = self(p);
+    long ncf = 0;
+    CVodeGetNumNonlinSolvConvFails(s->mem_, &ncf);
+    *jcur = SUNFALSE;
+    if (s->have_preconditioner_ && gamma < kKeepRatio * s->gamma_factor_ && gamma > s->gamma_factor_ / kKeepRatio &&
+        ncf == s->ncf_at_factor_)
+      return 0;
+    const double t0 = wallClock();
+    const int r = s->guard([&] {
+      double* v = SUNSparseMatrix_Data(s->A_.get());
+      s->cb_.jacobian(t, N_VGetArrayPointer(y), v);
+      for (Index k = 0; k < s->pattern_.nnz(); ++k) v[k] *= -gamma;
+      for (Index c = 0; c < s->n_; ++c) v[s->diag_[c]] += 1.0;
+    });
+    s->timers_.jacobian += wallClock() - t0;
+    if (r != 0) return r;
+    const int flag = SUNLinSolSetup(s->ls_.get(), s->A_.get());
+    if (flag != 0) return flag < 0 ? -1 : 1;  // recoverable: CVODES retries with a smaller step
+    s->have_preconditioner_ = true;
+    s->gamma_factor_ = gamma;
+    s->ncf_at_factor_ = ncf;
+    ++s->preconditioner_factorizations_;
+    *jcur = SUNTRUE;
+    return 0;
+  }
+  static int psolveC(double, N_Vector, N_Vector, N_Vector r, N_Vector z, double, double, int, void* p) {
+    CvodeIntegrator* s = self(p);
+    const int flag = SUNLinSolSolve(s->ls_.get(), s->A_.get(), z, r, 0.0);
+    return flag == 0 ? 0 : (flag < 0 ? -1 : 1);
+  }
   static int rootC(double t, N_Vector y, double* g, void* p) {
     CvodeIntegrator* s = self(p);
     const double t0 = wallClock();
@@ -155,8 +219,13 @@ class CvodeIntegrator final : public Integrator {
 
   VectorPtr y_, q_, atol_;
   MatrixPtr A_;
-  LinSolPtr ls_;
+  LinSolPtr ls_, gmres_;
   void* mem_ = nullptr;
+  // krylov: the kept preconditioner (KLU factorisation of A_ = I - gamma_f J)
+  std::vector<Index> diag_;  // CSC position of the diagonal entry of each column
+  bool have_preconditioner_ = false;
+  double gamma_factor_ = 0;
+  long ncf_at_factor_ = 0, preconditioner_factorizations_ = 0;
 };
 
 }  // namespace

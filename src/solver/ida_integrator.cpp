@@ -43,14 +43,7 @@ class IdaIntegrator final : public Integrator {
   IdaIntegrator(const SparsePattern& pattern, Callbacks cb, Options opt, double t0, const double* y0)
       : Integrator(pattern, std::move(cb), std::move(opt)) {
     flag_name_ = IDAGetReturnFlagName;
-    const auto& cp = pattern_.colPtr();
-    const auto& ri = pattern_.rowIdx();
-    diag_.assign(n_, -1);
-    for (Index c = 0; c < n_; ++c)
-      for (Index k = cp[c]; k < cp[c + 1]; ++k)
-        if (ri[k] == c) diag_[c] = k;
-    for (Index c = 0; c < n_; ++c)
-      if (diag_[c] < 0) throw SolverError("IDAS integrator: the Jacobian pattern lacks diagonal entry " + std::to_string(c));
+    diag_ = pattern_.diagonalSlots();
     y_ = makeVector(n_, ctx_.get());
     yp_ = makeVector(n_, ctx_.get());
     setState(t0, y0);

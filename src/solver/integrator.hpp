@@ -50,8 +50,8 @@ class Integrator {
     int max_newton_iterations = 0;  ///< per step attempt; 0: the SUNDIALS default (CVODES 3, IDAS 4)
     long max_steps = 100000;   ///< per step() call
     SparseLu sparse_lu;  ///< the direct solver of the Newton systems (and of the GMRES preconditioner)
-    /// IDAS only: false = Newton systems solved by KLU at every linear setup; true = GMRES on the exact Newton
-    /// operator, left-preconditioned by a KLU factorisation kept across steps (ida_integrator.cpp).
+    /// false = Newton systems solved by KLU at every linear setup; true = GMRES on the exact Newton operator,
+    /// left-preconditioned by a KLU factorisation kept across steps (ida_integrator.cpp, cvode_integrator.cpp).
     bool krylov = false;
     int num_roots = 0;
     std::vector<int> root_directions;

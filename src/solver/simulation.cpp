@@ -23,7 +23,8 @@ IntegratorKind integratorKind(SolverMode mode, IntegratorChoice c) {
   return mode == SolverMode::QuasiStatic ? IntegratorKind::Ida : IntegratorKind::Cvode;
 }
 
-/// solver.linear_solver: "auto" takes KLU-preconditioned GMRES under IDAS from kGmresAutoEquations equations on.
+/// solver.linear_solver: "auto" takes KLU-preconditioned GMRES under IDAS from kGmresAutoEquations equations on,
+/// KLU otherwise (CVODES: "gmres" only when asked for).
 /// Measured (this machine): 3 456 equations (default case) klu 4.8 s vs gmres 8.5 s; 23 820 equations (N = 1000,
 /// first 0.78 um of the load) klu 60.6 s vs gmres 19.8 s — a KLU factorisation costs 6 ms vs 0.35 s there.
 constexpr long kGmresAutoEquations = 10000;
@@ -62,9 +63,6 @@ class Runner {
     cb_.quadratures = [&sys](double t, const double* y, double* q) { sys.quadratureRates(t, y, q); };
     kind_ = integratorKind(sys.mode(), s.solver.integrator);
     explicit_ = s.solver.integrator == IntegratorChoice::Explicit;  // no linear solver
-    if (!explicit_ && useKrylov(s.solver.linear_solver, kind_, sys.size()) && kind_ != IntegratorKind::Ida)
-      throw InputError("solver.linear_solver = \"gmres\" needs the IDAS integrator (solver.integrator = \"ida\", or "
-                       "\"auto\" in the quasi-static mode)");
     sparse_lu_ = s.solver.sparseLu(sys.size());  // decided once: a rebuild does not switch it
     R_.sparse_lu = sparse_lu_;
     createSolvers(segs[0].t_start);

@@ -32,6 +32,12 @@ bool SparsePattern::has(Index row, Index col) const {
   return std::binary_search(b, e, row);
 }
 
+std::vector<Index> SparsePattern::diagonalSlots() const {
+  std::vector<Index> d(n_);
+  for (Index c = 0; c < n_; ++c) d[c] = slot(c, c);
+  return d;
+}
+
 Index SparsePattern::slot(Index row, Index col) const {
   const auto b = rows_.begin() + colptr_[col], e = rows_.begin() + colptr_[col + 1];
   const auto it = std::lower_bound(b, e, row);

@@ -25,6 +25,8 @@ class SparsePattern {
   Index slot(Index row, Index col) const;
   /// Whether entry (row, col) is in the finalised pattern (binary search).
   bool has(Index row, Index col) const;
+  /// Slot of the diagonal entry of every column (the integrators subtract c_j or add 1 there).
+  std::vector<Index> diagonalSlots() const;
 
   Index size() const { return n_; }
   Index nnz() const { return static_cast<Index>(rows_.size()); }

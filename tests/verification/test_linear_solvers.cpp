@@ -20,6 +20,7 @@
 #include "io/agglomerate_input.hpp"
 #include "io/case.hpp"
 #include "io/setup.hpp"
+#include "solver/settle.hpp"
 #include "solver/simulation.hpp"
 
 namespace ibond {
@@ -79,14 +80,35 @@ TEST(LinearSolvers, UmfpackMatchesKlu) {
   EXPECT_EQ(runWith("klu").sparse_lu.package, "klu");
 }
 
-TEST(LinearSolvers, GmresNeedsIdas) {
+/// The same case in the inertial mode (CVODES), from the settled start, with the given linear solver.
+RunResult runInertialWith(const std::string& linear_solver) {
   Case c = readCase(std::filesystem::path(IBOND_SOURCE_DIR) / "tests" / "input" / "qs_vs_inertial.toml");
-  c.solver.linear_solver = "gmres";
-  c.solver.integrator = IntegratorChoice::Cvode;
+  c.solver.mode = SolverMode::Inertial;
+  c.solver.linear_solver = linear_solver;
   const Agglomerate a = loadAgglomerate(c);
   const ibond::Setup setup = makeSetup(c, a);
   System sys(a, setup.config);
-  EXPECT_THROW(runSimulation(sys, setup.segments, RunSettings{c.solver, 10, false, {}}), InputError);
+  RunSettings rs{c.solver, c.output.samples_per_segment, false, {}};
+  rs.start_state = settledInertialStart(a, setup.config, sys, c.solver, setup.segments.front());
+  return runSimulation(sys, setup.segments, rs);
+}
+
+// CVODES with GMRES preconditioned by a kept KLU factorisation of I - gamma_f J (cvode_integrator.cpp) against
+// CVODES with KLU at every linear setup: the same Newton tolerance, so the curves may differ only at the level of
+// the integration error (the 1e-3 of the peak above), and the GMRES run must factorise less often than the KLU
+// run sets up (the point of it).
+TEST(LinearSolvers, GmresMatchesKluUnderCvodes) {
+  const RunResult k = runInertialWith("klu"), g = runInertialWith("gmres");
+  EXPECT_EQ(k.integrator, "cvodes");
+  EXPECT_EQ(g.integrator, "cvodes");
+  const double d = worstOverPeak(k, g);
+  std::cout << "[linear solvers] cvodes: gmres vs klu worst plate-force difference " << d << " of the peak; steps "
+            << k.stats.steps << " / " << g.stats.steps << ", KLU factorisations " << k.timers.klu_factorizations
+            << " / " << g.timers.klu_factorizations << ", GMRES iterations " << g.stats.linear_iters << "\n";
+  EXPECT_LT(d, 1e-3);
+  EXPECT_EQ(k.stats.linear_iters, 0);
+  EXPECT_GT(g.stats.linear_iters, 0);
+  EXPECT_LT(g.timers.klu_factorizations, k.timers.klu_factorizations);
 }
 
 }  // namespace
