@@ -387,9 +387,11 @@ def targets(res):
                    "tuned, symbolic analysis reused)", "benchmark": "real-speed", "reached": None,
          "state": "partly: symbolic analysis reused between pattern changes (a neighbour-list rebuild without slip "
                   "states keeps the pattern, README 'Neighbour list'); the GMRES path keeps its KLU "
-                  "preconditioner while c_j stays within x100 (README 'Linear algebra'); msbp/dgmax (CVODES' "
-                  "heuristics) measured on the inertial explicit_comparison case and left at SUNDIALS' defaults "
-                  "(at most 17 % faster with 9x the Newton failures, README 'Targets'); no numeric target to mark"}
+                  "preconditioner while c_j stays within x100 under IDAS and gamma within x10 under CVODES "
+                  "(explicit_comparison: 277 factorisations instead of 2 937 KLU setups, README 'Linear "
+                  "algebra'); msbp/dgmax (CVODES' heuristics for its KLU setups) measured on the inertial "
+                  "explicit_comparison case and left at SUNDIALS' defaults (at most 17 % faster with 9x the "
+                  "Newton failures, README 'Targets'); no numeric target to mark"}
     if rs:
         nc = rs["implicit_newton_cost"]
         t["figure"] = (f"{nc['integrator_klu_factorizations']} integrator factorisations for {nc['steps']} steps and "
