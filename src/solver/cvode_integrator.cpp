@@ -171,6 +171,7 @@ class CvodeIntegrator final : public Integrator {
   }
   /// krylov: refactor the preconditioner only when it is missing, gamma left [gamma_f / kKeepRatio, gamma_f
   /// kKeepRatio] or Newton failed since the last factorisation; otherwise keep it (GMRES absorbs the difference).
+  /// CVODES' own advice (jok: its Jacobian-age and gamma-change rules for a stored matrix) is not used.
   static int psetupC(double t, N_Vector y, N_Vector, booleantype, booleantype* jcur, double gamma, void* p) {
     CvodeIntegrator* s = self(p);
     long ncf = 0;
