@@ -87,8 +87,7 @@ class CvodeIntegrator final : public Integrator {
     finishInterval();
     // CVodeReInit zeroes CVODES' counters: the per-interval counters here start again with them. The kept
     // preconditioner stays (the pattern never changes); a topology change shows up as a Newton failure.
-    preconditioner_factorizations_ = 0;
-    ncf_at_factor_ = 0;
+    kept_.restartCounters();
     std::copy(y, y + n_, N_VGetArrayPointer(y_.get()));
     call(CVodeReInit(mem_, t, y_.get()), "CVodeReInit");
     if (q_) {
@@ -144,7 +143,7 @@ class CvodeIntegrator final : public Integrator {
     if (opt_.krylov) {
       CVodeGetNumLinIters(mem_, &s.linear_iters);
       CVodeGetNumLinConvFails(mem_, &s.linear_conv_fails);
-      s.jac_evals = preconditioner_factorizations_;
+      s.jac_evals = kept_.factorizations;
     }
     if (opt_.num_roots > 0) CVodeGetNumGEvals(mem_, &nge);
     s.root_evals = nge;
@@ -177,9 +176,7 @@ class CvodeIntegrator final : public Integrator {
     long ncf = 0;
     CVodeGetNumNonlinSolvConvFails(s->mem_, &ncf);
     *jcur = SUNFALSE;
-    if (s->have_preconditioner_ && gamma < kKeepRatio * s->gamma_factor_ && gamma > s->gamma_factor_ / kKeepRatio &&
-        ncf == s->ncf_at_factor_)
-      return 0;
+    if (s->kept_.fits(gamma, ncf, kKeepRatio)) return 0;
     const double t0 = wallClock();
     const int r = s->guard([&] {
       double* v = SUNSparseMatrix_Data(s->A_.get());
@@ -191,17 +188,13 @@ class CvodeIntegrator final : public Integrator {
     if (r != 0) return r;
     const int flag = SUNLinSolSetup(s->ls_.get(), s->A_.get());
     if (flag != 0) return flag < 0 ? -1 : 1;  // recoverable: CVODES retries with a smaller step
-    s->have_preconditioner_ = true;
-    s->gamma_factor_ = gamma;
-    s->ncf_at_factor_ = ncf;
-    ++s->preconditioner_factorizations_;
+    s->kept_.record(gamma, ncf);
     *jcur = SUNTRUE;
     return 0;
   }
   static int psolveC(double, N_Vector, N_Vector, N_Vector r, N_Vector z, double, double, int, void* p) {
     CvodeIntegrator* s = self(p);
-    const int flag = SUNLinSolSolve(s->ls_.get(), s->A_.get(), z, r, 0.0);
-    return flag == 0 ? 0 : (flag < 0 ? -1 : 1);
+    return solveWithFactor(s->ls_.get(), s->A_.get(), z, r);
   }
   static int rootC(double t, N_Vector y, double* g, void* p) {
     CvodeIntegrator* s = self(p);
@@ -224,9 +217,7 @@ class CvodeIntegrator final : public Integrator {
   void* mem_ = nullptr;
   // krylov: the kept preconditioner (KLU factorisation of A_ = I - gamma_f J)
   std::vector<Index> diag_;  // CSC position of the diagonal entry of each column
-  bool have_preconditioner_ = false;
-  double gamma_factor_ = 0;
-  long ncf_at_factor_ = 0, preconditioner_factorizations_ = 0;
+  KeptPreconditioner kept_;
 };
 
 }  // namespace

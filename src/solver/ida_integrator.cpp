@@ -110,13 +110,12 @@ class IdaIntegrator final : public Integrator {
 
   void reinit(double t, const double* y, const double* q, double h0) override {
     finishInterval();
-    preconditioner_factorizations_ = 0;
     setState(t, y);
     call(IDAReInit(mem_, t, y_.get(), yp_.get()), "IDAReInit");
     // The pattern of an integrator never changes (broken bonds stay as explicit zeros; a neighbour-list rebuild
     // with new candidates re-creates the integrator): the kept preconditioner stays valid across a
     // re-initialisation, and a topology change shows up as slow GMRES or a Newton failure and refactors it.
-    ncf_at_factor_ = 0;
+    kept_.restartCounters();
     nli_at_factor_ = 0;
     nni_at_factor_ = 0;
     if (q_) {
@@ -191,7 +190,7 @@ class IdaIntegrator final : public Integrator {
     if (opt_.krylov) {
       IDAGetNumLinIters(mem_, &s.linear_iters);
       IDAGetNumLinConvFails(mem_, &s.linear_conv_fails);
-      s.jac_evals = preconditioner_factorizations_;
+      s.jac_evals = kept_.factorizations;
     }
     if (opt_.num_roots > 0) IDAGetNumGEvals(mem_, &nge);
     s.root_evals = nge;
@@ -238,24 +237,18 @@ class IdaIntegrator final : public Integrator {
     IDAGetNumNonlinSolvIters(s->mem_, &nni);
     const long newton_since = nni - s->nni_at_factor_;
     const bool slow = newton_since >= 3 && double(nli - s->nli_at_factor_) > kSlowKrylovPerNewton * double(newton_since);
-    const bool keep = s->have_preconditioner_ && cj < kKeepRatio * s->cj_factor_ &&
-                      cj > s->cj_factor_ / kKeepRatio && ncf == s->ncf_at_factor_ && !slow;
-    if (keep) return 0;
+    if (s->kept_.fits(cj, ncf, kKeepRatio) && !slow) return 0;
     if (const int r = s->newtonMatrix(t, y, cj, SUNSparseMatrix_Data(s->A_.get())); r != 0) return r;
     const int flag = SUNLinSolSetup(s->ls_.get(), s->A_.get());
     if (flag != 0) return flag < 0 ? -1 : 1;  // recoverable: IDAS retries with a smaller step
-    s->have_preconditioner_ = true;
-    s->cj_factor_ = cj;
-    s->ncf_at_factor_ = ncf;
+    s->kept_.record(cj, ncf);
     s->nli_at_factor_ = nli;
     s->nni_at_factor_ = nni;
-    ++s->preconditioner_factorizations_;
     return 0;
   }
   static int psolveC(double, N_Vector, N_Vector, N_Vector, N_Vector rvec, N_Vector z, double, double, void* p) {
     IdaIntegrator* s = self(p);
-    const int flag = SUNLinSolSolve(s->ls_.get(), s->A_.get(), z, rvec, 0.0);
-    return flag == 0 ? 0 : (flag < 0 ? -1 : 1);
+    return solveWithFactor(s->ls_.get(), s->A_.get(), z, rvec);
   }
   static int rootC(double t, N_Vector y, N_Vector, double* g, void* p) {
     IdaIntegrator* s = self(p);
@@ -278,11 +271,10 @@ class IdaIntegrator final : public Integrator {
   MatrixPtr A_;
   LinSolPtr ls_, gmres_;
   void* mem_ = nullptr;
-  // krylov: the kept preconditioner (KLU factorisation of A_ = J - c_f I)
-  bool have_preconditioner_ = false;
-  double cj_factor_ = 0;
+  // krylov: the kept preconditioner (KLU factorisation of A_ = J - c_f I) and the GMRES and Newton iteration
+  // counts at it (the slow-GMRES rule)
+  KeptPreconditioner kept_;
   long nli_at_factor_ = 0, nni_at_factor_ = 0;
-  long ncf_at_factor_ = 0, preconditioner_factorizations_ = 0;
 };
 
 }  // namespace

@@ -69,8 +69,7 @@ Relaxer::Relaxer(System& sys, double rtol, std::vector<double> atol, const Spars
     };
     auto psolve = [](void* p, N_Vector rv, N_Vector z, double, int) -> int {
       Relaxer* r = static_cast<Relaxer*>(p);
-      const int flag = SUNLinSolSolve(r->ls_.get(), r->A_.get(), z, rv, 0.0);
-      return flag == 0 ? 0 : (flag < 0 ? -1 : 1);
+      return solveWithFactor(r->ls_.get(), r->A_.get(), z, rv);
     };
     check(SUNLinSolSetATimes(gmres_.get(), this, atimes), "SUNLinSolSetATimes (relaxation)");
     check(SUNLinSolSetPreconditioner(gmres_.get(), this, nullptr, psolve), "SUNLinSolSetPreconditioner (relaxation)");

@@ -24,6 +24,11 @@ ContextPtr makeContext() {
   return ContextPtr(ctx);
 }
 
+int solveWithFactor(SUNLinearSolver ls, SUNMatrix A, N_Vector z, N_Vector r) {
+  const int flag = SUNLinSolSolve(ls, A, z, r, 0.0);
+  return flag == 0 ? 0 : (flag < 0 ? -1 : 1);
+}
+
 VectorPtr makeVector(Index n, SUNContext ctx) {
   N_Vector v = N_VNew_Serial(n, ctx);
   if (!v) throw SolverError("N_VNew_Serial failed");

@@ -68,6 +68,28 @@ struct Timers {
   }
 };
 
+/// Solves A z = r with the factorisation `ls` holds (a GMRES preconditioner application); returns the callback
+/// convention of SUNDIALS' preconditioners: 0, 1 (recoverable) or -1.
+int solveWithFactor(SUNLinearSolver ls, SUNMatrix A, N_Vector z, N_Vector r);
+
+/// The bookkeeping of a preconditioner factorisation kept across steps by an integrator on its GMRES path: the
+/// iteration-matrix parameter it was made at (IDAS c_j, CVODES gamma) and the package's Newton failure count then.
+struct KeptPreconditioner {
+  bool made = false;
+  double c = 0;
+  long newton_failures = 0;
+  long factorizations = 0;  ///< since the last restartCounters()
+  /// Still usable at parameter c_now with newton_failures_now: c_now within (c / ratio, c ratio), no failure since.
+  bool fits(double c_now, long newton_failures_now, double ratio) const {
+    return made && c_now < ratio * c && c_now > c / ratio && newton_failures_now == newton_failures;
+  }
+  void record(double c_now, long newton_failures_now) {
+    made = true, c = c_now, newton_failures = newton_failures_now, ++factorizations;
+  }
+  /// At a re-initialisation, which zeroes the package's counters: the factorisation stays, the counts restart.
+  void restartCounters() { newton_failures = 0, factorizations = 0; }
+};
+
 /// A linear solver that forwards to `inner` and books wall time of setup (factorisation) and solve in `t`.
 LinSolPtr makeTimedSolver(LinSolPtr inner, Timers* t, SUNContext ctx);
 
