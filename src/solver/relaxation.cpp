@@ -40,31 +40,37 @@ Relaxer::Relaxer(System& sys, double rtol, std::vector<double> atol, const Spars
       ctx_(makeContext()), energy_merit_(merit == RelaxationMerit::Energy && sys.hasPotential()),
       chord_steps_(chord_steps), krylov_(krylov), local_layers_(local_layers) {
   const Index n = sys.size();
-  x_ = makeVector(n, ctx_.get());
-  b_ = makeVector(n, ctx_.get());
-  A_ = makeSparseMatrix(sys.pattern(), ctx_.get());
+  buildFastBlock();
+  x_ = makeVector(ns_, ctx_.get());
+  b_ = makeVector(ns_, ctx_.get());
+  A_ = makeSparseMatrix(fast_pattern_, ctx_.get());
   ls_ = makeTimedSolver(makeSparseLu(x_.get(), A_.get(), sparse_lu, ctx_.get()), &timers_, ctx_.get());
   check(SUNLinSolInitialize(ls_.get()), "SUNLinSolInitialize (relaxation)");
   jac_.resize(sys.pattern().nnz());
+  jfast_.resize(fast_slots_.size());
   f_.resize(n);
   ytry_.resize(n);
   ftry_.resize(n);
   if (krylov_) {
-    gx_ = makeVector(n, ctx_.get());
-    gb_ = makeVector(n, ctx_.get());
+    gx_ = makeVector(ns_, ctx_.get());
+    gb_ = makeVector(ns_, ctx_.get());
     gmres_.reset(SUNLinSol_SPGMR(gx_.get(), SUN_PREC_RIGHT, kKrylovDim, ctx_.get()));
     if (!gmres_) throw SolverError("SUNLinSol_SPGMR (relaxation) failed");
-    // M v = v - dtau J v on the CSC values of J; P^-1 = the kept KLU factorisation. Pure arithmetic and KLU
-    // flags: nothing here throws into C.
+    // M v = v - dtau J_ff v on the CSC values of the fast block; P^-1 = the kept factorisation. Pure arithmetic
+    // and sparse-LU flags: nothing here throws into C.
     auto atimes = [](void* p, N_Vector v, N_Vector z) -> int {
       Relaxer* r = static_cast<Relaxer*>(p);
-      const auto& cp = r->sys_.pattern().colPtr();
-      const auto& ri = r->sys_.pattern().rowIdx();
+      const auto& cp = r->fast_pattern_.colPtr();
+      const auto& ri = r->fast_pattern_.rowIdx();
+      const double* jv = r->jfast_.data();
       const double* vv = N_VGetArrayPointer(v);
       double* zz = N_VGetArrayPointer(z);
-      std::copy(vv, vv + r->sys_.size(), zz);
-      for (Index c = 0; c < r->sys_.size(); ++c)
-        for (Index k = cp[c]; k < cp[c + 1]; ++k) zz[ri[k]] -= r->dtau_krylov_ * r->jac_[k] * vv[c];
+      const double dtau = r->dtau_krylov_;
+      std::copy(vv, vv + r->ns_, zz);
+      for (Index c = 0; c < r->ns_; ++c) {
+        const double s = dtau * vv[c];
+        for (Index k = cp[c]; k < cp[c + 1]; ++k) zz[ri[k]] -= jv[k] * s;
+      }
       return 0;
     };
     auto psolve = [](void* p, N_Vector rv, N_Vector z, double, int) -> int {
@@ -77,17 +83,33 @@ Relaxer::Relaxer(System& sys, double rtol, std::vector<double> atol, const Spars
   }
 }
 
+void Relaxer::buildFastBlock() {
+  // The leading ns_ x ns_ block of the pattern: the fast components come first in the layout (System).
+  const auto& cp = sys_.pattern().colPtr();
+  const auto& ri = sys_.pattern().rowIdx();
+  std::vector<Index> colptr(ns_ + 1, 0), rows;
+  for (Index c = 0; c < ns_; ++c) {
+    for (Index k = cp[c]; k < cp[c + 1] && ri[k] < ns_; ++k) {  // rows sorted: the fast ones first
+      rows.push_back(ri[k]);
+      fast_slots_.push_back(k);
+      if (ri[k] == c) fast_diag_.push_back(static_cast<Index>(rows.size()) - 1);
+    }
+    colptr[c + 1] = static_cast<Index>(rows.size());
+  }
+  if (static_cast<Index>(fast_diag_.size()) != ns_) throw SolverError("relaxation: the pattern lacks a diagonal entry");
+  fast_pattern_ = SparsePattern(ns_, std::move(colptr), std::move(rows));
+}
+
 Relaxer::Relaxer(System& sys, const SolverInput& solver, std::vector<double> atol)
     : Relaxer(sys, solver.rtol, std::move(atol), solver.sparseLu(sys.size()), solver.relaxation_chord_steps,
               /*krylov=*/false, /*local_layers=*/0, solver.relaxation_merit) {}
 
 bool Relaxer::krylovSolve(double t, const double* y, double dtau, double* x) {
-  const Index n = sys_.size();
   assembleJacobian(t, y);
   dtau_krylov_ = dtau;
   double bnorm = 0;
-  for (Index k = 0; k < n; ++k) bnorm += x[k] * x[k];
-  std::copy(x, x + n, N_VGetArrayPointer(gb_.get()));
+  for (Index k = 0; k < ns_; ++k) bnorm += x[k] * x[k];
+  std::copy(x, x + ns_, N_VGetArrayPointer(gb_.get()));
   N_VConst(0.0, gx_.get());
   check(SUNLinSolSetup(gmres_.get(), nullptr), "SUNLinSolSetup (relaxation GMRES)");
   const int flag = SUNLinSolSolve(gmres_.get(), nullptr, gx_.get(), gb_.get(), kKrylovTol * std::sqrt(bnorm));
@@ -98,7 +120,7 @@ bool Relaxer::krylovSolve(double t, const double* y, double dtau, double* x) {
   stale_factor_ = iters > kKrylovRefactorIters;
   if (flag != 0) return false;  // not converged (SUNLS_RES_REDUCED, ...) or failed: refactorise instead
   const double* r = N_VGetArrayPointer(gx_.get());
-  std::copy(r, r + n, x);
+  std::copy(r, r + ns_, x);
   return true;
 }
 
@@ -142,15 +164,14 @@ double Relaxer::particleRhs(double t, const double* y, double* f, bool with_flow
 void Relaxer::assembleJacobian(double t, const double* y) {
   sys_.jacobian(t, y, jac_.data(), /*freeze_internal=*/true);
   sys_.addBackgroundFlowJacobian(t, jac_.data(), -1.0);  // of the residual F / c (particleRhs)
+  for (std::size_t e = 0; e < fast_slots_.size(); ++e) jfast_[e] = jac_[fast_slots_[e]];
 }
 
 void Relaxer::factor(double t, const double* y, double dtau, bool jacobian_current) {
   if (!jacobian_current) assembleJacobian(t, y);
-  const auto& cp = sys_.pattern().colPtr();
-  const auto& ri = sys_.pattern().rowIdx();
   double* a = SUNSparseMatrix_Data(A_.get());
-  for (Index c = 0; c < sys_.size(); ++c)
-    for (Index k = cp[c]; k < cp[c + 1]; ++k) a[k] = -dtau * jac_[k] + (ri[k] == c ? 1.0 : 0.0);
+  for (std::size_t e = 0; e < jfast_.size(); ++e) a[e] = -dtau * jfast_[e];
+  for (Index d : fast_diag_) a[d] += 1.0;
   check(SUNLinSolSetup(ls_.get(), A_.get()), "SUNLinSolSetup (relaxation factorisation, solver.sparse_lu)");
   dtau_ = dtau;
   have_factor_ = true;
@@ -158,10 +179,10 @@ void Relaxer::factor(double t, const double* y, double dtau, bool jacobian_curre
 }
 
 void Relaxer::solve(double* x) {
-  std::copy(x, x + sys_.size(), N_VGetArrayPointer(b_.get()));
+  std::copy(x, x + ns_, N_VGetArrayPointer(b_.get()));
   check(SUNLinSolSolve(ls_.get(), A_.get(), x_.get(), b_.get(), 0.0), "SUNLinSolSolve (relaxation)");
   const double* r = N_VGetArrayPointer(x_.get());
-  std::copy(r, r + sys_.size(), x);
+  std::copy(r, r + ns_, x);
 }
 
 RelaxationStats Relaxer::relax(double t, double* y, double h_ref, double tol, int max_iter) {

@@ -50,6 +50,11 @@
 // local iterations per broken bond against 18.4 global (per converged relaxation 6.9 + 3.6 against 12.4, in runs
 // beside another job); the local phase without the step-size test saved 10 % of the global iterations. The
 // simulated time reached stayed within the run-to-run spread, so the option is off by default.
+// Linear algebra on the fast block: the Maxwell variables are frozen (their rows of J are zero, their residual is
+// zero), so the Newton matrix is block upper triangular, [[I - dtau J_ff, -dtau J_fw], [0, I]], and every step has
+// delta_w = 0 and delta_f = (I - dtau J_ff)^-1 dtau f_f. The relaxer factorises, solves and runs GMRES on the
+// ns x ns block J_ff alone (6 000 of the 23 820 equations at N = 1 000, a third of the Jacobian's entries) instead
+// of on the whole system, whose factorisation treated the frozen rows' structural entries as nonzeros.
 // Slow-manifold start: at equilibrium f_s = 0, but the loaded solution drifts, ydot_s = -J_ss^-1 (df_s/dt + J_sw
 // w'). The state is shifted by J_ss^-1 (ydot_s - v_bg - f_s) so that the rate v_bg + f_s(y0) equals that drift: the
 // BDF first predictor is then right and BDF restarts at a large step instead of climbing back from ~t_relax.
@@ -134,8 +139,10 @@ class Relaxer {
   /// f_s (w rows zero): F / c, the residual of the equilibrium; with_flow: the rate v_bg + F / c (system.hpp).
   /// Returns the potential U at y from the same pass with the energy merit on (see above), else 0.
   double particleRhs(double t, const double* y, double* f, bool with_flow = false);
-  /// jac_ <- the Jacobian of particleRhs (w rows frozen, no background flow).
+  /// jac_ <- the Jacobian of particleRhs (w rows frozen, no background flow); jfast_ <- its fast block.
   void assembleJacobian(double t, const double* y);
+  /// fast_pattern_, fast_slots_, fast_diag_ from the system's pattern (constructor).
+  void buildFastBlock();
 
   System& sys_;
   double rtol_;
@@ -148,6 +155,11 @@ class Relaxer {
   MatrixPtr A_;
   LinSolPtr ls_;
   std::vector<double> jac_, f_, ytry_, ftry_;
+  // The fast block J_ff (rows and columns < ns_) that the linear algebra works on (see the header comment).
+  SparsePattern fast_pattern_;
+  std::vector<Index> fast_slots_;  // per entry of fast_pattern_: its slot in sys_.pattern()
+  std::vector<Index> fast_diag_;   // per column of fast_pattern_: the entry of its diagonal
+  std::vector<double> jfast_;      // J_ff's values (assembleJacobian)
   bool energy_merit_ = false;  // solver.relaxation_merit = energy and the loads have a potential
   double u_ = 0;               // with it: the potential at the iterate (as f_ is its residual)
   double dtau_ = 0;

@@ -9,7 +9,10 @@
 // default), with preconditioned GMRES for fresh steps (linear_solver = gmres), each on the energy merit (the
 // default; the tip force has the potential -F . x, the tip torque none, so the torsion cases run on the residual
 // merit), and chord steps on the residual merit (relaxation_merit = "residual"); all four must meet the same
-// tolerances. Loads are small (tip deflection 1e-3 L).
+// tolerances. Loads are small (tip deflection 1e-3 L). Each case runs with elastic bonds and with Maxwell bonds
+// (viscosity 1e9 Pa s): the relaxation holds the Maxwell variables at their initial zero, so the chain responds
+// as the elastic one, and the relaxer's linear algebra runs on the fast block of the system (particle rows and
+// columns only, relaxation.hpp) rather than on all of it; the Maxwell variables must come out unchanged.
 //   transverse tip force F:  Timoshenko cantilever with shear factor kappa = 1 (a bond's shear spring is
 //       G A / L0, no section correction):  delta = F L^3 / (3 E I) + F L / (G A);   tip rotation F L^2 / (2 E I).
 //       Tolerance 2 % (the brief). The chain itself is solved exactly by the discrete formula
@@ -19,6 +22,7 @@
 //   torque T about the axis:  phi = T L / (G J);    tolerance 1e-5 (sin-measure nonlinearity ~(T L0/GJ)^2).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <numbers>
@@ -42,7 +46,7 @@ struct Chain {
   SystemConfig cfg;
 };
 
-Chain makeChain(int n) {
+Chain makeChain(int n, const std::string& bond_model) {
   Chain c;
   for (int k = 0; k <= n; ++k) c.agg.particles.push_back({k, Vec3(k * kL0, 0, 0), kR});
   for (int k = 0; k < n; ++k) c.agg.bonds.push_back({k, k + 1, kRb});
@@ -51,7 +55,7 @@ Chain makeChain(int n) {
   s.material.density_kg_m3 = 3000;
   s.material.youngs_modulus_Pa = kE;
   s.material.poisson_ratio = kNu;
-  s.bond = resolveModelParams(*findModel("bond", "elastic"),
+  s.bond = resolveModelParams(*findModel("bond", bond_model),
                               {{"youngs_modulus_Pa", kE}, {"poisson_ratio", kNu}, {"tensile_strength_Pa", kInf},
                                {"shear_strength_Pa", kInf}},
                               "test");
@@ -69,6 +73,8 @@ struct Solved {
   std::vector<double> y, y0;
   RelaxationStats st;
   int D = 6;
+  Index internal = 0;             ///< number of Maxwell variables (components past the fast ones)
+  bool internal_frozen = false;   ///< they are bit for bit as before the relaxation
 };
 
 /// The relaxation variants under test (relaxation.hpp).
@@ -101,6 +107,9 @@ Solved solveStatic(const Chain& c, RelaxVariant v) {
   Relaxer relaxer(sys, si.rtol, atol, SparseLu{}, v != RelaxVariant::Plain, v == RelaxVariant::ChordGmres, 0,
                   v == RelaxVariant::ChordResidual ? RelaxationMerit::Residual : RelaxationMerit::Energy);
   s.st = relaxer.relax(0.0, s.y.data(), /*h_ref=*/1e-2, /*tol=*/1e-2, /*max_iter=*/60);
+  const Index ns = sys.fastComponents();
+  s.internal = sys.size() - ns;
+  s.internal_frozen = std::equal(s.y.begin() + ns, s.y.end(), s.y0.begin() + ns);
   return s;
 }
 
@@ -108,23 +117,30 @@ Vec3 pos(const Solved& s, int p) { return Eigen::Map<const Vec3>(s.y.data() + p 
 Vec3 gibbs(const Solved& s, int p) { return Eigen::Map<const Vec3>(s.y.data() + p * s.D + 3); }
 double angle(const Vec3& g) { return 2 * std::atan(g.norm()); }
 
-class BeamChain : public ::testing::TestWithParam<std::tuple<int, RelaxVariant>> {};
+class BeamChain : public ::testing::TestWithParam<std::tuple<int, RelaxVariant, std::string>> {};
+
+/// The Maxwell chain has its internal variables (6 per bond, one per mode), the elastic one none; both come out unchanged.
+void expectInternals(const Solved& s, int n, const std::string& model) {
+  EXPECT_EQ(s.internal, model == "maxwell" ? 6 * n : 0);
+  EXPECT_TRUE(s.internal_frozen);
+}
 
 TEST_P(BeamChain, TransverseTipLoadBendingAndShear) {
-  const auto [n, variant] = GetParam();
+  const auto [n, variant, model] = GetParam();
   const double L = n * kL0;
   const double F = 3 * kE * kI * 1e-3 / (L * L);  // Euler-Bernoulli tip deflection 1e-3 L
   const Vec3 dir(0, std::cos(0.4), std::sin(0.4));  // any transverse direction (round section)
-  Chain c = makeChain(n);
+  Chain c = makeChain(n, model);
   c.cfg.external_force[n] = F * dir;
   const Solved s = solveStatic(c, variant);
+  expectInternals(s, n, model);
   ASSERT_TRUE(s.st.converged) << "residual " << s.st.residual << " after " << s.st.iterations << " iterations";
   const Vec3 u = pos(s, n) - Vec3(L, 0, 0);
   const double delta = u.dot(dir);
   const double eb = F * L * L * L / (3 * kE * kI), shear = F * L / (kG * kA);
   const double chain = eb - F * L * kL0 * kL0 / (12 * kE * kI) + shear;
   const double rot = angle(gibbs(s, n)), rot_exact = F * L * L / (2 * kE * kI);
-  std::cout << "[beam bending n=" << n << ", " << variantName(variant) << "] delta/(EB+shear) - 1 = " << delta / (eb + shear) - 1
+  std::cout << "[beam bending n=" << n << ", " << variantName(variant) << ", " << model << " bonds] delta/(EB+shear) - 1 = " << delta / (eb + shear) - 1
             << ", delta/delta_chain - 1 = " << delta / chain - 1 << ", shear share " << shear / eb
             << ", rotation/(F L^2/2EI) - 1 = " << rot / rot_exact - 1 << " (" << s.st.iterations << " iterations)\n";
   EXPECT_NEAR(delta, eb + shear, 0.02 * (eb + shear));
@@ -141,28 +157,30 @@ TEST_P(BeamChain, TransverseTipLoadBendingAndShear) {
 }
 
 TEST_P(BeamChain, AxialTipLoad) {
-  const auto [n, variant] = GetParam();
+  const auto [n, variant, model] = GetParam();
   const double L = n * kL0, F = kE * kA * 1e-3;  // strain 1e-3
-  Chain c = makeChain(n);
+  Chain c = makeChain(n, model);
   c.cfg.external_force[n] = Vec3(F, 0, 0);
   const Solved s = solveStatic(c, variant);
+  expectInternals(s, n, model);
   ASSERT_TRUE(s.st.converged) << "residual " << s.st.residual;
   const double delta = pos(s, n).x() - L, exact = F * L / (kE * kA);
-  std::cout << "[beam axial n=" << n << ", " << variantName(variant) << "] delta/(F L/EA) - 1 = " << delta / exact - 1 << "\n";
+  std::cout << "[beam axial n=" << n << ", " << variantName(variant) << ", " << model << " bonds] delta/(F L/EA) - 1 = " << delta / exact - 1 << "\n";
   EXPECT_NEAR(delta, exact, 1e-6 * exact);
   for (int k = 1; k <= n; ++k) EXPECT_NEAR(pos(s, k).x() - k * kL0, k * exact / n, 1e-6 * exact) << k;
 }
 
 TEST_P(BeamChain, TorsionTipTorque) {
-  const auto [n, variant] = GetParam();
+  const auto [n, variant, model] = GetParam();
   const double L = n * kL0, T = kG * kJ * 1e-3 / L;  // tip twist 1e-3 rad
-  Chain c = makeChain(n);
+  Chain c = makeChain(n, model);
   c.cfg.external_torque[n] = Vec3(T, 0, 0);
   const Solved s = solveStatic(c, variant);
+  expectInternals(s, n, model);
   ASSERT_TRUE(s.st.converged) << "residual " << s.st.residual;
   const Vec3 g = gibbs(s, n);
   const double phi = angle(g), exact = T * L / (kG * kJ);
-  std::cout << "[beam torsion n=" << n << ", " << variantName(variant) << "] phi/(T L/GJ) - 1 = " << phi / exact - 1 << "\n";
+  std::cout << "[beam torsion n=" << n << ", " << variantName(variant) << ", " << model << " bonds] phi/(T L/GJ) - 1 = " << phi / exact - 1 << "\n";
   EXPECT_NEAR(phi, exact, 1e-5 * exact);
   EXPECT_NEAR(g.normalized().x(), 1.0, 1e-9);
   EXPECT_LT((pos(s, n) - Vec3(L, 0, 0)).norm(), 1e-6 * L * exact);  // pure twist, no displacement
@@ -171,7 +189,8 @@ TEST_P(BeamChain, TorsionTipTorque) {
 INSTANTIATE_TEST_SUITE_P(Beam, BeamChain,
                          ::testing::Combine(::testing::Values(10, 20),
                                             ::testing::Values(RelaxVariant::Plain, RelaxVariant::Chord,
-                                                              RelaxVariant::ChordGmres, RelaxVariant::ChordResidual)),
+                                                              RelaxVariant::ChordGmres, RelaxVariant::ChordResidual),
+                                            ::testing::Values(std::string("elastic"), std::string("maxwell"))),
                          [](const auto& info) {
                            const RelaxVariant v = std::get<1>(info.param);
                            std::string name(1, 'n');  // (operator+ on a literal trips GCC 12 -Wrestrict)
@@ -180,6 +199,8 @@ INSTANTIATE_TEST_SUITE_P(Beam, BeamChain,
                                    : v == RelaxVariant::Chord      ? "_Chord"
                                    : v == RelaxVariant::ChordGmres ? "_ChordGmres"
                                                                    : "_ChordResidual";
+                           name += '_';
+                           name += std::get<2>(info.param);
                            return name;
                          });
 
