@@ -400,20 +400,24 @@ def targets(res):
         t["figure"] = "real-speed not run in this invocation"
     T.append(t)
     for what, st in (
-            ("KLU with AMD ordering", "used below 10^4 equations (sparse_lu = auto), and wherever sparse_lu = klu"),
+            ("KLU with AMD ordering", "used below 300 equations of the factorised matrix (sparse_lu = auto), and "
+                                      "wherever sparse_lu = klu"),
             ("KLU with METIS nested dissection (klu_ordering = metis, CHOLMOD's cholmod_l_metis as KLU's user "
-             "ordering)", "implemented; the default from 10^4 equations on (klu_ordering = auto, with either "
-                          "package): measured at N = 1000 0.41 s instead of 0.62 s per KLU factorisation, L+U -9 % "
+             "ordering)", "implemented; the default from 5 000 equations of the factorised matrix on "
+                          "(klu_ordering = auto, with either package): measured at N = 1000 0.41 s instead of 0.62 s per KLU factorisation, L+U -9 % "
                           "(README 'Linear algebra')"),
             ("supernodal CHOLMOD / UMFPACK with METIS nested dissection behind a custom SUNLinearSolver",
-             "UMFPACK implemented (sparse_lu = umfpack; auto from 10^4 equations; OpenBLAS; the factor's memory kept "
+             "UMFPACK implemented (sparse_lu = umfpack; auto from 300 equations of the factorised matrix; OpenBLAS; "
+             "the factor's memory kept "
              "in the heap): kernel benchmark 0.84x KLU's refactorisation time at N = 150, 0.19x at N = 1000, 12.4 s "
              "at N = 10^4 where one KLU factorisation did not end in 6 min (README 'Linear algebra'; the kernels "
              "variant measures it in its own run); CHOLMOD not tried (the Newton matrices are not symmetric)"),
             ("Newton system reduced to the position/rotation block (Schur complement)",
-             "measured, not adopted: the kernels Schur / Factorise/umfpack_reduced / Solve/umfpack_reduced "
-             "(factorisation 0.67x / 0.69x / 0.92x, solve 1.07x / 0.99x / 0.99x of the full system's at N = 150 / "
-             "10^3 / 10^4 on 2026-12-19; the kernels variant gives this run's ratios; README 'Linear algebra')"),
+             "implemented (solver.schur_reduction, default on; src/solver/schur_lu.hpp): the integrators factorise "
+             "the Schur complement of the Maxwell variables, the event relaxation its fast block; measured on "
+             "2026-12-23 at N = 1000 75.6 ms instead of 112.7 ms per integrator factorisation, and the default case "
+             "(with UMFPACK on the reduced matrices) 20.7 s instead of 26.4 s (README 'Linear algebra'; the kernels "
+             "variant gives the Eigen-product kernels' ratios)"),
             ("Jacobian / factorisation reuse across steps", "implemented (the GMRES path keeps its KLU factorisation)"),
             ("SPGMR with a preconditioner", "implemented with the kept KLU factorisation as the preconditioner "
                                             "(linear_solver gmres; auto from 10^4 equations)"),

@@ -125,12 +125,15 @@ struct SolverInput {
   /// A particle without an intact bond (a rattler at the start, or freed by a breakage) leaves the simulation
   /// (system_loose.cpp); bonded representation, frictionless contact models only
   bool remove_loose_particles = false;
-  /// amd | colamd | natural | metis (nested dissection, sundials_handles.cpp) | auto (metis from 10^4 equations
-  /// on, amd below: solver/sparse_lu.hpp)
+  /// amd | colamd | natural | metis (nested dissection, sundials_handles.cpp) | auto (metis for a factorised
+  /// matrix of kMetisAutoEquations equations or more, amd below: solver/sparse_lu.hpp)
   std::string klu_ordering = "auto";
-  /// klu | umfpack | auto (umfpack from kUmfpackAutoEquations equations on): the sparse LU of every factorisation
-  /// (solver/sparse_lu.hpp); umfpack takes klu_ordering amd | metis | auto
+  /// klu | umfpack | auto (umfpack for a factorised matrix of kUmfpackAutoEquations equations or more): the sparse
+  /// LU of every factorisation (solver/sparse_lu.hpp); umfpack takes klu_ordering amd | metis | auto
   std::string sparse_lu = "auto";
+  /// The integrators' Newton systems with the Maxwell variables eliminated (Schur complement, solver/schur_lu.hpp)
+  /// before that sparse LU, where their block is diagonal; false: the whole matrix is factorised
+  bool schur_reduction = true;
   SparseLu sparseLu(long equations) const { return chooseSparseLu(sparse_lu, klu_ordering, equations); }
   /// klu (direct) | gmres (KLU-preconditioned GMRES with the factorisation kept; IDAS and CVODES) | auto (gmres from
   /// kGmresAutoEquations equations on under IDAS, klu otherwise)

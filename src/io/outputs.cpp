@@ -196,9 +196,12 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
                  {"integrator_klu_factorizations", t.klu_factorizations},
                  {"cpu_user", usage.cpu_user_s},
                  {"cpu_system", usage.cpu_system_s}};
-  // The integrator's KLU factor (the event relaxations factorise the same pattern; not counted here).
+  // The integrator's sparse LU factor (the event relaxations factorise the fast block; not counted here), and the
+  // matrix it factorised: the Newton matrix, or its Schur complement (solver.schur_reduction).
   j["klu_factor"] = {{"lu_nnz_max", t.klu_lu_nnz_max},
                      {"offdiagonal_nnz_max", t.klu_offdiagonal_nnz_max},
+                     {"factorised_equations", t.lu_matrix_size_max},
+                     {"factorised_matrix_nnz", t.lu_matrix_nnz_max},
                      {"fill_over_jacobian_nnz", double(t.klu_lu_nnz_max + t.klu_offdiagonal_nnz_max) /
                                                     double(std::max<long>(1, sys.pattern().nnz()))}};
   j["memory"] = {{"peak_rss_bytes", usage.peak_rss_bytes}};

@@ -12,6 +12,7 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include "solver/integrator.hpp"
+#include "solver/schur_lu.hpp"
 
 namespace ibond {
 namespace {
@@ -42,7 +43,8 @@ class CvodeIntegrator final : public Integrator {
     call(CVodeSetMaxNumSteps(mem_, opt_.max_steps), "CVodeSetMaxNumSteps");
     if (opt_.max_step > 0) call(CVodeSetMaxStep(mem_, opt_.max_step), "CVodeSetMaxStep");
     A_ = makeSparseMatrix(pattern_, ctx_.get());
-    ls_ = makeTimedSolver(makeSparseLu(y_.get(), A_.get(), opt_.sparse_lu, ctx_.get()), &timers_, ctx_.get());
+    ls_ = makeTimedSolver(makeNewtonLu(y_.get(), A_.get(), opt_.schur_from, opt_.sparse_lu, ctx_.get()), &timers_,
+                          ctx_.get());
     if (opt_.krylov) {
       diag_ = pattern_.diagonalSlots();
       call(SUNLinSolInitialize(ls_.get()), "SUNLinSolInitialize (KLU preconditioner)");

@@ -23,6 +23,7 @@
 #include <cmath>
 
 #include "solver/integrator.hpp"
+#include "solver/schur_lu.hpp"
 
 namespace ibond {
 namespace {
@@ -67,7 +68,8 @@ class IdaIntegrator final : public Integrator {
       call(IDASetSuppressAlg(mem_, SUNTRUE), "IDASetSuppressAlg");
     }
     A_ = makeSparseMatrix(pattern_, ctx_.get());
-    ls_ = makeTimedSolver(makeSparseLu(y_.get(), A_.get(), opt_.sparse_lu, ctx_.get()), &timers_, ctx_.get());
+    ls_ = makeTimedSolver(makeNewtonLu(y_.get(), A_.get(), opt_.schur_from, opt_.sparse_lu, ctx_.get()), &timers_,
+                          ctx_.get());
     if (opt_.krylov) {
       call(SUNLinSolInitialize(ls_.get()), "SUNLinSolInitialize (KLU preconditioner)");
       gmres_.reset(SUNLinSol_SPGMR(y_.get(), SUN_PREC_LEFT, kKrylovDim, ctx_.get()));

@@ -50,6 +50,9 @@ class Integrator {
     int max_newton_iterations = 0;  ///< per step attempt; 0: the SUNDIALS default (CVODES 3, IDAS 4)
     long max_steps = 100000;   ///< per step() call
     SparseLu sparse_lu;  ///< the direct solver of the Newton systems (and of the GMRES preconditioner)
+    /// > 0: that sparse LU factorises the Schur complement of the components [schur_from, n) (the bonds'
+    /// internal variables, whose block must be diagonal: schur_lu.hpp); 0: the whole Newton matrix.
+    Index schur_from = 0;
     /// false = Newton systems solved by KLU at every linear setup; true = GMRES on the exact Newton operator,
     /// left-preconditioned by a KLU factorisation kept across steps (ida_integrator.cpp, cvode_integrator.cpp).
     bool krylov = false;

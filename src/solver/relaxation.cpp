@@ -101,7 +101,7 @@ void Relaxer::buildFastBlock() {
 }
 
 Relaxer::Relaxer(System& sys, const SolverInput& solver, std::vector<double> atol)
-    : Relaxer(sys, solver.rtol, std::move(atol), solver.sparseLu(sys.size()), solver.relaxation_chord_steps,
+    : Relaxer(sys, solver.rtol, std::move(atol), solver.sparseLu(sys.fastComponents()), solver.relaxation_chord_steps,
               /*krylov=*/false, /*local_layers=*/0, solver.relaxation_merit) {}
 
 bool Relaxer::krylovSolve(double t, const double* y, double dtau, double* x) {

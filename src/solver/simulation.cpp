@@ -9,6 +9,7 @@
 
 #include "solver/explicit_integrator.hpp"
 #include "solver/relaxation.hpp"
+#include "solver/schur_lu.hpp"
 #include "solver/settle.hpp"
 
 namespace ibond {
@@ -63,7 +64,8 @@ class Runner {
     cb_.quadratures = [&sys](double t, const double* y, double* q) { sys.quadratureRates(t, y, q); };
     kind_ = integratorKind(sys.mode(), s.solver.integrator);
     explicit_ = s.solver.integrator == IntegratorChoice::Explicit;  // no linear solver
-    sparse_lu_ = s.solver.sparseLu(sys.size());  // decided once: a rebuild does not switch it
+    // decided once, on the size of the matrix the integrator factorises: a rebuild does not switch it
+    sparse_lu_ = s.solver.sparseLu(schurFrom() > 0 ? schurFrom() : sys.size());
     R_.sparse_lu = sparse_lu_;
     createSolvers(segs[0].t_start);
     R_.integrator = explicit_ ? "explicit" : kind_ == IntegratorKind::Ida ? "idas" : "cvodes";
@@ -138,6 +140,13 @@ class Runner {
     sys_.plate() = {segs_[k].t_start, segs_[k].d_start, segs_[k].v};
   }
 
+  /// The integrators' Options::schur_from: the fast components' count with solver.schur_reduction where the
+  /// internal block is diagonal (schur_lu.hpp), else 0.
+  Index schurFrom() const {
+    return s_.solver.schur_reduction && schurApplies(sys_.pattern(), sys_.fastComponents()) ? sys_.fastComponents()
+                                                                                            : 0;
+  }
+
   /// (Re-)creates the integrator at (t, y_) for the current layout of the System (at the start and after a
   /// neighbour-list rebuild, whose pattern, size and roots differ), and the quasi-static event relaxer.
   void createSolvers(double t) {
@@ -155,6 +164,7 @@ class Runner {
       o.error_controlled = sys_.slavedCoordinatesMask();
     }
     o.sparse_lu = sparse_lu_;
+    o.schur_from = schurFrom();
     // decided once (on the start size) so that a rebuild does not switch the linear solver
     if (!integ_) krylov_ = !explicit_ && useKrylov(s_.solver.linear_solver, kind_, sys_.size());
     o.krylov = krylov_;

@@ -3,6 +3,7 @@
 #include "solver/sundials_handles.hpp"
 
 #include "solver/fast_reductions.hpp"
+#include "solver/schur_lu.hpp"
 #include "solver/umfpack_solver.hpp"
 
 #include <cvodes/cvodes.h>
@@ -214,9 +215,16 @@ int tSetup(SUNLinearSolver S, SUNMatrix A) {
   const double t0 = wallClock();
   SUNLinearSolver inner = timed(S)->inner;
   const int r = SUNLinSolSetup(inner, A);
+  const SUNMatrix factorised = schurReducedMatrix(inner) ? schurReducedMatrix(inner) : A;
+  if (SUNLinearSolver reduced = schurInnerSolver(inner)) inner = reduced;  // the factor's size is that of S
   Timers& t = *timed(S)->t;
   t.klu_setup += wallClock() - t0;
   ++t.klu_factorizations;
+  if (r == 0 && factorised && SUNMatGetID(factorised) == SUNMATRIX_SPARSE) {
+    t.lu_matrix_size_max = std::max<long>(t.lu_matrix_size_max, long(SUNSparseMatrix_Columns(factorised)));
+    const sunindextype* cp = SUNSparseMatrix_IndexPointers(factorised);
+    t.lu_matrix_nnz_max = std::max<long>(t.lu_matrix_nnz_max, long(cp[SUNSparseMatrix_Columns(factorised)]));
+  }
   if (r == 0 && SUNLinSolGetID(inner) == SUNLINEARSOLVER_KLU) {  // the factor's size (Timers)
     if (const sun_klu_numeric* num = SUNLinSol_KLUGetNumeric(inner)) {
       t.klu_lu_nnz_max = std::max<long>(t.klu_lu_nnz_max, long(num->lnz) + long(num->unz));

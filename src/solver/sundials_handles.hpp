@@ -59,11 +59,15 @@ struct Timers {
   double rhs = 0, jacobian = 0, klu_setup = 0, klu_solve = 0, roots = 0, events = 0;
   long klu_factorizations = 0;
   long klu_lu_nnz_max = 0, klu_offdiagonal_nnz_max = 0;
+  /// Size and entries of the largest matrix the sparse LU factorised (the Schur complement with schur_lu.hpp).
+  long lu_matrix_size_max = 0, lu_matrix_nnz_max = 0;
   Timers& operator+=(const Timers& o) {
     rhs += o.rhs, jacobian += o.jacobian, klu_setup += o.klu_setup, klu_solve += o.klu_solve, roots += o.roots;
     events += o.events, klu_factorizations += o.klu_factorizations;
     klu_lu_nnz_max = std::max(klu_lu_nnz_max, o.klu_lu_nnz_max);
     klu_offdiagonal_nnz_max = std::max(klu_offdiagonal_nnz_max, o.klu_offdiagonal_nnz_max);
+    lu_matrix_size_max = std::max(lu_matrix_size_max, o.lu_matrix_size_max);
+    lu_matrix_nnz_max = std::max(lu_matrix_nnz_max, o.lu_matrix_nnz_max);
     return *this;
   }
 };

@@ -8,8 +8,9 @@
 // are printed, not asserted. UMFPACK's own behaviour as a SUNLinearSolver: a refactorisation with new values reuses
 // the symbolic analysis and solves the new system; a matrix of another pattern is analysed afresh; x may be b; a
 // singular matrix is a recoverable setup failure (SUNLS_LUFACT_FAIL, as KLU's). The automatic choices
-// (chooseSparseLu): package auto is UMFPACK from kUmfpackAutoEquations equations on, KLU below (and KLU when the
-// ordering is KLU-only); ordering auto is METIS from there on, AMD below; explicit choices are kept.
+// (chooseSparseLu, on the equations of the factorised matrix): package auto is UMFPACK from kUmfpackAutoEquations
+// equations on, KLU below (and KLU when the ordering is KLU-only); ordering auto is METIS from kMetisAutoEquations
+// on, AMD below; explicit choices are kept.
 // KLU's refactorisation policy (makeKlu): on the grid matrix with its columns scaled by 1e-12..1e12 (a condition
 // number that SUNDIALS' own KLU setup answers with a fresh factorisation at every setup, checked as a
 // precondition) a second setup with new values keeps the pivots and still gives the unscaled system's solution to
@@ -283,11 +284,14 @@ TEST(KluSetup, FactorisesAfreshWhenTheKeptPivotBreaksDown) {
 }
 
 TEST(SparseLuChoice, AutomaticPackageAndOrderingBySize) {
-  const long small = kUmfpackAutoEquations - 1, large = kUmfpackAutoEquations;
+  static_assert(kUmfpackAutoEquations < kMetisAutoEquations);
+  const long small = kUmfpackAutoEquations - 1, large = kMetisAutoEquations;
   const auto is = [](const SparseLu& lu, const char* package, const char* ordering) {
     return lu.package == package && lu.ordering == ordering;
   };
   EXPECT_TRUE(is(chooseSparseLu("auto", "auto", small), "klu", "amd"));
+  EXPECT_TRUE(is(chooseSparseLu("auto", "auto", kUmfpackAutoEquations), "umfpack", "amd"));
+  EXPECT_TRUE(is(chooseSparseLu("auto", "auto", kMetisAutoEquations - 1), "umfpack", "amd"));
   EXPECT_TRUE(is(chooseSparseLu("auto", "auto", large), "umfpack", "metis"));
   EXPECT_TRUE(is(chooseSparseLu("auto", "amd", large), "umfpack", "amd"));
   EXPECT_TRUE(is(chooseSparseLu("auto", "colamd", large), "klu", "colamd"));  // a KLU-only ordering keeps KLU

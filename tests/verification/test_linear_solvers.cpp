@@ -76,7 +76,7 @@ TEST(LinearSolvers, UmfpackMatchesKlu) {
     EXPECT_LT(d, 1e-3) << ls;
     EXPECT_GT(u.timers.klu_lu_nnz_max, 0) << ls;  // UMFPACK's factor size is booked like KLU's
   }
-  // auto: below kUmfpackAutoEquations equations, KLU
+  // auto: KLU below kUmfpackAutoEquations equations of the factorised matrix (the pyramid's Schur complement)
   EXPECT_EQ(runWith("klu").sparse_lu.package, "klu");
 }
 

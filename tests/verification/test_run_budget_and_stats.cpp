@@ -3,8 +3,11 @@
 //    the off-diagonal blocks of its block-triangular form), "memory" (peak RSS of the process, bytes),
 //    time_s.cpu_user / cpu_system, the relaxations' time_s.relaxation_factorization / relaxation_solve and
 //    integrator_counters.linear_convergence_failures (none without GMRES) exist and
-//    are plausible: the factor holds at least every entry of the matrix it factorises (J - c I on the Jacobian's
-//    pattern, so L + U + off-diagonal >= nnz(J)), on the KLU path and on the KLU-preconditioned GMRES path; the RSS
+//    are plausible: the factor holds at least every entry of the matrix it factorises (klu_factor's
+//    factorised_matrix_nnz: the Schur complement of the Newton matrix on the fast components, schur_lu.hpp, of
+//    fewer equations than the system and at most nnz(J) entries; without solver.schur_reduction J - c I on the
+//    Jacobian's pattern itself), on the KLU path (with and without the reduction) and on the KLU-preconditioned
+//    GMRES path; the RSS
 //    and CPU time are positive; the relaxations' LU time is booked iff they factorised and lies within the wall
 //    time; steps.csv's wall time never decreases;
 //  - the wall-time budget (runCase's wall_time_limit_s, `ibond run --wall-time-limit-s`): a budget that is spent
@@ -30,7 +33,19 @@ void expectPlausibleStats(const CaseRun& run) {
   const long nnz = s["jacobian_nnz"].get<long>();
   const long lu = s["klu_factor"]["lu_nnz_max"].get<long>(), off = s["klu_factor"]["offdiagonal_nnz_max"].get<long>();
   EXPECT_GT(s["time_s"]["integrator_klu_factorizations"].get<long>(), 0);
-  EXPECT_GE(lu + off, nnz) << "L+U " << lu << ", off-diagonal " << off << ", nnz(J) " << nnz;
+  // The factorised matrix: the Newton matrix, or (schur_reduction) its Schur complement on the fast components.
+  const long fnnz = s["klu_factor"]["factorised_matrix_nnz"].get<long>();
+  const long fn = s["klu_factor"]["factorised_equations"].get<long>();
+  EXPECT_GE(lu + off, fnnz) << "L+U " << lu << ", off-diagonal " << off << ", nnz of the factorised matrix " << fnnz;
+  if (run.c.solver.schur_reduction) {
+    EXPECT_LT(fn, run.sys->size());
+    EXPECT_GE(fn, run.sys->fastComponents());
+  } else {
+    EXPECT_EQ(fn, run.sys->size());
+    EXPECT_EQ(fnnz, nnz);
+  }
+  EXPECT_LE(fnnz, nnz);
+  EXPECT_GT(fnnz, 0);
   EXPECT_GE(off, 0);
   EXPECT_NEAR(s["klu_factor"]["fill_over_jacobian_nnz"].get<double>(), double(lu + off) / double(nnz), 1e-12);
   EXPECT_GT(s["memory"]["peak_rss_bytes"].get<long long>(), 0);
@@ -61,6 +76,13 @@ void expectPlausibleStats(const CaseRun& run) {
 
 TEST(RunStats, KluFactorMemoryAndCpuKeysOnTheKluPath) {
   const CaseRun run = runCase(readCase(kSmall, {{"solver.linear_solver", std::string("klu"), "test"}}), true);
+  expectPlausibleStats(run);
+}
+
+TEST(RunStats, KluFactorOfTheWholeNewtonMatrixWithoutTheSchurReduction) {
+  const CaseRun run = runCase(readCase(kSmall, {{"solver.linear_solver", std::string("klu"), "test"},
+                                                {"solver.schur_reduction", std::string("false"), "test"}}),
+                              true);
   expectPlausibleStats(run);
 }
 

@@ -1,0 +1,166 @@
+// The Schur-reduced Newton solve (src/solver/schur_lu.hpp) against the sparse LU of the whole Newton matrix:
+//  - on the N = 150 scaling-template agglomerate (the default case's: Maxwell bonds, 6 internal variables per
+//    bond) at its start state, in the quasi-static mode with IDAS' matrix M = J - c_j I (c_j = 1e4 1/s: order 1
+//    at h = 1e-4 s) and in the inertial mode with CVODES' M = I - gamma J (gamma = 1e-8 s): for a random right-hand
+//    side, the solution through S (with KLU and with UMFPACK under it) has a normwise backward error
+//    |b - M x|_inf / (|M|_inf |x|_inf + |b|_inf) below 1e-12 on the FULL matrix (a backward-stable LU gives a few
+//    1e-16), and agrees with KLU's solve of M itself to 1e-8 of |x|_inf; S has ns equations and the entries of
+//    A's block (the bond products add none); the right-hand side vector may be the solution vector;
+//  - schurApplies: true for Maxwell bonds, false without internal variables (elastic bonds) and for Burgers
+//    bonds (two coupled internal variables per mode: a W that is not diagonal) — there the integrators factorise
+//    the whole matrix;
+//  - a zero W_kk makes the setup fail recoverably (SUNLS_LUFACT_FAIL), as a zero pivot does.
+#include <gtest/gtest.h>
+
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include <algorithm>
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <random>
+#include <vector>
+
+#include "../scaling_template_case.hpp"
+#include "io/agglomerate_input.hpp"
+#include "io/setup.hpp"
+#include "solver/schur_lu.hpp"
+#include "solver/system.hpp"
+
+namespace ibond {
+namespace {
+
+struct NewtonSystem {
+  Case c;
+  Agglomerate a;
+  std::unique_ptr<System> sys;
+};
+
+NewtonSystem makeSystem(std::vector<CaseOverride> o) {
+  const Case base = scalingTemplateCase(150, "test");
+  std::vector<CaseOverride> all = base.overrides;
+  all.insert(all.end(), o.begin(), o.end());
+  NewtonSystem s{readCase(base.file, all), {}, nullptr};
+  s.a = loadAgglomerate(s.c);
+  const ibond::Setup setup = makeSetup(s.c, s.a);
+  s.sys = std::make_unique<System>(s.a, setup.config);
+  const Segment& first = setup.segments.front();
+  s.sys->plate() = {first.t_start, first.d_start, first.v};
+  return s;
+}
+
+/// M = diag_scale * (alpha I + beta J) on J's pattern, at the start state.
+MatrixPtr newtonMatrix(System& sys, double alpha, double beta, SUNContext ctx) {
+  std::vector<double> y(sys.size());
+  sys.initialState(y.data());
+  std::vector<double> jac(sys.pattern().nnz());
+  sys.jacobian(0.0, y.data(), jac.data());
+  MatrixPtr M = makeSparseMatrix(sys.pattern(), ctx);
+  double* v = SUNSparseMatrix_Data(M.get());
+  const auto diag = sys.pattern().diagonalSlots();
+  for (std::size_t k = 0; k < jac.size(); ++k) v[k] = beta * jac[k];
+  for (Index d : diag) v[d] += alpha;
+  return M;
+}
+
+double backwardError(SUNMatrix M, const std::vector<double>& x, const std::vector<double>& b) {
+  const Index n = SUNSparseMatrix_Columns(M);
+  const sunindextype* cp = SUNSparseMatrix_IndexPointers(M);
+  const sunindextype* ri = SUNSparseMatrix_IndexValues(M);
+  const double* v = SUNSparseMatrix_Data(M);
+  std::vector<double> r(b), rowsum(n, 0.0);
+  for (Index c = 0; c < n; ++c)
+    for (Index k = cp[c]; k < cp[c + 1]; ++k) r[ri[k]] -= v[k] * x[c], rowsum[ri[k]] += std::abs(v[k]);
+  const auto inf = [](const std::vector<double>& u) {
+    double m = 0;
+    for (double e : u) m = std::max(m, std::abs(e));
+    return m;
+  };
+  return inf(r) / (inf(rowsum) * inf(x) + inf(b));
+}
+
+void expectSchurSolvesTheFullSystem(System& sys, double alpha, double beta) {
+  ContextPtr ctx = makeContext();
+  const Index n = sys.size(), ns = sys.fastComponents();
+  ASSERT_TRUE(schurApplies(sys.pattern(), ns));
+  MatrixPtr M = newtonMatrix(sys, alpha, beta, ctx.get());
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> b(n);
+  for (double& e : b) e = u(rng);
+  VectorPtr xv = makeVector(n, ctx.get()), bv = makeVector(n, ctx.get());
+  std::copy(b.begin(), b.end(), N_VGetArrayPointer(bv.get()));
+  // the reference: KLU on the whole matrix
+  LinSolPtr full = makeSparseLu(xv.get(), M.get(), {"klu", "amd"}, ctx.get());
+  ASSERT_EQ(SUNLinSolInitialize(full.get()), 0);
+  ASSERT_EQ(SUNLinSolSetup(full.get(), M.get()), 0);
+  ASSERT_EQ(SUNLinSolSolve(full.get(), M.get(), xv.get(), bv.get(), 0.0), 0);
+  const double* xr = N_VGetArrayPointer(xv.get());
+  const std::vector<double> xref(xr, xr + n);
+  double xmax = 0;
+  for (double e : xref) xmax = std::max(xmax, std::abs(e));
+  for (const SparseLu lu : {SparseLu{"klu", "amd"}, SparseLu{"umfpack", "metis"}}) {
+    LinSolPtr schur = makeSchurLu(M.get(), ns, lu, ctx.get());
+    ASSERT_EQ(SUNLinSolInitialize(schur.get()), 0);
+    ASSERT_EQ(SUNLinSolSetup(schur.get(), M.get()), 0) << lu.package;
+    const SUNMatrix S = schurReducedMatrix(schur.get());
+    ASSERT_NE(S, nullptr);
+    EXPECT_EQ(SUNSparseMatrix_Columns(S), ns);
+    Index block_nnz = 0;  // entries of A, the fast block of M
+    for (Index c = 0; c < ns; ++c)
+      for (Index k = sys.pattern().colPtr()[c]; k < sys.pattern().colPtr()[c + 1]; ++k) block_nnz += sys.pattern().rowIdx()[k] < ns;
+    EXPECT_EQ(SUNSparseMatrix_IndexPointers(S)[ns], block_nnz);
+    // in place: x and b the same vector
+    std::copy(b.begin(), b.end(), N_VGetArrayPointer(xv.get()));
+    ASSERT_EQ(SUNLinSolSolve(schur.get(), M.get(), xv.get(), xv.get(), 0.0), 0) << lu.package;
+    const double* xs = N_VGetArrayPointer(xv.get());
+    const std::vector<double> x(xs, xs + n);
+    const double be = backwardError(M.get(), x, b);
+    double dmax = 0;
+    for (Index k = 0; k < n; ++k) dmax = std::max(dmax, std::abs(x[k] - xref[k]));
+    std::cout << "[schur " << lu.package << "] n = " << n << ", ns = " << ns << ", backward error " << be
+              << ", |x - x_full|_inf / |x|_inf = " << dmax / xmax << "\n";
+    EXPECT_LT(be, 1e-12) << lu.package;
+    EXPECT_LT(dmax, 1e-8 * xmax) << lu.package;
+  }
+}
+
+TEST(SchurLu, SolvesTheQuasiStaticNewtonSystem) {
+  NewtonSystem s = makeSystem({});
+  ASSERT_EQ(s.sys->size() - s.sys->fastComponents(), 6 * Index(s.sys->numBonds()));
+  expectSchurSolvesTheFullSystem(*s.sys, -1e4, 1.0);  // IDAS: J - c_j I
+}
+
+TEST(SchurLu, SolvesTheInertialNewtonSystem) {
+  NewtonSystem s = makeSystem({{"solver.mode", std::string("inertial"), "test"}});
+  expectSchurSolvesTheFullSystem(*s.sys, 1.0, -1e-8);  // CVODES: I - gamma J
+}
+
+TEST(SchurLu, AppliesOnlyToADiagonalInternalBlock) {
+  NewtonSystem maxwell = makeSystem({});
+  EXPECT_TRUE(schurApplies(maxwell.sys->pattern(), maxwell.sys->fastComponents()));
+  NewtonSystem elastic = makeSystem({{"bond.model", std::string("elastic"), "test"}});
+  EXPECT_EQ(elastic.sys->fastComponents(), elastic.sys->size());
+  EXPECT_FALSE(schurApplies(elastic.sys->pattern(), elastic.sys->fastComponents()));
+  NewtonSystem burgers = makeSystem({{"bond.model", std::string("burgers"), "test"}});
+  EXPECT_LT(burgers.sys->fastComponents(), burgers.sys->size());
+  EXPECT_FALSE(schurApplies(burgers.sys->pattern(), burgers.sys->fastComponents()));
+  ContextPtr ctx = makeContext();
+  MatrixPtr M = newtonMatrix(*burgers.sys, -1e4, 1.0, ctx.get());
+  EXPECT_THROW(makeSchurLu(M.get(), burgers.sys->fastComponents(), {"klu", "amd"}, ctx.get()), SolverError);
+}
+
+TEST(SchurLu, AZeroInternalDiagonalIsARecoverableFailure) {
+  NewtonSystem s = makeSystem({});
+  ContextPtr ctx = makeContext();
+  MatrixPtr M = newtonMatrix(*s.sys, -1e4, 1.0, ctx.get());
+  const Index ns = s.sys->fastComponents();
+  LinSolPtr schur = makeSchurLu(M.get(), ns, {"klu", "amd"}, ctx.get());
+  ASSERT_EQ(SUNLinSolInitialize(schur.get()), 0);
+  ASSERT_EQ(SUNLinSolSetup(schur.get(), M.get()), 0);
+  SUNSparseMatrix_Data(M.get())[s.sys->pattern().diagonalSlots()[ns + 3]] = 0.0;
+  EXPECT_EQ(SUNLinSolSetup(schur.get(), M.get()), SUNLS_LUFACT_FAIL);
+}
+
+}  // namespace
+}  // namespace ibond
