@@ -17,6 +17,7 @@ find_package(CLI11 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(GTest REQUIRED)
+find_package(Threads REQUIRED)
 find_path(KLU_INCLUDE_DIR klu.h PATH_SUFFIXES suitesparse REQUIRED)
 find_library(KLU_LIBRARY klu REQUIRED)
 find_library(CHOLMOD_LIBRARY cholmod REQUIRED)  # METIS nested dissection for KLU (klu_ordering = "metis")
@@ -32,7 +33,8 @@ target_include_directories(ibond_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CM
 target_link_libraries(ibond_lib PUBLIC
   Eigen3::Eigen
   SUNDIALS::cvodes_shared SUNDIALS::idas_shared SUNDIALS::sunlinsolklu_shared SUNDIALS::sunmatrixsparse_shared SUNDIALS::nvecserial_shared
-  ${KLU_LIBRARY} ${CHOLMOD_LIBRARY} ${UMFPACK_LIBRARY} ${NLOPT_LIBRARY} tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt)
+  ${KLU_LIBRARY} ${CHOLMOD_LIBRARY} ${UMFPACK_LIBRARY} ${NLOPT_LIBRARY} tomlplusplus::tomlplusplus nlohmann_json::nlohmann_json fmt::fmt
+  Threads::Threads)
 
 file(GLOB IBOND_CLI_SOURCES CONFIGURE_DEPENDS src/cli/*.cpp)
 add_executable(ibond ${IBOND_CLI_SOURCES})

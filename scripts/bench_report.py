@@ -427,7 +427,10 @@ def targets(res):
              "AMG in 80 / 182 / 450 iterations at N = 150 / 10^3 / 10^4, at N = 10^4 4.7x one UMFPACK "
              "factorisation; SuperLU's ILUTP: at N = 150 7 iterations but L+U 1.75x the full LU's, unstable at "
              "N = 10^3 (README 'Linear algebra'; the kernels variant gives this run's figures)"),
-            ("threads for RHS / Jacobian assembly", "not tried (single-threaded)")):
+            ("threads for RHS / Jacobian assembly",
+             "implemented for the Jacobian's bond loop (solver.assembly_threads, default 2): measured on 2026-12-23 "
+             "10.1 ms instead of 14.6 ms per assembly at N = 1000, 1.33 instead of 1.75 ms on the default case; the "
+             "right-hand side, 30x cheaper, on one thread (README 'Linear algebra')")):
         T.append({"target": f"factorisation floor: {what}", "benchmark": None, "reached": None, "state": st,
                   "figure": ""})
     for t in T:

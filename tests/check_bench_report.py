@@ -159,10 +159,10 @@ def main():
     for k, v in want.items():
         if states.get(k) != v:
             problems.append(f"target '{k}': {states.get(k)}, expected {v}")
-    if not any(t["state"].startswith("measured, not adopted") and "Schur" in t["target"] for t in res["targets"]):
-        problems.append("the Schur reduction not listed as measured, not adopted")
-    if not any(t["state"].startswith("not tried") and "threads" in t["target"] for t in res["targets"]):
-        problems.append("threaded assembly not listed as not tried")
+    if not any(t["state"].startswith("implemented") and "Schur" in t["target"] for t in res["targets"]):
+        problems.append("the Schur reduction not listed as implemented")
+    if not any(t["state"].startswith("implemented") and "threads" in t["target"] for t in res["targets"]):
+        problems.append("threaded assembly not listed as implemented")
     for s in ("**extrapolated**", "**derived**", "short variant", "taken under load", "## Targets (issue 5)",
               "## Kernels (Google Benchmark"):
         if s not in md:

@@ -127,6 +127,7 @@ std::vector<Field> solverFields(SolverInput& s) {
       choice<std::string>("linear_solver", {{"auto", "auto"}, {"klu", "klu"}, {"gmres", "gmres"}}, s.linear_solver),
       choice<std::string>("sparse_lu", {{"auto", "auto"}, {"klu", "klu"}, {"umfpack", "umfpack"}}, s.sparse_lu),
       boolean("schur_reduction", s.schur_reduction),
+      integer("assembly_threads", closed(1, 8), s.assembly_threads),
       real("neighbour_skin_ratio", "1", leftOpen(0, 100), s.neighbour_skin_ratio),
       integer("max_steps", closed(1, 1e12), s.max_steps),
       real("explicit_safety_factor", "1", leftOpen(0, 2), s.explicit_safety_factor),

@@ -134,6 +134,8 @@ struct SolverInput {
   /// The integrators' Newton systems with the Maxwell variables eliminated (Schur complement, solver/schur_lu.hpp)
   /// before that sparse LU, where their block is diagonal; false: the whole matrix is factorised
   bool schur_reduction = true;
+  /// Threads of the Jacobian assembly's bond loop (System::jacobian), 1-8
+  int assembly_threads = 2;
   SparseLu sparseLu(long equations) const { return chooseSparseLu(sparse_lu, klu_ordering, equations); }
   /// klu (direct) | gmres (KLU-preconditioned GMRES with the factorisation kept; IDAS and CVODES) | auto (gmres from
   /// kGmresAutoEquations equations on under IDAS, klu otherwise)

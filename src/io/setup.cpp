@@ -30,6 +30,7 @@ Setup makeSetup(const Case& c, const Agglomerate& a) {
   cfg.plate = c.plate;
   cfg.plate_z0_m = z.top + c.plate.initial_gap_m;
   cfg.neighbour_skin_ratio = c.solver.neighbour_skin_ratio;
+  cfg.assembly_threads = c.solver.assembly_threads;
   {  // a new pair interacts from the dmt tail range on: the skin must reach beyond it (system_neighbours.cpp)
     const ModelParams& m = c.contact;
     const double range = m.model == "dmt" && m["vdw_cutoff_distance_m"] > 0 && std::isfinite(m["vdw_range_m"])

@@ -1,5 +1,6 @@
 // Newton systems through the Schur complement of the internal variables (see schur_lu.hpp). The ops are C
-// callbacks: nothing here lets an exception through (allocation failures become SUNLS_MEM_FAIL).
+// callbacks: they neither allocate nor throw (every workspace is made by makeSchurLu), and pass the inner sparse
+// LU's flags on.
 #include "solver/schur_lu.hpp"
 
 #include <sunmatrix/sunmatrix_sparse.h>

@@ -63,6 +63,9 @@ struct SystemConfig {
   /// (system_neighbours.cpp). > 0 and finite (the constructor throws std::invalid_argument otherwise).
   double neighbour_skin_ratio = 0.5;
   bool walls = true;                   ///< pin and plate present
+  /// Threads of the Jacobian's bond loop (System::jacobian; solver.assembly_threads): bonds split in equal ranges,
+  /// each thread's blocks summed into the result in a fixed order (the same run with the same count). >= 1.
+  int assembly_threads = 1;
   /// Machine compliance C_m [m/N] of the pin / load-cell stack ([rig] compliance_m_per_N); 0: rigid (no rig state).
   /// Quasi-static mode, hertz contacts only (the constructor throws std::invalid_argument otherwise).
   double rig_compliance_m_per_N = 0;
@@ -349,6 +352,9 @@ class System {
   double frictionRoot(const RootId& r, double t, const double* y) const;
   /// Row scaling of particle p's (F, T) rows into its state rows (QS: 1/c, 1/2 W(g)/c_r; inertial 1/m, 1/I).
   Eigen::Matrix<double, 6, 6> rowScale(int p, const double* y) const;
+  /// The Jacobian blocks of the intact bonds in [b0, b1) added into vals, their loads into F, T (per particle):
+  /// jacobian()'s bond loop, one thread's share of it (reads the system only).
+  void bondJacobian(int b0, int b1, const double* y, double* vals, Vec3* F, Vec3* T, bool freeze_internal) const;
   void resetLoads();
   template <class Tally>
   void accumulateLoads(double t, const double* y, double* ydot, Tally& tally);
@@ -445,6 +451,9 @@ class System {
   std::vector<Mat3> Iref_, Iinv_;
   // scratch
   std::vector<Vec3> F_, T_;
+  int assembly_threads_ = 1;
+  std::vector<std::vector<double>> thread_vals_;      // per extra thread of the bond loop: its Jacobian values
+  std::vector<std::vector<Vec3>> thread_F_, thread_T_;  // and its loads
 };
 
 /// Removes the loose, unloaded particles of sys at state y (System::looseUnloadedParticles; the rattlers of a

@@ -88,6 +88,8 @@ System::System(const Agglomerate& a, const SystemConfig& cfg)
 
   // Sphere–sphere contact candidates: every bonded pair (active once broken), then the neighbour list of the
   // unbonded pairs with surface gap < skin (system_neighbours.cpp; rebuilt at the NeighbourRebuild root).
+  if (cfg.assembly_threads < 1) throw std::invalid_argument("SystemConfig::assembly_threads: must be >= 1");
+  assembly_threads_ = cfg.assembly_threads;
   if (!(cfg.neighbour_skin_ratio > 0) || !std::isfinite(cfg.neighbour_skin_ratio))
     throw std::invalid_argument("SystemConfig::neighbour_skin_ratio: must be > 0 and finite");
   double rsum = 0;

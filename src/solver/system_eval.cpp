@@ -2,6 +2,10 @@
 // (equations in system.hpp; force laws in models/).
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <system_error>
+#include <thread>
+#include <vector>
 
 #include "models/rigid_body.hpp"
 #include "models/rotation.hpp"
@@ -219,20 +223,20 @@ void System::addBackgroundFlowJacobian(double t, double* values, double sign) co
     if (!isPrescribed(p)) values[diag_slots_[Index(p) * D_ + 2] + 2] += rate;
 }
 
-void System::jacobian(double t, const double* y, double* vals, bool freeze_internal) {
+namespace {
+/// The bond loop of System::jacobian takes a second thread from this many intact-or-not bonds per thread on (a
+/// bond's blocks cost ~4 us at N = 1 000, a thread's start and the summing of its buffer ~0.1 ms there).
+constexpr int kMinBondsPerThread = 100;
+}  // namespace
+
+void System::bondJacobian(int b0, int b1, const double* y, double* vals, Vec3* F, Vec3* T,
+                          bool freeze_internal) const {
   using AD12 = AD<12>;
-  using AD6 = AD<6>;
-  using AD3 = AD<3>;
   const bool inertial = D_ == 12;
   const int rowOff = inertial ? 6 : 0;  // rows of the force/torque balance: dx/dt, dg/dt (QS) or dv/dt, dw/dt
-  const int np = numParticles();
-  std::fill(vals, vals + pattern_.nnz(), 0.0);
-  resetLoads();  // the totals are needed by the own terms below
-
   auto vel = [&](int p) { return Map3(y + Index(p) * D_ + 6); };
   auto omg = [&](int p) { return Map3(y + Index(p) * D_ + 9); };
-
-  for (int b = 0; b < numBonds(); ++b) {
+  for (int b = b0; b < b1; ++b) {
     if (!alive_[b]) continue;
     const int ends[2] = {bi_[b], bj_[b]};
     const double *yi = y + Index(ends[0]) * D_, *yj = y + Index(ends[1]) * D_;
@@ -251,7 +255,7 @@ void System::jacobian(double t, const double* y, double* vals, bool freeze_inter
     for (int r = 0; r < 6; ++r)
       for (int c = 0; c < 12; ++c) Bv(r, c) = kin.B(r, c).value();
     for (int a = 0; a < 2; ++a) {
-      for (int k = 0; k < 3; ++k) F_[ends[a]][k] += Q[6 * a + k].value(), T_[ends[a]][k] += Q[6 * a + 3 + k].value();
+      for (int k = 0; k < 3; ++k) F[ends[a]][k] += Q[6 * a + k].value(), T[ends[a]][k] += Q[6 * a + 3 + k].value();
     }
     // dQ/dw_k = -B^T df/dw_k = B^T a_m e_m for mode m = k % 6 (springForceWeights)
     const Eigen::Matrix<double, 12, 6> dQdw = Bv.transpose() * springForceWeights(law).asDiagonal();
@@ -291,6 +295,56 @@ void System::jacobian(double t, const double* y, double* vals, bool freeze_inter
       }
       int q = 0;
       for (const InternalEntry& e : internalCouplings(law.model)) vals[s[slotWOff(q++)]] += P.dw(e.row, e.col);
+    }
+  }
+}
+
+void System::jacobian(double t, const double* y, double* vals, bool freeze_internal) {
+  using AD6 = AD<6>;
+  using AD3 = AD<3>;
+  const bool inertial = D_ == 12;
+  const int rowOff = inertial ? 6 : 0;  // rows of the force/torque balance: dx/dt, dg/dt (QS) or dv/dt, dw/dt
+  const int np = numParticles();
+  std::fill(vals, vals + pattern_.nnz(), 0.0);
+  resetLoads();  // the totals are needed by the own terms below
+
+  auto vel = [&](int p) { return Map3(y + Index(p) * D_ + 6); };
+  auto omg = [&](int p) { return Map3(y + Index(p) * D_ + 9); };
+
+  // Bonds: 12 x 12 blocks on (i, j) and their internal variables; in assembly_threads_ equal ranges, each extra
+  // thread into its own buffers, summed in thread order afterwards (deterministic for a given thread count).
+  {
+    const int nb = numBonds();
+    const int nt = std::clamp(nb / kMinBondsPerThread, 1, assembly_threads_);
+    if (nt == 1) {
+      bondJacobian(0, nb, y, vals, F_.data(), T_.data(), freeze_internal);
+    } else {
+      thread_vals_.resize(nt - 1), thread_F_.resize(nt - 1), thread_T_.resize(nt - 1);
+      const auto range = [&](int k) { return int(std::int64_t(nb) * k / nt); };
+      const auto share = [&, y, freeze_internal](int k) {  // range k into buffers k - 1 (no allocation after the first)
+        std::vector<double>& v = thread_vals_[k - 1];
+        std::vector<Vec3>& F = thread_F_[k - 1];
+        std::vector<Vec3>& T = thread_T_[k - 1];
+        v.assign(pattern_.nnz(), 0.0);
+        F.assign(F_.size(), Vec3::Zero());
+        T.assign(T_.size(), Vec3::Zero());
+        bondJacobian(range(k), range(k + 1), y, v.data(), F.data(), T.data(), freeze_internal);
+      };
+      std::vector<std::thread> pool;
+      for (int k = 1; k < nt; ++k) {
+        try {
+          pool.emplace_back(share, k);
+        } catch (const std::system_error&) {  // no thread to be had: this one does the share
+          share(k);
+        }
+      }
+      bondJacobian(0, range(1), y, vals, F_.data(), T_.data(), freeze_internal);
+      for (std::thread& th : pool) th.join();
+      for (int k = 0; k + 1 < nt; ++k) {
+        const std::vector<double>& v = thread_vals_[k];
+        for (Index e = 0; e < pattern_.nnz(); ++e) vals[e] += v[e];
+        for (std::size_t p = 0; p < F_.size(); ++p) F_[p] += thread_F_[k][p], T_[p] += thread_T_[k][p];
+      }
     }
   }
 
