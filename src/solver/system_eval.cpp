@@ -224,7 +224,7 @@ void System::addBackgroundFlowJacobian(double t, double* values, double sign) co
 }
 
 namespace {
-/// The bond loop of System::jacobian takes a second thread from this many intact-or-not bonds per thread on (a
+/// The bond loop of System::jacobian takes a second thread from this many bonds per thread on (broken ones count; a
 /// bond's blocks cost ~4 us at N = 1 000, a thread's start and the summing of its buffer ~0.1 ms there).
 constexpr int kMinBondsPerThread = 100;
 }  // namespace
