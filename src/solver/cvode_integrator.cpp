@@ -8,18 +8,15 @@
 //                      since. Measured on cases/explicit_comparison.toml (inertial, 936 equations; README "Linear
 //                      algebra"): the KLU setups were ~2/3 of the run, one per 3.8 steps.
 #include <cvodes/cvodes.h>
-#include <sunlinsol/sunlinsol_spgmr.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include "solver/integrator.hpp"
-#include "solver/schur_lu.hpp"
 
 namespace ibond {
 namespace {
 
 /// krylov: the preconditioner is kept while gamma stays within this factor of its gamma_f.
 constexpr double kKeepRatio = 10.0;
-constexpr int kKrylovDim = 20;  ///< krylov: GMRES Krylov subspace dimension
 
 class CvodeIntegrator final : public Integrator {
  public:
@@ -42,14 +39,9 @@ class CvodeIntegrator final : public Integrator {
     call(CVodeSetMaxOrd(mem_, opt_.max_order), "CVodeSetMaxOrd");
     call(CVodeSetMaxNumSteps(mem_, opt_.max_steps), "CVodeSetMaxNumSteps");
     if (opt_.max_step > 0) call(CVodeSetMaxStep(mem_, opt_.max_step), "CVodeSetMaxStep");
-    A_ = makeSparseMatrix(pattern_, ctx_.get());
-    ls_ = makeTimedSolver(makeNewtonLu(y_.get(), A_.get(), opt_.schur_from, opt_.sparse_lu, ctx_.get()), &timers_,
-                          ctx_.get());
+    createLinearSolvers(y_.get());
     if (opt_.krylov) {
       diag_ = pattern_.diagonalSlots();
-      call(SUNLinSolInitialize(ls_.get()), "SUNLinSolInitialize (KLU preconditioner)");
-      gmres_.reset(SUNLinSol_SPGMR(y_.get(), SUN_PREC_LEFT, kKrylovDim, ctx_.get()));
-      if (!gmres_) throw SolverError("SUNLinSol_SPGMR failed");
       call(CVodeSetLinearSolver(mem_, gmres_.get(), nullptr), "CVodeSetLinearSolver (SPGMR)");
       call(CVodeSetPreconditioner(mem_, psetupC, psolveC), "CVodeSetPreconditioner");
     } else {
@@ -214,8 +206,6 @@ class CvodeIntegrator final : public Integrator {
   }
 
   VectorPtr y_, q_, atol_;
-  MatrixPtr A_;
-  LinSolPtr ls_, gmres_;
   void* mem_ = nullptr;
   // krylov: the kept preconditioner (KLU factorisation of A_ = I - gamma_f J)
   std::vector<Index> diag_;  // CSC position of the diagonal entry of each column

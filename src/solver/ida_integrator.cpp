@@ -16,14 +16,12 @@
 //                      so GMRES converges in a few iterations, each a sparse residual and a KLU solve.
 //                      (solver.linear_solver = auto chooses between them by size: simulation.cpp.)
 #include <idas/idas.h>
-#include <sunlinsol/sunlinsol_spgmr.h>
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include <algorithm>
 #include <cmath>
 
 #include "solver/integrator.hpp"
-#include "solver/schur_lu.hpp"
 
 namespace ibond {
 namespace {
@@ -37,7 +35,6 @@ constexpr double kKeepRatio = 100.0;
 /// (evaluated once 3 Newton iterations have been made on it); a stale preconditioner (a topology change since, many
 /// contacts made) is refactored rather than paid for in KLU solves.
 constexpr double kSlowKrylovPerNewton = 4.0;
-constexpr int kKrylovDim = 20;      ///< krylov: GMRES Krylov subspace dimension
 
 class IdaIntegrator final : public Integrator {
  public:
@@ -67,13 +64,8 @@ class IdaIntegrator final : public Integrator {
       call(IDASetId(mem_, id_.get()), "IDASetId");
       call(IDASetSuppressAlg(mem_, SUNTRUE), "IDASetSuppressAlg");
     }
-    A_ = makeSparseMatrix(pattern_, ctx_.get());
-    ls_ = makeTimedSolver(makeNewtonLu(y_.get(), A_.get(), opt_.schur_from, opt_.sparse_lu, ctx_.get()), &timers_,
-                          ctx_.get());
+    createLinearSolvers(y_.get());
     if (opt_.krylov) {
-      call(SUNLinSolInitialize(ls_.get()), "SUNLinSolInitialize (KLU preconditioner)");
-      gmres_.reset(SUNLinSol_SPGMR(y_.get(), SUN_PREC_LEFT, kKrylovDim, ctx_.get()));
-      if (!gmres_) throw SolverError("SUNLinSol_SPGMR failed");
       call(IDASetLinearSolver(mem_, gmres_.get(), nullptr), "IDASetLinearSolver (SPGMR)");
       call(IDASetPreconditioner(mem_, psetupC, psolveC), "IDASetPreconditioner");
     } else {
@@ -270,8 +262,6 @@ class IdaIntegrator final : public Integrator {
   std::vector<Index> diag_;    // CSC position of the diagonal entry of each column
   std::vector<double> mask_;   // 1 = in the error test
   VectorPtr y_, yp_, q_, atol_, id_;
-  MatrixPtr A_;
-  LinSolPtr ls_, gmres_;
   void* mem_ = nullptr;
   // krylov: the kept preconditioner (KLU factorisation of A_ = J - c_f I) and the GMRES and Newton iteration
   // counts at it (the slow-GMRES rule)

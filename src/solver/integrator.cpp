@@ -1,7 +1,14 @@
 // The plumbing shared by the CVODES and IDAS wrappers (see integrator.hpp).
 #include "solver/integrator.hpp"
 
+#include <sunlinsol/sunlinsol_spgmr.h>
+
+#include "solver/schur_lu.hpp"
+
 namespace ibond {
+namespace {
+constexpr int kKrylovDim = 20;  ///< krylov: GMRES Krylov subspace dimension (both packages)
+}  // namespace
 
 Integrator::Integrator(const SparsePattern& pattern, Callbacks cb, Options opt)
     : pattern_(pattern), cb_(std::move(cb)), opt_(std::move(opt)), n_(pattern.size()), ctx_(makeContext()) {
@@ -18,6 +25,15 @@ void Integrator::call(int flag, const char* what) const {
     std::rethrow_exception(e);
   }
   check(flag, what, last_message_, flag_name_);
+}
+
+void Integrator::createLinearSolvers(N_Vector y) {
+  A_ = makeSparseMatrix(pattern_, ctx_.get());
+  ls_ = makeTimedSolver(makeNewtonLu(y, A_.get(), opt_.schur_from, opt_.sparse_lu, ctx_.get()), &timers_, ctx_.get());
+  if (!opt_.krylov) return;
+  call(SUNLinSolInitialize(ls_.get()), "SUNLinSolInitialize (KLU preconditioner)");
+  gmres_.reset(SUNLinSol_SPGMR(y, SUN_PREC_LEFT, kKrylovDim, ctx_.get()));
+  if (!gmres_) throw SolverError("SUNLinSol_SPGMR failed");
 }
 
 void Integrator::finishInterval() {

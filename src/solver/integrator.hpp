@@ -116,6 +116,10 @@ class Integrator {
   }
   /// Checks a SUNDIALS flag: re-throws a pending callback exception, or throws SolverError with the message.
   void call(int flag, const char* what) const;
+  /// A_ on the pattern and ls_, the timed direct solver of it (Options sparse_lu, schur_from); with
+  /// Options::krylov also gmres_ (SPGMR, left-preconditioned, vectors like y) and ls_ initialised as its
+  /// preconditioner. The package attaches them (its own SetLinearSolver calls).
+  void createLinearSolvers(N_Vector y);
   void finishInterval();  ///< before a re-initialisation: books the counters of the interval
   /// The packages' getters share their signatures: CVodeGetDky / IDAGetDky (and the Quad variants), and
   /// CVodeGetEstLocalErrors / IDAGetEstLocalErrors, CVodeGetErrWeights / IDAGetErrWeights.
@@ -137,6 +141,9 @@ class Integrator {
   FlagNameFn flag_name_ = nullptr;
   std::vector<double> weighted_;
   VectorPtr ele_, ewt_;  // local error estimates and error weights (weightedErrorsWith)
+  // the Newton matrix and its solvers (createLinearSolvers; after ctx_ and timers_, which outlive them)
+  MatrixPtr A_;
+  LinSolPtr ls_, gmres_;
 
  private:
   IntegratorStats done_;  // counters of finished re-initialisation intervals

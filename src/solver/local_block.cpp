@@ -30,18 +30,9 @@ std::vector<Index> dilateComponents(const SparsePattern& p, Index ns, const std:
 LocalBlock::LocalBlock(const SparsePattern& p, std::vector<Index> comps, SUNContext ctx, Timers* timers)
     : n_(p.size()), comps_(std::move(comps)) {
   const Index m = static_cast<Index>(comps_.size());
-  std::vector<Index> local(p.size(), -1);
-  for (Index a = 0; a < m; ++a) local[comps_[a]] = a;
-  const auto& cp = p.colPtr();
-  const auto& ri = p.rowIdx();
-  std::vector<Index> colptr(m + 1, 0), rows;
-  for (Index a = 0; a < m; ++a) {  // the full pattern's rows are sorted and `local` is monotone: so are these
-    const Index c = comps_[a];
-    for (Index k = cp[c]; k < cp[c + 1]; ++k)
-      if (const Index r = local[ri[k]]; r >= 0) rows.push_back(r), slots_.push_back(k), diag_.push_back(r == a);
-    colptr[a + 1] = static_cast<Index>(rows.size());
-  }
-  const SparsePattern sub(m, std::move(colptr), std::move(rows));
+  const SparsePattern sub = p.principal(comps_, slots_);
+  for (Index a = 0; a < m; ++a)
+    for (Index e = sub.colPtr()[a]; e < sub.colPtr()[a + 1]; ++e) diag_.push_back(sub.rowIdx()[e] == a);
   x_ = makeVector(m, ctx);
   b_ = makeVector(m, ctx);
   A_ = makeSparseMatrix(sub, ctx);

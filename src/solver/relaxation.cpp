@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 
 namespace ibond {
 namespace {
@@ -40,7 +41,11 @@ Relaxer::Relaxer(System& sys, double rtol, std::vector<double> atol, const Spars
       ctx_(makeContext()), energy_merit_(merit == RelaxationMerit::Energy && sys.hasPotential()),
       chord_steps_(chord_steps), krylov_(krylov), local_layers_(local_layers) {
   const Index n = sys.size();
-  buildFastBlock();
+  // The leading ns_ x ns_ block: the fast components come first in the layout (System).
+  std::vector<Index> fast(ns_);
+  std::iota(fast.begin(), fast.end(), Index(0));
+  fast_pattern_ = sys.pattern().principal(fast, fast_slots_);
+  fast_diag_ = fast_pattern_.diagonalSlots();
   x_ = makeVector(ns_, ctx_.get());
   b_ = makeVector(ns_, ctx_.get());
   A_ = makeSparseMatrix(fast_pattern_, ctx_.get());
@@ -81,23 +86,6 @@ Relaxer::Relaxer(System& sys, double rtol, std::vector<double> atol, const Spars
     check(SUNLinSolSetPreconditioner(gmres_.get(), this, nullptr, psolve), "SUNLinSolSetPreconditioner (relaxation)");
     check(SUNLinSolInitialize(gmres_.get()), "SUNLinSolInitialize (relaxation GMRES)");
   }
-}
-
-void Relaxer::buildFastBlock() {
-  // The leading ns_ x ns_ block of the pattern: the fast components come first in the layout (System).
-  const auto& cp = sys_.pattern().colPtr();
-  const auto& ri = sys_.pattern().rowIdx();
-  std::vector<Index> colptr(ns_ + 1, 0), rows;
-  for (Index c = 0; c < ns_; ++c) {
-    for (Index k = cp[c]; k < cp[c + 1] && ri[k] < ns_; ++k) {  // rows sorted: the fast ones first
-      rows.push_back(ri[k]);
-      fast_slots_.push_back(k);
-      if (ri[k] == c) fast_diag_.push_back(static_cast<Index>(rows.size()) - 1);
-    }
-    colptr[c + 1] = static_cast<Index>(rows.size());
-  }
-  if (static_cast<Index>(fast_diag_.size()) != ns_) throw SolverError("relaxation: the pattern lacks a diagonal entry");
-  fast_pattern_ = SparsePattern(ns_, std::move(colptr), std::move(rows));
 }
 
 Relaxer::Relaxer(System& sys, const SolverInput& solver, std::vector<double> atol)

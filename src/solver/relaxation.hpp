@@ -141,8 +141,6 @@ class Relaxer {
   double particleRhs(double t, const double* y, double* f, bool with_flow = false);
   /// jac_ <- the Jacobian of particleRhs (w rows frozen, no background flow); jfast_ <- its fast block.
   void assembleJacobian(double t, const double* y);
-  /// fast_pattern_, fast_slots_, fast_diag_ from the system's pattern (constructor).
-  void buildFastBlock();
 
   System& sys_;
   double rtol_;

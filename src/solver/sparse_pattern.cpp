@@ -32,6 +32,21 @@ bool SparsePattern::has(Index row, Index col) const {
   return std::binary_search(b, e, row);
 }
 
+SparsePattern SparsePattern::principal(const std::vector<Index>& comps, std::vector<Index>& slots) const {
+  const Index m = static_cast<Index>(comps.size());
+  std::vector<Index> local(n_, -1);
+  for (Index a = 0; a < m; ++a) local[comps[a]] = a;
+  std::vector<Index> colptr(m + 1, 0), rows;
+  slots.clear();
+  for (Index a = 0; a < m; ++a) {  // rows here are sorted and `local` is monotone: so are the sub-pattern's
+    const Index c = comps[a];
+    for (Index k = colptr_[c]; k < colptr_[c + 1]; ++k)
+      if (const Index r = local[rows_[k]]; r >= 0) rows.push_back(r), slots.push_back(k);
+    colptr[a + 1] = static_cast<Index>(rows.size());
+  }
+  return SparsePattern(m, std::move(colptr), std::move(rows));
+}
+
 std::vector<Index> SparsePattern::diagonalSlots() const {
   std::vector<Index> d(n_);
   for (Index c = 0; c < n_; ++c) d[c] = slot(c, c);

@@ -27,6 +27,9 @@ class SparsePattern {
   bool has(Index row, Index col) const;
   /// Slot of the diagonal entry of every column (the integrators subtract c_j or add 1 there).
   std::vector<Index> diagonalSlots() const;
+  /// The principal sub-pattern on the components `comps` (sorted, distinct, each < size()): entry (a, b) for every
+  /// entry (comps[a], comps[b]) of this pattern; slots[e] receives the slot here of its entry e.
+  SparsePattern principal(const std::vector<Index>& comps, std::vector<Index>& slots) const;
 
   Index size() const { return n_; }
   Index nnz() const { return static_cast<Index>(rows_.size()); }

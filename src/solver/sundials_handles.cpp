@@ -215,8 +215,9 @@ int tSetup(SUNLinearSolver S, SUNMatrix A) {
   const double t0 = wallClock();
   SUNLinearSolver inner = timed(S)->inner;
   const int r = SUNLinSolSetup(inner, A);
-  const SUNMatrix factorised = schurReducedMatrix(inner) ? schurReducedMatrix(inner) : A;
-  if (SUNLinearSolver reduced = schurInnerSolver(inner)) inner = reduced;  // the factor's size is that of S
+  const SUNMatrix reduced = schurReducedMatrix(inner);
+  const SUNMatrix factorised = reduced ? reduced : A;
+  if (reduced) inner = schurInnerSolver(inner);  // the factor's size is that of S
   Timers& t = *timed(S)->t;
   t.klu_setup += wallClock() - t0;
   ++t.klu_factorizations;

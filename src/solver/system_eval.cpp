@@ -1,6 +1,7 @@
 // Hot paths of the ODE system: right-hand side, analytic Jacobian, root functions, energy rates
 // (equations in system.hpp; force laws in models/).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <system_error>
@@ -227,6 +228,8 @@ namespace {
 /// The bond loop of System::jacobian takes a second thread from this many bonds per thread on (broken ones count; a
 /// bond's blocks cost ~4 us at N = 1 000, a thread's start and the summing of its buffer ~0.1 ms there).
 constexpr int kMinBondsPerThread = 100;
+/// The most threads the bond loop uses (solver.assembly_threads allows 1-8).
+constexpr int kMaxAssemblyThreads = 8;
 }  // namespace
 
 void System::bondJacobian(int b0, int b1, const double* y, double* vals, Vec3* F, Vec3* T,
@@ -315,7 +318,7 @@ void System::jacobian(double t, const double* y, double* vals, bool freeze_inter
   // thread into its own buffers, summed in thread order afterwards (deterministic for a given thread count).
   {
     const int nb = numBonds();
-    const int nt = std::clamp(nb / kMinBondsPerThread, 1, assembly_threads_);
+    const int nt = std::clamp(nb / kMinBondsPerThread, 1, std::min(assembly_threads_, kMaxAssemblyThreads));
     if (nt == 1) {
       bondJacobian(0, nb, y, vals, F_.data(), T_.data(), freeze_internal);
     } else {
@@ -330,16 +333,17 @@ void System::jacobian(double t, const double* y, double* vals, bool freeze_inter
         T.assign(T_.size(), Vec3::Zero());
         bondJacobian(range(k), range(k + 1), y, v.data(), F.data(), T.data(), freeze_internal);
       };
-      std::vector<std::thread> pool;
+      std::array<std::thread, kMaxAssemblyThreads - 1> pool;  // no allocation but the threads' own
       for (int k = 1; k < nt; ++k) {
         try {
-          pool.emplace_back(share, k);
+          pool[k - 1] = std::thread(share, k);
         } catch (const std::system_error&) {  // no thread to be had: this one does the share
           share(k);
         }
       }
       bondJacobian(0, range(1), y, vals, F_.data(), T_.data(), freeze_internal);
-      for (std::thread& th : pool) th.join();
+      for (std::thread& th : pool)
+        if (th.joinable()) th.join();
       for (int k = 0; k + 1 < nt; ++k) {
         const std::vector<double>& v = thread_vals_[k];
         for (Index e = 0; e < pattern_.nnz(); ++e) vals[e] += v[e];
