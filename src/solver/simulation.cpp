@@ -204,26 +204,27 @@ class Runner {
   ///               functions and keeps its preconditioner, the relaxer its factorisation (system_neighbours.cpp);
   ///   Pattern, PatternCompleted: the state is mapped into the new layout and the integrator and relaxer are
   ///               re-created.
-  void rebuildNeighbours(double t) {
+  System::NeighbourChange rebuildNeighbours(double t) {
     rebuild_requested_ = false;
     std::vector<double> y_new;
     const System::NeighbourChange change = sys_.rebuildNeighbours(y_.data(), y_new);
     ++R_.neighbour_rebuilds;
     R_.events.push_back({t, sys_.plate().displacement(t), "neighbour_rebuild", sys_.numPairCandidates(), -1,
                          "pairs", 0, 0, 0});
-    if (change == System::NeighbourChange::Same) return;
+    if (change == System::NeighbourChange::Same) return change;
     R_.pair_candidates_max = std::max<long>(R_.pair_candidates_max, sys_.numPairCandidates());
     if (change == System::NeighbourChange::PatternCompleted) ++R_.neighbour_pattern_completions;
     else ++R_.neighbour_restarts;
     if (change == System::NeighbourChange::Candidates) {
       ++R_.neighbour_patterns_kept;
       integ_->setRoots(sys_.numRoots(), sys_.rootDirections());
-      return;
+      return change;
     }
     y_ = std::move(y_new);
     n_ = sys_.size();
     ys_.assign(n_, 0.0);
     createSolvers(t);
+    return change;
   }
 
   void runSegment(std::size_t k, double& t) {
@@ -469,10 +470,19 @@ class Runner {
     if (broke.empty()) {
       const double h = integ_->lastStep();
       bool restart = jump || rebase;  // a force jump restarts like a forcing change; a rebase keeps the step
-      // A neighbour-list rebuild alone (the rhs is continuous) restarts at the step before. Continuing without a
-      // restart when the list is unchanged broke the energy balance of the default case (error 14x the plate
-      // work after the first cascade, one run; not understood yet), so every rebuild re-initialises.
-      if (rebuild_requested_ && !restart) rebuildNeighbours(t), restart = true;
+      // A neighbour-list rebuild alone: the right-hand side is continuous, and with the same candidates it is the
+      // same function (no unlisted pair within the skin at t, so none touches before the next root), so the
+      // integrator goes on with its history; only the root's reference positions moved, and CVODE / IDAS evaluate
+      // the roots afresh at t before the next search. The flags are synced as at a re-initialisation; new
+      // candidates (or a new pattern) or a changed flag restart at the step before. Measured on
+      // cases/explicit_comparison.toml (inertial; a freed fragment flying at ~15 m/s rebuilt the list every
+      // 0.23 us): 7 396 instead of 12 213 steps, 2.0 s instead of 3.5 s, the same RMS difference to the explicit
+      // run (5.3e-4 of the peak). The explicit integrator has no history to keep (a restart costs it one force
+      // evaluation) and restarts, with the rebase that comes with it, at every rebuild as before: without, the
+      // explicit peer-yade n250 run (friction) broke 375 instead of 288 bonds with an energy balance error of
+      // 4.7 % of the plate work (not understood yet).
+      if (rebuild_requested_ && !restart)
+        restart = explicit_ || rebuildNeighbours(t) != System::NeighbourChange::Same || syncFlags(t);
       if (restart) {
         reinit(t, jump ? restartStep(h) : h);
         if (rebase) R_.events.push_back({t, sys_.plate().displacement(t), "rebase", -1, -1, "", 0, 0, 0});
@@ -593,14 +603,23 @@ class Runner {
     sys_.rebase(y_.data());
     if (rebuild_requested_ || sys_.neighbourRoot(y_.data()) <= 0 || sys_.hasUnpatternedContact(y_.data()))
       rebuildNeighbours(t);
-    for (const auto& [r, touching] : sys_.syncContacts(t, y_.data())) logContact(t, r, touching);
-    removeLooseNow(t);  // e.g. a sphere an event relaxation pushed out of its cradle
+    syncFlags(t);
+    integ_->reinit(t, y_.data(), q_.data(), h0);
+  }
+
+  /// Brings the contact, contact-state and stick/slip flags in line with y_ at t (logging each change; a toggled
+  /// contact state's jump of the stored energy booked as an event loss) and removes the particles that are loose
+  /// now (e.g. a sphere an event relaxation pushed out of its cradle). True when anything changed.
+  bool syncFlags(double t) {
+    bool changed = false;
+    for (const auto& [r, touching] : sys_.syncContacts(t, y_.data())) logContact(t, r, touching), changed = true;
+    if (removeLooseNow(t)) changed = true;
     const double e_before = storedEnergy(t, y_.data());
     const auto switched = sys_.syncContactStates(t, y_.data());
-    if (!switched.empty()) event_loss_ += e_before - storedEnergy(t, y_.data());
+    if (!switched.empty()) event_loss_ += e_before - storedEnergy(t, y_.data()), changed = true;
     for (const auto& [r, what] : switched) logContactState(t, r, what);
-    for (const auto& [r, stick] : sys_.syncFrictionModes(t, y_.data())) logFriction(t, r, stick);
-    integ_->reinit(t, y_.data(), q_.data(), h0);
+    for (const auto& [r, stick] : sys_.syncFrictionModes(t, y_.data())) logFriction(t, r, stick), changed = true;
+    return changed;
   }
 
   void logContact(double t, const RootId& r, bool touching) {
