@@ -2,7 +2,8 @@
 run in this invocation, and a Targets section listing every target of issue 5 with its state and measured figure.
 
 Usage: bench_report.py CASE OUTDIR [--real-speed COMPAREDIR] [--equal-accuracy COMPAREDIR]
-                       [--peer NAME=RUNDIR=YADEDIR ...] [--scaling SCALINGDIR] [NAME=RUNDIR ...]
+                       [--equal-accuracy-rtol RTOL=COMPAREDIR ...] [--peer NAME=RUNDIR=YADEDIR ...]
+                       [--scaling SCALINGDIR] [NAME=RUNDIR ...]
 Sections:
 - solver variants (NAME=RUNDIR, runs of CASE, the last being the default and the reference of the ratios). Rows:
   wall time [s], steps, Newton convergence failures, error-test failures, KLU factorisations (integrator + event
@@ -17,6 +18,11 @@ Sections:
 - equal_accuracy (--equal-accuracy, benchmark 2): an `ibond compare` directory with both runs to the end: RMS force
   difference over the peak (compare.json: on the implicit samples, over the implicit peak; also over the explicit
   peak), largest difference, broken bonds in the same order, wall times and their ratio explicit / implicit.
+  With --equal-accuracy-rtol (the work-precision sweep of scripts/bench: the same comparison at other implicit
+  tolerances solver.rtol = RTOL) a row per tolerance, the case's own included, and `at_equal_accuracy`: the cheapest
+  run whose curve is within 1 % RMS of the explicit peak with the same first broken bonds in the same order and whose
+  energy balance error is within 1 % of the plate work. The
+  target "at equal accuracy >= 10x" is marked on that run (on the case's own run without a sweep).
 - peer (--peer, benchmark 4): per peer-yade set an ibond run against Yade's recorded settings and cost (YADEDIR/
   meta.json, curve.csv): ibond's run wall time, steps and wall time per step; Yade's to the displacement the ibond
   run reached: measured (meta.json wall_s_protocol, steps_total) when ibond ran Yade's whole stroke, otherwise
@@ -57,6 +63,10 @@ REAL_SPEED_RATIO_MIN = 1e4
 EQUAL_ACCURACY_RMS_MAX = 0.01
 EQUAL_ACCURACY_RATIO_MIN = 10.0
 NEWTON_COST_OVER_KLU_MAX = 2.0
+# The work-precision sweep's run at equal accuracy also keeps its energy balance within 1 % of the plate work (issue 2's
+# energy criterion): the curve alone stayed within 6e-4 RMS at rtol = 1e-3 with atols of 1e-7 m/s and 0.1 rad/s, where
+# the balance was off by 12 % (2026-12-24).
+EQUAL_ACCURACY_ENERGY_MAX = 0.01
 
 
 def load(d):
@@ -175,6 +185,39 @@ def equal_accuracy_section(d):
                 "broken_bonds_same_order_prefix": diff["broken_bonds_same_order_prefix"]})
     out["process"] = process(d)
     return out
+
+
+def sweep_row(rtol, sec, d):
+    """One tolerance of the work-precision sweep (equal_accuracy_section `sec` of its compare directory d)."""
+    with open(os.path.join(d, "implicit", "solver_stats.json")) as f:
+        balance = json.load(f)["energy_J"]["balance_error_relative_to_max_plate_work"]
+    return {"rtol": rtol, "implicit_wall_s": sec["implicit_wall_s"], "implicit_steps": sec["implicit_steps"],
+            "implicit_energy_balance_error_over_plate_work": balance,
+            "explicit_wall_s": sec["explicit_wall_s"],
+            "wall_time_ratio_explicit_over_implicit": sec["wall_time_ratio_explicit_over_implicit"],
+            "rms_force_difference_over_explicit_peak": sec["rms_force_difference_over_explicit_peak"],
+            "broken_bonds_same_order": sec["broken_bonds_same_order_prefix"] == sec["broken_bonds_compared"],
+            "under_load": sec["process"]["under_load"] if sec["process"] else None}
+
+
+def equal_accuracy_sweep(ea_dir, ea, case_rtol, specs):
+    """The sweep rows (the case's own run first) and the cheapest run at equal accuracy (module docstring)."""
+    rows = [sweep_row(case_rtol, ea, ea_dir)]
+    for spec in specs:
+        r, d = spec.split("=", 1)
+        rows.append(sweep_row(float(r), equal_accuracy_section(d), d))
+    ok = [w for w in rows if w["rms_force_difference_over_explicit_peak"] <= EQUAL_ACCURACY_RMS_MAX
+          and w["broken_bonds_same_order"]
+          and abs(w["implicit_energy_balance_error_over_plate_work"]) <= EQUAL_ACCURACY_ENERGY_MAX]
+    best = min(ok, key=lambda w: w["implicit_wall_s"]) if ok else None
+    return rows, best
+
+
+def case_rtol(case_file):
+    """solver.rtol of a case file (the default 1e-6 of case.hpp when absent)."""
+    import tomllib
+    with open(case_file, "rb") as f:
+        return float(tomllib.load(f).get("solver", {}).get("rtol", 1e-6))
 
 
 def yade_cost_to(yade_dir, d_m):
@@ -350,7 +393,18 @@ def targets(res):
         r = ea["wall_time_ratio_explicit_over_implicit"]
         t2.update(reached=r >= EQUAL_ACCURACY_RATIO_MIN and e <= EQUAL_ACCURACY_RMS_MAX, value=r,
                   figure=f"{r:.3g}x (measured: explicit {ea['explicit_wall_s']:.3g} s, implicit "
-                         f"{ea['implicit_integrator']} {ea['implicit_wall_s']:.3g} s)")
+                         f"{ea['implicit_integrator']} {ea['implicit_wall_s']:.3g} s at the case's rtol)")
+        if "at_equal_accuracy" in ea:
+            b = ea["at_equal_accuracy"]
+            if b is None:
+                t2.update(reached=False, value=None, figure="no implicit run of the rtol sweep within 1 % RMS")
+            else:
+                rb = b["wall_time_ratio_explicit_over_implicit"]
+                t2.update(reached=rb >= EQUAL_ACCURACY_RATIO_MIN, value=rb,
+                          figure=f"{rb:.3g}x (measured: the cheapest implicit run within 1 % RMS of the rtol sweep, "
+                                 f"rtol = {b['rtol']:g}: {b['implicit_wall_s']:.3g} s against explicit "
+                                 f"{b['explicit_wall_s']:.3g} s, RMS {b['rms_force_difference_over_explicit_peak']:.2g}; "
+                                 f"at the case's rtol {r:.3g}x)")
     else:
         t.update(reached=None, figure="equal-accuracy not run in this invocation")
         t2.update(reached=None, figure="equal-accuracy not run in this invocation")
@@ -451,7 +505,9 @@ def main():
     args = sys.argv[3:]
     res = {"machine": bench_scaling_report.machine()}
     peers = []
-    opts = ("--explicit", "--real-speed", "--equal-accuracy", "--peer", "--kernels", "--scaling")
+    opts = ("--explicit", "--real-speed", "--equal-accuracy", "--equal-accuracy-rtol", "--peer", "--kernels",
+            "--scaling")
+    sweep = []
     while args[:1] and args[0] in opts:
         if len(args) < 2:
             sys.exit(f"bench_report: {args[0]} needs a value")
@@ -460,6 +516,9 @@ def main():
             res["real_speed"] = real_speed_section(v)
         elif o == "--equal-accuracy":
             res["equal_accuracy"] = equal_accuracy_section(v)
+            ea_dir = v
+        elif o == "--equal-accuracy-rtol":
+            sweep.append(v)
         elif o == "--peer":
             peers.append(peer_section(v))
         elif o == "--kernels":
@@ -469,6 +528,11 @@ def main():
         args = args[2:]
     if peers:
         res["peer"] = peers
+    if sweep:
+        if "equal_accuracy" not in res:
+            sys.exit("bench_report: --equal-accuracy-rtol needs --equal-accuracy (the case's own run)")
+        ea = res["equal_accuracy"]
+        ea["rtol_sweep"], ea["at_equal_accuracy"] = equal_accuracy_sweep(ea_dir, ea, case_rtol(ea["case"]), sweep)
     m = res["machine"]
     md = ["# Benchmark (scripts/bench)", "",
           f"Machine: {m['nproc']} cores (`nproc`), CPU {m['cpu_model']} (/proc/cpuinfo), kernel {m['kernel']}.", ""]
@@ -509,8 +573,20 @@ def main():
         md += [f"## Equal accuracy (benchmark 2): `ibond compare {ea['case']}`", "",
                "Both integrators to the end (measured). " + process_text(ea["process"]) + ".", "",
                "| quantity | value |", "|---|---|"]
-        md += [f"| {k} | {fmt(v)} |" for k, v in ea.items() if k != "process"]
+        md += [f"| {k} | {fmt(v)} |" for k, v in ea.items() if k not in ("process", "rtol_sweep", "at_equal_accuracy")]
         md.append("")
+        if "rtol_sweep" in ea:
+            cols = list(ea["rtol_sweep"][0].keys())
+            best = ea["at_equal_accuracy"]
+            md += ["Work-precision sweep: the same comparison at other implicit tolerances `solver.rtol` (the first row "
+                   "is the case's own; each row one `ibond compare` process, its ratio against its own explicit run). "
+                   "At equal accuracy (within 1 % RMS of the explicit peak, the same first broken bonds in the same "
+                   "order, the energy balance within 1 % of the plate work), the cheapest: " + (f"rtol = {best['rtol']:g}, "
+                                                f"{best['wall_time_ratio_explicit_over_implicit']:.3g}x." if best
+                                                else "none."), "",
+                   "| " + " | ".join(cols) + " |", "|---" * len(cols) + "|"]
+            md += ["| " + " | ".join(fmt(w[c]) for c in cols) + " |" for w in ea["rtol_sweep"]]
+            md.append("")
     if peers:
         md += ["## Peer (benchmark 4): the peer-yade sets against Yade's recorded cost", "",
                "ibond runs the cases' own integrator (explicit, inertial, Yade's plate speed). Yade's cost is its "
