@@ -35,6 +35,7 @@
 #include "models/registry.hpp"
 #include "solver/case_run.hpp"
 #include "solver/sundials_handles.hpp"
+#include "solver/umfpack_solver.hpp"
 
 namespace {
 
@@ -181,6 +182,7 @@ void addCaseOptions(CLI::App* cmd, CaseOptions& o, bool integrator) {
 
 int main(int argc, char** argv) {
   const double process_start = ibond::wallClock();  // the origin of --wall-time-limit-s
+  ibond::oneBlasThreadUnlessAsked();  // before any BLAS work (solver/umfpack_solver.hpp, "Threads")
   CLI::App app{"ibond: implicit solver for bonded-particle agglomerates (SUNDIALS IDAS/CVODES BDF + KLU). SI units throughout."};
   app.require_subcommand(1);
   app.failure_message([](const CLI::App* a, const CLI::Error& e) { return "error: " + CLI::FailureMessage::simple(a, e); });

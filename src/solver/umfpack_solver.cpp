@@ -131,10 +131,12 @@ void keepLargeBlocksInTheHeap(bool keep) {
   if (!ok) throw SolverError("mallopt refused the allocator settings for UMFPACK");
 }
 
-void oneBlasThreadUnlessAsked() {
-  if (std::getenv("OPENBLAS_NUM_THREADS")) return;
+bool oneBlasThreadUnlessAsked() {
+  if (std::getenv("OPENBLAS_NUM_THREADS")) return false;
   using SetThreads = void (*)(int);
-  if (auto* set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"))) set(1);
+  auto* set = reinterpret_cast<SetThreads>(dlsym(RTLD_DEFAULT, "openblas_set_num_threads"));
+  if (set) set(1);
+  return set != nullptr;
 }
 
 LinSolPtr makeUmfpack(SUNMatrix A, const std::string& ordering, SUNContext ctx) {

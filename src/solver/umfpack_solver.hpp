@@ -18,7 +18,11 @@
 // Threads: OpenBLAS starts one thread per core, and its idle threads spin. Measured at N = 10^4 two threads gained
 // 8 % per factorisation; on the default case's agglomerate beside other jobs they made it 1.7x slower
 // (22 ms against 12.8 ms, 8x the system time). makeUmfpack therefore sets OpenBLAS to one thread
-// (openblas_set_num_threads, found with dlsym) unless OPENBLAS_NUM_THREADS is set in the environment.
+// (openblas_set_num_threads, found with dlsym) unless OPENBLAS_NUM_THREADS is set in the environment, and `ibond`
+// does so first thing in main: set only there, later, the threads OpenBLAS had started kept a second core busy
+// (measured 2026-12-24: cases/explicit_comparison.toml 1.9 s of CPU for a 0.9 s run, 0.93 s with the variable set
+// or the call in main; the N = 1000 scaling template, 100 s runs on the same path, 78 against 74 ms per relaxation
+// factorisation and 2.40 against 2.07 ms per solve, t = 0.9 s after 58 s against 53 s).
 #pragma once
 #include <sundials/sundials_linearsolver.h>
 #include <sundials/sundials_matrix.h>
@@ -37,8 +41,9 @@ LinSolPtr makeUmfpack(SUNMatrix A, const std::string& ordering, SUNContext ctx);
 /// without; throws SolverError when glibc refuses.
 void keepLargeBlocksInTheHeap(bool keep = true);
 
-/// openblas_set_num_threads(1) when the process's BLAS is OpenBLAS and OPENBLAS_NUM_THREADS is not set.
-void oneBlasThreadUnlessAsked();
+/// openblas_set_num_threads(1) when the process's BLAS is OpenBLAS and OPENBLAS_NUM_THREADS is not set; returns
+/// whether it set the count.
+bool oneBlasThreadUnlessAsked();
 
 /// nnz(L) + nnz(U) of the solver's last numeric factorisation (each with its diagonal, as KLU's lnz + unz), or -1
 /// when S is not an UMFPACK solver or has no factorisation.
