@@ -126,6 +126,8 @@ std::vector<Field> solverFields(SolverInput& s) {
                           s.klu_ordering),
       choice<std::string>("linear_solver", {{"auto", "auto"}, {"klu", "klu"}, {"gmres", "gmres"}}, s.linear_solver),
       choice<std::string>("sparse_lu", {{"auto", "auto"}, {"klu", "klu"}, {"umfpack", "umfpack"}}, s.sparse_lu),
+      choice<std::string>("preconditioner", {{"auto", "auto"}, {"lu", "lu"}, {"symmetric", "symmetric"}},
+                          s.preconditioner),
       boolean("schur_reduction", s.schur_reduction),
       integer("assembly_threads", closed(1, 8), s.assembly_threads),
       real("neighbour_skin_ratio", "1", leftOpen(0, 100), s.neighbour_skin_ratio),

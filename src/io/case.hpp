@@ -140,6 +140,10 @@ struct SolverInput {
   /// klu (direct) | gmres (KLU-preconditioned GMRES with the factorisation kept; IDAS and CVODES) | auto (gmres from
   /// kGmresAutoEquations equations on under IDAS, klu otherwise)
   std::string linear_solver = "auto";
+  /// The GMRES path's preconditioner under IDAS: lu (the sparse LU of the kept Newton matrix) | symmetric (CHOLMOD
+  /// on its symmetrised, row-scaled Schur complement: symmetric_preconditioner.hpp; where System::symmetrisable()
+  /// and the Schur reduction is on, else lu) | auto (symmetric where it applies)
+  std::string preconditioner = "auto";
   /// sphere–sphere contact candidates besides bonded pairs: the neighbour list of pairs with surface gap below the
   /// skin = ratio x mean particle radius, rebuilt when the two largest particle displacements add up to the skin
   /// (system_neighbours.cpp)

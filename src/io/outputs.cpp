@@ -202,6 +202,8 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
                      {"offdiagonal_nnz_max", t.klu_offdiagonal_nnz_max},
                      {"factorised_equations", t.lu_matrix_size_max},
                      {"factorised_matrix_nnz", t.lu_matrix_nnz_max},
+                     {"cholesky_factorizations", t.cholesky_factorizations},
+                     {"cholesky_fallbacks", t.cholesky_fallbacks},
                      {"fill_over_jacobian_nnz", double(t.klu_lu_nnz_max + t.klu_offdiagonal_nnz_max) /
                                                     double(std::max<long>(1, sys.pattern().nnz()))}};
   j["memory"] = {{"peak_rss_bytes", usage.peak_rss_bytes}};

@@ -233,6 +233,10 @@ class IdaIntegrator final : public Integrator {
     const bool slow = newton_since >= 3 && double(nli - s->nli_at_factor_) > kSlowKrylovPerNewton * double(newton_since);
     if (s->kept_.fits(cj, ncf, kKeepRatio) && !slow) return 0;
     if (const int r = s->newtonMatrix(t, y, cj, SUNSparseMatrix_Data(s->A_.get())); r != 0) return r;
+    if (s->opt_.symmetric_particles > 0)  // the scaling at the state of this factorisation
+      if (const int r = s->guard([&] { s->cb_.symmetric_scaling(N_VGetArrayPointer(y), s->symmetric_.blocks.data()); });
+          r != 0)
+        return r;
     const int flag = SUNLinSolSetup(s->ls_.get(), s->A_.get());
     if (flag != 0) return flag < 0 ? -1 : 1;  // recoverable: IDAS retries with a smaller step
     s->kept_.record(cj, ncf);

@@ -29,7 +29,15 @@ void Integrator::call(int flag, const char* what) const {
 
 void Integrator::createLinearSolvers(N_Vector y) {
   A_ = makeSparseMatrix(pattern_, ctx_.get());
-  ls_ = makeTimedSolver(makeNewtonLu(y, A_.get(), opt_.schur_from, opt_.sparse_lu, ctx_.get()), &timers_, ctx_.get());
+  if (opt_.symmetric_particles > 0) {
+    if (!opt_.krylov || !cb_.symmetric_scaling)
+      throw SolverError("the symmetric preconditioner needs the krylov path and the system's row scaling");
+    symmetric_.particles = opt_.symmetric_particles;
+    symmetric_.blocks.assign(36 * std::size_t(opt_.symmetric_particles), 0.0);
+  }
+  ls_ = makeTimedSolver(makeNewtonLu(y, A_.get(), opt_.schur_from, opt_.sparse_lu, ctx_.get(),
+                                     opt_.symmetric_particles > 0 ? &symmetric_ : nullptr),
+                        &timers_, ctx_.get());
   if (!opt_.krylov) return;
   call(SUNLinSolInitialize(ls_.get()), "SUNLinSolInitialize (KLU preconditioner)");
   gmres_.reset(SUNLinSol_SPGMR(y, SUN_PREC_LEFT, kKrylovDim, ctx_.get()));

@@ -18,6 +18,7 @@
 
 #include "solver/sparse_pattern.hpp"
 #include "solver/sundials_handles.hpp"
+#include "solver/symmetric_preconditioner.hpp"
 
 namespace ibond {
 
@@ -39,6 +40,8 @@ class Integrator {
     std::function<void(double t, const double* y, double* csc_values)> jacobian;  ///< df/dy
     std::function<void(double t, const double* y, double* g)> roots;  ///< may be empty (no roots)
     std::function<void(double t, const double* y, double* q)> quadratures;  ///< may be empty
+    /// The symmetric preconditioner's row scaling at y (System::symmetricRowScaling; with symmetric_particles).
+    std::function<void(const double* y, double* blocks)> symmetric_scaling;
   };
   struct Options {
     double rtol = 1e-6;
@@ -56,6 +59,10 @@ class Integrator {
     /// false = Newton systems solved by KLU at every linear setup; true = GMRES on the exact Newton operator,
     /// left-preconditioned by a KLU factorisation kept across steps (ida_integrator.cpp, cvode_integrator.cpp).
     bool krylov = false;
+    /// > 0 (IDAS with krylov and schur_from > 0 only): the preconditioner factorises the symmetrised, row-scaled S
+    /// of this many particles by CHOLMOD (symmetric_preconditioner.hpp, solver.preconditioner), its scaling from
+    /// Callbacks::symmetric_scaling at every preconditioner setup.
+    int symmetric_particles = 0;
     int num_roots = 0;
     std::vector<int> root_directions;
     int num_quadratures = 0;
@@ -144,6 +151,7 @@ class Integrator {
   // the Newton matrix and its solvers (createLinearSolvers; after ctx_ and timers_, which outlive them)
   MatrixPtr A_;
   LinSolPtr ls_, gmres_;
+  SymmetricScaling symmetric_;  // the symmetric preconditioner's row scaling (Options::symmetric_particles > 0)
 
  private:
   IntegratorStats done_;  // counters of finished re-initialisation intervals

@@ -114,7 +114,7 @@ bool schurApplies(const SparsePattern& p, Index ns) {
   return true;
 }
 
-LinSolPtr makeSchurLu(SUNMatrix A, Index ns, const SparseLu& lu, SUNContext ctx) {
+LinSolPtr makeSchurLu(SUNMatrix A, Index ns, const SparseLu& lu, SUNContext ctx, const SymmetricScaling* symmetric) {
   if (SUNMatGetID(A) != SUNMATRIX_SPARSE || SUNSparseMatrix_SparseType(A) != CSC_MAT)
     throw SolverError("the Schur-reduced LU needs a CSC SUNSparseMatrix");
   auto s = std::make_unique<Schur>();
@@ -181,7 +181,8 @@ LinSolPtr makeSchurLu(SUNMatrix A, Index ns, const SparseLu& lu, SUNContext ctx)
   s->S = makeSparseMatrix(SparsePattern(ns, std::move(scp), std::move(sri)), ctx);
   s->xs = makeVector(ns, ctx);
   s->bs = makeVector(ns, ctx);
-  s->lu = makeSparseLu(s->xs.get(), s->S.get(), lu, ctx);
+  s->lu = symmetric ? makeSymmetricPreconditioner(s->S.get(), symmetric, lu, ctx)
+                    : makeSparseLu(s->xs.get(), s->S.get(), lu, ctx);
   s->pos.assign(ns, 0);
   s->winv.assign(nw, 0.0);
   s->rhs.assign(s->n, 0.0);
@@ -200,8 +201,10 @@ LinSolPtr makeSchurLu(SUNMatrix A, Index ns, const SparseLu& lu, SUNContext ctx)
   return LinSolPtr(L);
 }
 
-LinSolPtr makeNewtonLu(N_Vector y, SUNMatrix A, Index schur_from, const SparseLu& lu, SUNContext ctx) {
-  return schur_from > 0 ? makeSchurLu(A, schur_from, lu, ctx) : makeSparseLu(y, A, lu, ctx);
+LinSolPtr makeNewtonLu(N_Vector y, SUNMatrix A, Index schur_from, const SparseLu& lu, SUNContext ctx,
+                       const SymmetricScaling* symmetric) {
+  if (symmetric && schur_from <= 0) throw SolverError("the symmetric preconditioner needs the Schur reduction");
+  return schur_from > 0 ? makeSchurLu(A, schur_from, lu, ctx, symmetric) : makeSparseLu(y, A, lu, ctx);
 }
 
 SUNLinearSolver schurInnerSolver(SUNLinearSolver L) {

@@ -17,6 +17,7 @@
 #pragma once
 #include "solver/sparse_lu.hpp"
 #include "solver/sundials_handles.hpp"
+#include "solver/symmetric_preconditioner.hpp"
 
 namespace ibond {
 
@@ -25,9 +26,13 @@ bool schurApplies(const SparsePattern& p, Index ns);
 /// A direct SUNLinearSolver for the n x n CSC matrices of A's pattern (schurApplies(pattern, ns) must hold) that
 /// factorises the Schur complement S by the sparse LU `lu` and solves M x = b through it (see above). A W entry
 /// of zero at a setup is a recoverable factorisation failure, as a zero pivot. lastflag: the inner LU's.
-LinSolPtr makeSchurLu(SUNMatrix A, Index ns, const SparseLu& lu, SUNContext ctx);
+/// With `symmetric`, S is factorised by the symmetric preconditioner instead (symmetric_preconditioner.hpp; `lu` its
+/// fallback): the solve is then an approximation, for a GMRES preconditioner only.
+LinSolPtr makeSchurLu(SUNMatrix A, Index ns, const SparseLu& lu, SUNContext ctx,
+                      const SymmetricScaling* symmetric = nullptr);
 /// The integrators' direct solver of M: makeSchurLu from schur_from > 0 on, makeSparseLu(y, A, lu) for 0.
-LinSolPtr makeNewtonLu(N_Vector y, SUNMatrix A, Index schur_from, const SparseLu& lu, SUNContext ctx);
+LinSolPtr makeNewtonLu(N_Vector y, SUNMatrix A, Index schur_from, const SparseLu& lu, SUNContext ctx,
+                       const SymmetricScaling* symmetric = nullptr);
 /// The inner sparse LU of a makeSchurLu solver (the factor of S, for its size in Timers); null for another solver.
 SUNLinearSolver schurInnerSolver(SUNLinearSolver S);
 /// The matrix S that solver factorises; null for another solver.

@@ -62,6 +62,7 @@ class Runner {
     cb_.jacobian = [&sys](double t, const double* y, double* v) { sys.jacobian(t, y, v); };
     cb_.roots = [&sys](double t, const double* y, double* g) { sys.roots(t, y, g); };
     cb_.quadratures = [&sys](double t, const double* y, double* q) { sys.quadratureRates(t, y, q); };
+    cb_.symmetric_scaling = [&sys](const double* y, double* blocks) { sys.symmetricRowScaling(y, blocks); };
     kind_ = integratorKind(sys.mode(), s.solver.integrator);
     explicit_ = s.solver.integrator == IntegratorChoice::Explicit;  // no linear solver
     // decided once, on the size of the matrix the integrator factorises: a rebuild does not switch it
@@ -168,6 +169,11 @@ class Runner {
     // decided once (on the start size) so that a rebuild does not switch the linear solver
     if (!integ_) krylov_ = !explicit_ && useKrylov(s_.solver.linear_solver, kind_, sys_.size());
     o.krylov = krylov_;
+    // The symmetric preconditioner where the laws allow (solver.preconditioner; symmetric_preconditioner.hpp):
+    // re-decided at a rebuild (the system stays symmetrisable unless a fragment's slip states appear).
+    if (krylov_ && kind_ == IntegratorKind::Ida && s_.solver.preconditioner != "lu" && o.schur_from > 0 &&
+        sys_.symmetrisable())
+      o.symmetric_particles = sys_.numParticles();
     // GMRES on the exact operator makes each Newton iteration a true (inexact) Newton step, which converges
     // through the kinks of a step (a Hertz contact whose stiffness grows from zero at its onset) in a few more
     // iterations; IDAS' default of 4 turns those into convergence failures (step cut x4, refactorisation).

@@ -4,6 +4,7 @@
 
 #include "solver/fast_reductions.hpp"
 #include "solver/schur_lu.hpp"
+#include "solver/symmetric_preconditioner.hpp"
 #include "solver/umfpack_solver.hpp"
 
 #include <cvodes/cvodes.h>
@@ -214,10 +215,11 @@ int tInit(SUNLinearSolver S) { return SUNLinSolInitialize(timed(S)->inner); }
 int tSetup(SUNLinearSolver S, SUNMatrix A) {
   const double t0 = wallClock();
   SUNLinearSolver inner = timed(S)->inner;
-  const int r = SUNLinSolSetup(inner, A);
   const SUNMatrix reduced = schurReducedMatrix(inner);
+  SUNLinearSolver factor = reduced ? schurInnerSolver(inner) : inner;  // the factor's size is that of S
+  const long fell_before = symmetricFallbacks(factor);
+  const int r = SUNLinSolSetup(inner, A);
   const SUNMatrix factorised = reduced ? reduced : A;
-  if (reduced) inner = schurInnerSolver(inner);  // the factor's size is that of S
   Timers& t = *timed(S)->t;
   t.klu_setup += wallClock() - t0;
   ++t.klu_factorizations;
@@ -226,13 +228,21 @@ int tSetup(SUNLinearSolver S, SUNMatrix A) {
     const sunindextype* cp = SUNSparseMatrix_IndexPointers(factorised);
     t.lu_matrix_nnz_max = std::max<long>(t.lu_matrix_nnz_max, long(cp[SUNSparseMatrix_Columns(factorised)]));
   }
-  if (r == 0 && SUNLinSolGetID(inner) == SUNLINEARSOLVER_KLU) {  // the factor's size (Timers)
-    if (const sun_klu_numeric* num = SUNLinSol_KLUGetNumeric(inner)) {
+  if (r == 0 && SUNLinSolGetID(factor) == SUNLINEARSOLVER_KLU) {  // the factor's size (Timers)
+    if (const sun_klu_numeric* num = SUNLinSol_KLUGetNumeric(factor)) {
       t.klu_lu_nnz_max = std::max<long>(t.klu_lu_nnz_max, long(num->lnz) + long(num->unz));
       t.klu_offdiagonal_nnz_max = std::max<long>(t.klu_offdiagonal_nnz_max, long(num->nzoff));
     }
-  } else if (const long lu = r == 0 ? umfpackFactorNonzeros(inner) : -1; lu >= 0) {
+  } else if (const long lu = r == 0 ? umfpackFactorNonzeros(factor) : -1; lu >= 0) {
     t.klu_lu_nnz_max = std::max(t.klu_lu_nnz_max, lu);
+  } else if (const long f = r == 0 ? symmetricFactorNonzeros(factor) : -1; f >= 0) {
+    // the symmetric preconditioner: a Cholesky factor R (counted as L + U = 2 nnz(R) - n), or its LU fallback
+    if (symmetricFallbacks(factor) > fell_before) {
+      ++t.cholesky_fallbacks;
+    } else {
+      ++t.cholesky_factorizations;
+      t.klu_lu_nnz_max = std::max(t.klu_lu_nnz_max, 2 * f - long(SUNSparseMatrix_Columns(factorised)));
+    }
   }
   return r;
 }

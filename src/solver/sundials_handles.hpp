@@ -61,6 +61,8 @@ struct Timers {
   long klu_lu_nnz_max = 0, klu_offdiagonal_nnz_max = 0;
   /// Size and entries of the largest matrix the sparse LU factorised (the Schur complement with schur_lu.hpp).
   long lu_matrix_size_max = 0, lu_matrix_nnz_max = 0;
+  /// Setups of the symmetric preconditioner (symmetric_preconditioner.hpp): by Cholesky, and fallen back to the LU.
+  long cholesky_factorizations = 0, cholesky_fallbacks = 0;
   Timers& operator+=(const Timers& o) {
     rhs += o.rhs, jacobian += o.jacobian, klu_setup += o.klu_setup, klu_solve += o.klu_solve, roots += o.roots;
     events += o.events, klu_factorizations += o.klu_factorizations;
@@ -68,6 +70,7 @@ struct Timers {
     klu_offdiagonal_nnz_max = std::max(klu_offdiagonal_nnz_max, o.klu_offdiagonal_nnz_max);
     lu_matrix_size_max = std::max(lu_matrix_size_max, o.lu_matrix_size_max);
     lu_matrix_nnz_max = std::max(lu_matrix_nnz_max, o.lu_matrix_nnz_max);
+    cholesky_factorizations += o.cholesky_factorizations, cholesky_fallbacks += o.cholesky_fallbacks;
     return *this;
   }
 };

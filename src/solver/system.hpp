@@ -176,6 +176,17 @@ class System {
   /// slip states relax along with the particles, not down a potential) and no external torque (a constant torque
   /// has no potential in the rotation coordinates).
   bool hasPotential() const;
+  /// True when the quasi-static Newton matrices become symmetric under the block row scaling below
+  /// (symmetric_preconditioner.hpp): hasPotential(), the quasi-static mode, the fast components the particle
+  /// coordinates alone (no slip states, no rig state) and plain spheres (no clumps).
+  bool symmetrisable() const;
+  /// Per particle p, the 6 x 6 block L_p (36 values, row-major) of the block-diagonal row scaling that makes
+  /// L (J - c I) symmetric at equilibrium: the rates are dy/dt = -P grad U with P = diag(I / c, W W^T / (4 c_r))
+  /// (dx/dt = F / c; dg/dt = W T / (2 c_r) with T = -W^T dU/dg / 2, since dtheta = 2 W^-1 dg), so
+  /// P^-1 J = -Hess U - P^-1 (dP/dy) grad U, symmetric where grad U = 0: L_p = P_p^-1 = diag(c I, 4 c_r W^-T W^-1).
+  /// The Maxwell rows scale alike (dw/dt = -grad_w U / (K tau)), so the Schur complement S of the particle block
+  /// satisfies L S = (L S)^T at equilibrium; away from it (loads out of balance) the difference is O(grad U).
+  void symmetricRowScaling(const double* y, double* out) const;
   /// The quasi-static background flow v_bg(x, t) [m/s] (header; zero without it: drag_frame = rest, the inertial
   /// mode, no walls) and its only derivative dv_bg,z/dz [1/s].
   Vec3 backgroundVelocity(double t, const Vec3& x) const;

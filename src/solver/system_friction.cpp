@@ -145,6 +145,20 @@ std::vector<double> System::fastTimeScales() const {
   return t;
 }
 
+bool System::symmetrisable() const {
+  return hasPotential() && D_ == 6 && fast_ == Index(numParticles()) * D_ && !clump_;
+}
+
+void System::symmetricRowScaling(const double* y, double* out) const {
+  for (int p = 0; p < numParticles(); ++p) {
+    Eigen::Map<Eigen::Matrix<double, 6, 6, Eigen::RowMajor>> L(out + 36 * Index(p));
+    L.setZero();
+    L.topLeftCorner<3, 3>() = c_[p] * Mat3::Identity();
+    const Mat3 Winv = gibbsRateMatrix(Map3(y + Index(p) * D_ + 3)).inverse();
+    L.bottomRightCorner<3, 3>() = 4 * cr_[p] * Winv.transpose() * Winv;
+  }
+}
+
 Eigen::Matrix<double, 6, 6> System::rowScale(int p, const double* y) const {
   Mat6 S = Mat6::Zero();
   if (D_ == 12) {

@@ -21,6 +21,11 @@
 //                    right-hand side, S solve, back-substitution of the internal variables), with the same
 //                    backward-error check on M. Against Factorise/umfpack and Solve/umfpack of the same run: what
 //                    the reduction buys the sparse LU.
+//   Factorise/symmetric_reduced/N, Solve/symmetric_reduced/N   the same S by the symmetric preconditioner
+//                    (symmetric_preconditioner.hpp: CHOLMOD's supernodal Cholesky of the symmetrised, row-scaled S,
+//                    with the row scaling at the start state, where L S is symmetric and the solve exact; the
+//                    same backward-error check on M): against the umfpack_reduced pair, what the symmetric
+//                    factorisation buys. Counter lu_nnz = 2 nnz(R) - n (R the Cholesky factor, as L + U).
 //   Precond/K/N      restarted GMRES on the same matrix (symmetrically scaled to a unit diagonal) with the
 //                    preconditioner K: block_jacobi (per particle), boomeramg or boomeramg_systems (hypre's
 //                    algebraic multigrid, scalar or with one function per kind of component), ilu (SuperLU's
@@ -52,6 +57,7 @@
 #include "io/setup.hpp"
 #include "solver/sundials_handles.hpp"
 #include "solver/system.hpp"
+#include "solver/symmetric_preconditioner.hpp"
 #include "solver/umfpack_solver.hpp"
 #include "../scaling_template_case.hpp"
 #include "preconditioners.hpp"
@@ -199,6 +205,7 @@ void Solve(benchmark::State& st, const std::string& package) {
 /// The full Newton matrix (F.A, F.x, F.b) and its reduction to the particle block, S factorised by UMFPACK.
 struct ReducedFactored {
   Factored full;  // A = M, x, b of the full system (M itself is not factorised)
+  SymmetricScaling scaling;  // symmetric: the row scaling at the fixture's state
   std::unique_ptr<SchurReduction> R;
   Timers timers;
   MatrixPtr S;
@@ -208,7 +215,7 @@ struct ReducedFactored {
   void copyValues() { std::copy(R->S.valuePtr(), R->S.valuePtr() + R->S.nonZeros(), SUNSparseMatrix_Data(S.get())); }
 };
 
-std::unique_ptr<ReducedFactored> reducedFactored(Fixture& fx, benchmark::State& st) {
+std::unique_ptr<ReducedFactored> reducedFactored(Fixture& fx, benchmark::State& st, bool symmetric = false) {
   auto F = std::make_unique<ReducedFactored>();
   newtonMatrix(fx, F->full);
   const SUNMatrix A = F->full.A.get();
@@ -223,7 +230,14 @@ std::unique_ptr<ReducedFactored> reducedFactored(Fixture& fx, benchmark::State& 
   F->copyValues();
   F->xs = makeVector(ns, ctx);
   F->bs = makeVector(ns, ctx);
-  F->ls = makeTimedSolver(makeSparseLu(F->xs.get(), F->S.get(), {"umfpack", "amd"}, ctx), &F->timers, ctx);
+  if (symmetric) {
+    F->scaling = {fx.sys->numParticles(), std::vector<double>(36 * std::size_t(fx.sys->numParticles()))};
+    fx.sys->symmetricRowScaling(fx.y.data(), F->scaling.blocks.data());
+  }
+  const SparseLu lu{"umfpack", ns >= kMetisAutoEquations ? "metis" : "amd"};
+  F->ls = makeTimedSolver(symmetric ? makeSymmetricPreconditioner(F->S.get(), &F->scaling, lu, ctx)
+                                    : makeSparseLu(F->xs.get(), F->S.get(), lu, ctx),
+                          &F->timers, ctx);
   if (SUNLinSolInitialize(F->ls.get()) != 0 || SUNLinSolSetup(F->ls.get(), F->S.get()) != 0) {
     st.SkipWithError("the first factorisation of S failed");
     return nullptr;
@@ -246,9 +260,9 @@ void Schur(benchmark::State& st) {
   st.counters["reduced_nnz"] = double(F->R->S.nonZeros());
 }
 
-void FactoriseReduced(benchmark::State& st) {
+void FactoriseReduced(benchmark::State& st, bool symmetric) {
   Fixture& fx = fixture(int(st.range(0)));
-  auto F = reducedFactored(fx, st);
+  auto F = reducedFactored(fx, st, symmetric);
   if (!F) return;
   for (auto _ : st)
     if (SUNLinSolSetup(F->ls.get(), F->S.get()) != 0) st.SkipWithError("factorisation of S failed");
@@ -256,9 +270,9 @@ void FactoriseReduced(benchmark::State& st) {
   st.counters["lu_nnz"] = double(F->lu_nnz);
 }
 
-void SolveReduced(benchmark::State& st) {
+void SolveReduced(benchmark::State& st, bool symmetric) {
   Fixture& fx = fixture(int(st.range(0)));
-  auto F = reducedFactored(fx, st);
+  auto F = reducedFactored(fx, st, symmetric);
   if (!F) return;
   const double* b = N_VGetArrayPointer(F->full.b.get());
   double* x = N_VGetArrayPointer(F->full.x.get());
@@ -346,10 +360,14 @@ BENCHMARK_CAPTURE(Solve, klu, std::string("klu"))->Arg(150)->Arg(1000)->Unit(ben
 BENCHMARK_CAPTURE(Solve, umfpack, std::string("umfpack"))
     ->Arg(150)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
 BENCHMARK(Schur)->Arg(150)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
-BENCHMARK(FactoriseReduced)->Name("Factorise/umfpack_reduced")->Arg(150)->Arg(1000)->Arg(10000)
+BENCHMARK_CAPTURE(FactoriseReduced, umfpack, false)->Name("Factorise/umfpack_reduced")->Arg(150)->Arg(1000)
+    ->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(SolveReduced, umfpack, false)->Name("Solve/umfpack_reduced")->Arg(150)->Arg(1000)->Arg(10000)
     ->Unit(benchmark::kMillisecond);
-BENCHMARK(SolveReduced)->Name("Solve/umfpack_reduced")->Arg(150)->Arg(1000)->Arg(10000)
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(FactoriseReduced, symmetric, true)->Name("Factorise/symmetric_reduced")->Arg(150)->Arg(1000)
+    ->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(SolveReduced, symmetric, true)->Name("Solve/symmetric_reduced")->Arg(150)->Arg(1000)
+    ->Arg(10000)->Unit(benchmark::kMillisecond);
 // Not at N = 10^4: neither converged there in 1 000 iterations (59.6 s and 90.0 s, README "Linear algebra").
 BENCHMARK_CAPTURE(Precond, block_jacobi, std::string("block_jacobi"))->Arg(150)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(Precond, boomeramg, std::string("boomeramg"))->Arg(150)->Arg(1000)->Unit(benchmark::kMillisecond);

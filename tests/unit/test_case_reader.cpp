@@ -209,7 +209,8 @@ TEST(CaseReader, ErrorsNameFileLineKeyAndRange) {
                                                "max_newton_iterations, relax_at_events, relaxation_chord_steps, relaxation_merit, relaxation_local_layers, "
                                                "relaxation_max_iterations, "
                                                "remove_loose_particles, "
-                                               "klu_ordering, linear_solver, sparse_lu, schur_reduction, assembly_threads, neighbour_skin_ratio, max_steps, explicit_safety_factor)");
+                                               "klu_ordering, linear_solver, sparse_lu, preconditioner, schur_reduction, assembly_threads, neighbour_skin_ratio, "
+            "max_steps, explicit_safety_factor)");
   EXPECT_EQ(err("[contact]\nmodel = \"hertz\"\nstiffness = 1\n"),
             f + ":13: contact: unknown key 'stiffness' for model 'hertz' (allowed: damping_ratio, restitution_coefficient, "
                 "liquid_bridge_volume_m3, liquid_surface_tension_N_per_m, liquid_contact_angle_rad)");

@@ -9,7 +9,12 @@
 //  - schurApplies: true for Maxwell bonds, false without internal variables (elastic bonds) and for Burgers
 //    bonds (two coupled internal variables per mode: a W that is not diagonal) — there the integrators factorise
 //    the whole matrix;
-//  - a zero W_kk makes the setup fail recoverably (SUNLS_LUFACT_FAIL), as a zero pivot does.
+//  - a zero W_kk makes the setup fail recoverably (SUNLS_LUFACT_FAIL), as a zero pivot does;
+//  - the symmetric preconditioner (symmetric_preconditioner.hpp) under the same reduction: at the start state, where
+//    the loads balance and L S is symmetric, its Cholesky solve is the exact solve (the same 1e-12 backward error
+//    and 1e-8 agreement with KLU on M); with M = J + c I (c = 1e4 1/s, so -L S = Hess U - c L is indefinite) the
+//    Cholesky factorisation fails and the setup falls back to the sparse LU of S, again exact; and
+//    System::symmetrisable holds for the quasi-static Maxwell system only (not inertial, not with friction).
 #include <gtest/gtest.h>
 
 #include <sunmatrix/sunmatrix_sparse.h>
@@ -25,6 +30,7 @@
 #include "io/agglomerate_input.hpp"
 #include "io/setup.hpp"
 #include "solver/schur_lu.hpp"
+#include "solver/symmetric_preconditioner.hpp"
 #include "solver/system.hpp"
 
 namespace ibond {
@@ -99,7 +105,7 @@ void expectSchurSolvesTheFullSystem(System& sys, double alpha, double beta) {
   const std::vector<double> xref(xr, xr + n);
   double xmax = 0;
   for (double e : xref) xmax = std::max(xmax, std::abs(e));
-  for (const SparseLu lu : {SparseLu{"klu", "amd"}, SparseLu{"umfpack", "metis"}}) {
+  for (const SparseLu& lu : {SparseLu{"klu", "amd"}, SparseLu{"umfpack", "metis"}}) {
     LinSolPtr schur = makeSchurLu(M.get(), ns, lu, ctx.get());
     ASSERT_EQ(SUNLinSolInitialize(schur.get()), 0);
     ASSERT_EQ(SUNLinSolSetup(schur.get(), M.get()), 0) << lu.package;
@@ -160,6 +166,63 @@ TEST(SchurLu, AZeroInternalDiagonalIsARecoverableFailure) {
   ASSERT_EQ(SUNLinSolSetup(schur.get(), M.get()), 0);
   SUNSparseMatrix_Data(M.get())[s.sys->pattern().diagonalSlots()[ns + 3]] = 0.0;
   EXPECT_EQ(SUNLinSolSetup(schur.get(), M.get()), SUNLS_LUFACT_FAIL);
+}
+
+/// Solves M x = b for a random b through the Schur reduction with the symmetric preconditioner under it; returns
+/// its fallbacks. Expects the exact solution (KLU on the whole M) to 1e-8 of |x|_inf and a backward error < 1e-12.
+long expectSymmetricSolve(System& sys, double alpha) {
+  ContextPtr ctx = makeContext();
+  const Index n = sys.size(), ns = sys.fastComponents();
+  EXPECT_TRUE(sys.symmetrisable());
+  MatrixPtr M = newtonMatrix(sys, alpha, 1.0, ctx.get());
+  std::vector<double> y(n);
+  sys.initialState(y.data());
+  SymmetricScaling scaling{sys.numParticles(), std::vector<double>(36 * std::size_t(sys.numParticles()))};
+  sys.symmetricRowScaling(y.data(), scaling.blocks.data());
+  std::mt19937 rng(5);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> b(n);
+  for (double& e : b) e = u(rng);
+  VectorPtr xv = makeVector(n, ctx.get()), bv = makeVector(n, ctx.get());
+  std::copy(b.begin(), b.end(), N_VGetArrayPointer(bv.get()));
+  LinSolPtr full = makeSparseLu(xv.get(), M.get(), {"klu", "amd"}, ctx.get());
+  EXPECT_EQ(SUNLinSolInitialize(full.get()), 0);
+  EXPECT_EQ(SUNLinSolSetup(full.get(), M.get()), 0);
+  EXPECT_EQ(SUNLinSolSolve(full.get(), M.get(), xv.get(), bv.get(), 0.0), 0);
+  const std::vector<double> xref(N_VGetArrayPointer(xv.get()), N_VGetArrayPointer(xv.get()) + n);
+  LinSolPtr sym = makeSchurLu(M.get(), ns, {"umfpack", "amd"}, ctx.get(), &scaling);
+  EXPECT_EQ(SUNLinSolInitialize(sym.get()), 0);
+  EXPECT_EQ(SUNLinSolSetup(sym.get(), M.get()), 0);
+  EXPECT_EQ(SUNLinSolSolve(sym.get(), M.get(), xv.get(), bv.get(), 0.0), 0);
+  const std::vector<double> x(N_VGetArrayPointer(xv.get()), N_VGetArrayPointer(xv.get()) + n);
+  double xmax = 0, dmax = 0;
+  for (Index k = 0; k < n; ++k) xmax = std::max(xmax, std::abs(xref[k])), dmax = std::max(dmax, std::abs(x[k] - xref[k]));
+  const SUNLinearSolver inner = schurInnerSolver(sym.get());
+  const double be = backwardError(M.get(), x, b);
+  std::cout << "[schur symmetric] alpha " << alpha << ": backward error " << be << ", |x - x_full|_inf / |x|_inf = "
+            << dmax / xmax << ", nnz(R) " << symmetricFactorNonzeros(inner) << ", fallbacks "
+            << symmetricFallbacks(inner) << "\n";
+  EXPECT_LT(be, 1e-12);
+  EXPECT_LT(dmax, 1e-8 * xmax);
+  return symmetricFallbacks(inner);
+}
+
+TEST(SchurLu, SymmetricPreconditionerIsExactAtEquilibrium) {
+  NewtonSystem s = makeSystem({});
+  EXPECT_EQ(expectSymmetricSolve(*s.sys, -1e4), 0);  // IDAS: J - c_j I, by Cholesky
+}
+
+TEST(SchurLu, SymmetricPreconditionerFallsBackWhereNotPositiveDefinite) {
+  NewtonSystem s = makeSystem({});
+  EXPECT_EQ(expectSymmetricSolve(*s.sys, +1e4), 1);  // J + c I: the LU of S
+}
+
+TEST(SchurLu, SymmetrisableOnlyWhereTheLawsAllow) {
+  EXPECT_TRUE(makeSystem({}).sys->symmetrisable());
+  EXPECT_FALSE(makeSystem({{"solver.mode", std::string("inertial"), "test"}}).sys->symmetrisable());
+  EXPECT_FALSE(makeSystem({{"contact.model", std::string("hertz_mindlin"), "test"},
+                           {"solver.remove_loose_particles", std::string("false"), "test"}})
+                   .sys->symmetrisable());
 }
 
 }  // namespace

@@ -9,7 +9,8 @@
 // there are steps (the point of it; measured 16 factorisations for 103 steps, against 32 for 126 with klu).
 // The sparse LU (solver.sparse_lu): UMFPACK in place of KLU, on both paths, factorises the same matrices, so the
 // run may differ only by round-off and its consequences on the step sequence: the same 1e-3 of the peak (measured:
-// 9.4e-6 on the klu path, 9.6e-5 on the gmres path), and the run records the package it used.
+// 9.4e-6 on the klu path, 9.6e-5 on the gmres path), and the run records the package it used. The symmetric
+// preconditioner of the gmres path (solver.preconditioner) against the LU one: the same 1e-3 of the peak.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -26,10 +27,12 @@
 namespace ibond {
 namespace {
 
-RunResult runWith(const std::string& linear_solver, const std::string& sparse_lu = "auto") {
+RunResult runWith(const std::string& linear_solver, const std::string& sparse_lu = "auto",
+                  const std::string& preconditioner = "auto") {
   Case c = readCase(std::filesystem::path(IBOND_SOURCE_DIR) / "tests" / "input" / "qs_vs_inertial.toml");
   c.solver.linear_solver = linear_solver;
   c.solver.sparse_lu = sparse_lu;
+  c.solver.preconditioner = preconditioner;
   const Agglomerate a = loadAgglomerate(c);
   const ibond::Setup setup = makeSetup(c, a);
   System sys(a, setup.config);
@@ -78,6 +81,22 @@ TEST(LinearSolvers, UmfpackMatchesKlu) {
   }
   // auto: KLU below kUmfpackAutoEquations equations of the factorised matrix (the pyramid's Schur complement)
   EXPECT_EQ(runWith("klu").sparse_lu.package, "klu");
+}
+
+// The GMRES path's preconditioner (solver.preconditioner): the symmetric Cholesky one (symmetric_preconditioner.hpp)
+// against the LU of the kept Newton matrix. GMRES runs on the exact operator with either, so the curves may differ
+// only at the level of the integration error (the 1e-3 of the peak above; measured 5.2e-5), and the symmetric run
+// must have factorised by Cholesky (the pyramid is symmetrisable: quasi-static, Maxwell, frictionless Hertz).
+TEST(LinearSolvers, SymmetricPreconditionerMatchesLu) {
+  const RunResult l = runWith("gmres", "auto", "lu"), s = runWith("gmres", "auto", "symmetric");
+  const double d = worstOverPeak(l, s);
+  std::cout << "[linear solvers] symmetric vs lu preconditioner: worst plate-force difference " << d
+            << " of the peak; GMRES iterations " << l.stats.linear_iters << " / " << s.stats.linear_iters
+            << ", Cholesky factorisations " << s.timers.cholesky_factorizations << " (fallbacks "
+            << s.timers.cholesky_fallbacks << ")\n";
+  EXPECT_LT(d, 1e-3);
+  EXPECT_EQ(l.timers.cholesky_factorizations, 0);
+  EXPECT_GT(s.timers.cholesky_factorizations, 0);
 }
 
 /// The same case in the inertial mode (CVODES), from the settled start, with the given linear solver.

@@ -1,0 +1,198 @@
+// The symmetrised Cholesky preconditioner of the quasi-static Newton systems (see symmetric_preconditioner.hpp).
+// The ops are C callbacks: they neither allocate (but CHOLMOD's first analysis) nor throw.
+#include "solver/symmetric_preconditioner.hpp"
+
+#include <cholmod.h>
+#include <sunmatrix/sunmatrix_sparse.h>
+
+#include <algorithm>
+#include <memory>
+#include <utility>
+
+namespace ibond {
+namespace {
+
+struct Symmetric {
+  Index n = 0;
+  const SymmetricScaling* scaling = nullptr;
+  std::vector<double> L;  // the scaling copied at the last setup (the solve applies the same one)
+  // L S on its pattern: per entry, the S entries of the same particle block in that column, [ls_ptr[e], ls_ptr[e+1])
+  // in ls_src (S entry) and ls_k (its row within the block, 0..5)
+  std::vector<Index> ls_row, ls_ptr, ls_src;
+  std::vector<int> ls_k;
+  std::vector<double> ls;
+  // A = -(L S + (L S)^T) / 2, upper triangle, CHOLMOD's CSC: per entry the L S entries (i, j) and (j, i) (-1: none)
+  std::vector<Index> a_ij, a_ji;
+  cholmod_common c;
+  cholmod_sparse* A = nullptr;
+  cholmod_factor* R = nullptr;
+  cholmod_dense *B = nullptr, *X = nullptr, *Y = nullptr, *E = nullptr;
+  LinSolPtr lu;         // the fallback
+  bool use_lu = false;  // the last setup fell back
+  long fallbacks = 0;
+  long factor_nnz = -1;
+  Symmetric() { cholmod_l_start(&c); }
+  ~Symmetric() {
+    cholmod_l_free_dense(&B, &c), cholmod_l_free_dense(&X, &c), cholmod_l_free_dense(&Y, &c);
+    cholmod_l_free_dense(&E, &c);
+    cholmod_l_free_factor(&R, &c);
+    cholmod_l_free_sparse(&A, &c);
+    cholmod_l_finish(&c);
+  }
+};
+Symmetric* content(SUNLinearSolver S) { return static_cast<Symmetric*>(S->content); }
+
+SUNLinearSolver_Type yType(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
+SUNLinearSolver_ID yId(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
+int yInit(SUNLinearSolver S) { return SUNLinSolInitialize(content(S)->lu.get()); }
+
+int ySetup(SUNLinearSolver S, SUNMatrix M) {
+  Symmetric& s = *content(S);
+  if (SUNSparseMatrix_Columns(M) != s.n) return SUNLS_ILL_INPUT;
+  const double* sv = SUNSparseMatrix_Data(M);
+  s.L = s.scaling->blocks;
+  for (std::size_t e = 0; e < s.ls.size(); ++e) {  // (L S)_ij = sum_k L_p(i, k) S_kj over the rows k of i's block
+    const Index i = s.ls_row[e];
+    const double* Lp = s.L.data() + 36 * (i / 6) + 6 * (i % 6);
+    double v = 0;
+    for (Index q = s.ls_ptr[e]; q < s.ls_ptr[e + 1]; ++q) v += Lp[s.ls_k[q]] * sv[s.ls_src[q]];
+    s.ls[e] = v;
+  }
+  double* ax = static_cast<double*>(s.A->x);
+  for (std::size_t e = 0; e < s.a_ij.size(); ++e)
+    ax[e] = -0.5 * ((s.a_ij[e] >= 0 ? s.ls[s.a_ij[e]] : 0.0) + (s.a_ji[e] >= 0 ? s.ls[s.a_ji[e]] : 0.0));
+  if (!s.R) {
+    s.R = cholmod_l_analyze(s.A, &s.c);
+    if (!s.R) return SUNLS_PSET_FAIL_UNREC;
+  }
+  const int ok = cholmod_l_factorize(s.A, s.R, &s.c);
+  s.use_lu = !ok || s.c.status != CHOLMOD_OK || s.R->minor < std::size_t(s.n);
+  if (!s.use_lu) {
+    s.factor_nnz = long(s.c.lnz);
+    return SUNLS_SUCCESS;
+  }
+  ++s.fallbacks;
+  return SUNLinSolSetup(s.lu.get(), M);
+}
+
+int ySolve(SUNLinearSolver S, SUNMatrix M, N_Vector x, N_Vector b, realtype tol) {
+  Symmetric& s = *content(S);
+  if (s.use_lu) return SUNLinSolSolve(s.lu.get(), M, x, b, tol);
+  const double* bb = N_VGetArrayPointer(b);
+  double* t = static_cast<double*>(s.B->x);
+  for (Index p = 0; p < s.n / 6; ++p) {  // t = L b, block by block
+    const double* Lp = s.L.data() + 36 * p;
+    const double* bp = bb + 6 * p;
+    for (int a = 0; a < 6; ++a) {
+      double v = 0;
+      for (int k = 0; k < 6; ++k) v += Lp[6 * a + k] * bp[k];
+      t[6 * p + a] = v;
+    }
+  }
+  if (!cholmod_l_solve2(CHOLMOD_A, s.R, s.B, nullptr, &s.X, nullptr, &s.Y, &s.E, &s.c)) return SUNLS_PSOLVE_FAIL_UNREC;
+  const double* z = static_cast<const double*>(s.X->x);
+  double* xx = N_VGetArrayPointer(x);
+  for (Index k = 0; k < s.n; ++k) xx[k] = -z[k];  // S^-1 ~ (L S)^-1 L = -A^-1 L
+  return SUNLS_SUCCESS;
+}
+
+sunindextype yLastFlag(SUNLinearSolver S) { return content(S)->use_lu ? SUNLinSolLastFlag(content(S)->lu.get()) : 0; }
+
+int yFree(SUNLinearSolver S) {
+  if (!S) return 0;
+  delete content(S);
+  S->content = nullptr;
+  SUNLinSolFreeEmpty(S);
+  return 0;
+}
+
+}  // namespace
+
+LinSolPtr makeSymmetricPreconditioner(SUNMatrix S, const SymmetricScaling* scaling, const SparseLu& fallback,
+                                      SUNContext ctx) {
+  if (SUNMatGetID(S) != SUNMATRIX_SPARSE || SUNSparseMatrix_SparseType(S) != CSC_MAT)
+    throw SolverError("the symmetric preconditioner needs a CSC SUNSparseMatrix");
+  const Index n = SUNSparseMatrix_Columns(S);
+  if (!scaling || n != 6 * Index(scaling->particles) || scaling->blocks.size() != std::size_t(36 * n / 6))
+    throw SolverError("the symmetric preconditioner needs 6 coordinates and a 6 x 6 scaling block per particle");
+  const sunindextype* cp = SUNSparseMatrix_IndexPointers(S);
+  const sunindextype* ri = SUNSparseMatrix_IndexValues(S);
+  auto s = std::make_unique<Symmetric>();
+  s->n = n;
+  s->scaling = scaling;
+  s->c.print = 0;  // a matrix that is not positive definite is a fallback, not a message
+  s->c.supernodal = CHOLMOD_SUPERNODAL;
+  s->c.nmethods = 1;
+  s->c.method[0].ordering = n >= kMetisAutoEquations ? CHOLMOD_METIS : CHOLMOD_AMD;
+  s->c.postorder = 1;
+  // The pattern of L S: in every column, each particle block that S touches, whole (its 6 rows).
+  s->ls_ptr.push_back(0);
+  std::vector<Index> col_ptr(n + 1, 0);
+  std::vector<Index> where(6, -1);
+  for (Index j = 0; j < n; ++j) {
+    for (Index q = cp[j]; q < cp[j + 1];) {
+      const Index p = ri[q] / 6;
+      std::fill(where.begin(), where.end(), -1);
+      for (; q < cp[j + 1] && ri[q] / 6 == p; ++q) where[ri[q] % 6] = q;  // rows sorted: a block is contiguous
+      for (int a = 0; a < 6; ++a) {
+        s->ls_row.push_back(6 * p + a);
+        for (int k = 0; k < 6; ++k)
+          if (where[k] >= 0) s->ls_src.push_back(where[k]), s->ls_k.push_back(k);
+        s->ls_ptr.push_back(Index(s->ls_src.size()));
+      }
+    }
+    col_ptr[j + 1] = Index(s->ls_row.size());
+  }
+  s->ls.assign(s->ls_row.size(), 0.0);
+  // The upper triangle of A: entries (i, j), i <= j, of L S or of its transpose.
+  const auto find = [&](Index i, Index j) -> Index {  // the L S entry (i, j), or -1
+    const auto b = s->ls_row.begin() + col_ptr[j], e = s->ls_row.begin() + col_ptr[j + 1];
+    const auto it = std::lower_bound(b, e, i);
+    return it != e && *it == i ? Index(it - s->ls_row.begin()) : -1;
+  };
+  std::vector<std::vector<Index>> upper(n);  // rows i <= j per column j
+  for (Index j = 0; j < n; ++j)
+    for (Index e = col_ptr[j]; e < col_ptr[j + 1]; ++e) {
+      const Index i = s->ls_row[e];
+      if (i <= j) upper[j].push_back(i);
+      else upper[i].push_back(j);  // (j, i) of the transpose
+    }
+  std::vector<long> ap(n + 1, 0), ai;
+  for (Index j = 0; j < n; ++j) {
+    auto& u = upper[j];
+    std::sort(u.begin(), u.end());
+    u.erase(std::unique(u.begin(), u.end()), u.end());
+    for (Index i : u) ai.push_back(long(i)), s->a_ij.push_back(find(i, j)), s->a_ji.push_back(find(j, i));
+    ap[j + 1] = long(ai.size());
+    std::vector<Index>().swap(u);
+  }
+  s->A = cholmod_l_allocate_sparse(n, n, ai.size(), /*sorted=*/1, /*packed=*/1, /*stype=*/1, CHOLMOD_REAL, &s->c);
+  s->B = cholmod_l_allocate_dense(n, 1, n, CHOLMOD_REAL, &s->c);
+  if (!s->A || !s->B) throw SolverError("CHOLMOD could not allocate the symmetric preconditioner");
+  std::copy(ap.begin(), ap.end(), static_cast<long*>(s->A->p));
+  std::copy(ai.begin(), ai.end(), static_cast<long*>(s->A->i));
+  // The fallback LU on S (its own vector template: the solver's x has S's length).
+  VectorPtr tmpl = makeVector(n, ctx);
+  s->lu = makeSparseLu(tmpl.get(), S, fallback, ctx);
+  SUNLinearSolver L = SUNLinSolNewEmpty(ctx);
+  if (!L) throw SolverError("SUNLinSolNewEmpty (symmetric preconditioner) failed");
+  L->content = s.release();
+  L->ops->gettype = yType;
+  L->ops->getid = yId;
+  L->ops->initialize = yInit;
+  L->ops->setup = ySetup;
+  L->ops->solve = ySolve;
+  L->ops->lastflag = yLastFlag;
+  L->ops->free = yFree;
+  return LinSolPtr(L);
+}
+
+long symmetricFallbacks(SUNLinearSolver S) {
+  return S && S->ops && S->ops->setup == ySetup ? content(S)->fallbacks : 0;
+}
+
+long symmetricFactorNonzeros(SUNLinearSolver S) {
+  return S && S->ops && S->ops->setup == ySetup ? content(S)->factor_nnz : -1;
+}
+
+}  // namespace ibond
