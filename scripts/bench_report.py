@@ -403,7 +403,8 @@ def targets(res):
                 t2.update(reached=rb >= EQUAL_ACCURACY_RATIO_MIN, value=rb,
                           figure=f"{rb:.3g}x (measured: the cheapest implicit run within 1 % RMS of the rtol sweep, "
                                  f"rtol = {b['rtol']:g}: {b['implicit_wall_s']:.3g} s against explicit "
-                                 f"{b['explicit_wall_s']:.3g} s, RMS {b['rms_force_difference_over_explicit_peak']:.2g}; "
+                                 f"{b['explicit_wall_s']:.3g} s, RMS "
+                                 f"{b['rms_force_difference_over_explicit_peak']:.2g}; "
                                  f"at the case's rtol {r:.3g}x)")
     else:
         t.update(reached=None, figure="equal-accuracy not run in this invocation")
@@ -573,17 +574,18 @@ def main():
         md += [f"## Equal accuracy (benchmark 2): `ibond compare {ea['case']}`", "",
                "Both integrators to the end (measured). " + process_text(ea["process"]) + ".", "",
                "| quantity | value |", "|---|---|"]
-        md += [f"| {k} | {fmt(v)} |" for k, v in ea.items() if k not in ("process", "rtol_sweep", "at_equal_accuracy")]
+        md += [f"| {k} | {fmt(v)} |" for k, v in ea.items()
+               if k not in ("process", "rtol_sweep", "at_equal_accuracy")]
         md.append("")
         if "rtol_sweep" in ea:
             cols = list(ea["rtol_sweep"][0].keys())
             best = ea["at_equal_accuracy"]
-            md += ["Work-precision sweep: the same comparison at other implicit tolerances `solver.rtol` (the first row "
-                   "is the case's own; each row one `ibond compare` process, its ratio against its own explicit run). "
-                   "At equal accuracy (within 1 % RMS of the explicit peak, the same first broken bonds in the same "
-                   "order, the energy balance within 1 % of the plate work), the cheapest: " + (f"rtol = {best['rtol']:g}, "
-                                                f"{best['wall_time_ratio_explicit_over_implicit']:.3g}x." if best
-                                                else "none."), "",
+            cheapest = (f"rtol = {best['rtol']:g}, {best['wall_time_ratio_explicit_over_implicit']:.3g}x." if best
+                        else "none.")
+            md += ["Work-precision sweep: the same comparison at other implicit tolerances `solver.rtol` (the first "
+                   "row is the case's own; each row one `ibond compare` process, its ratio against its own explicit "
+                   "run). At equal accuracy (within 1 % RMS of the explicit peak, the same first broken bonds in the "
+                   "same order, the energy balance within 1 % of the plate work), the cheapest: " + cheapest, "",
                    "| " + " | ".join(cols) + " |", "|---" * len(cols) + "|"]
             md += ["| " + " | ".join(fmt(w[c]) for c in cols) + " |" for w in ea["rtol_sweep"]]
             md.append("")

@@ -169,8 +169,7 @@ class Runner {
     // decided once (on the start size) so that a rebuild does not switch the linear solver
     if (!integ_) krylov_ = !explicit_ && useKrylov(s_.solver.linear_solver, kind_, sys_.size());
     o.krylov = krylov_;
-    // The symmetric preconditioner where the laws allow (solver.preconditioner; symmetric_preconditioner.hpp):
-    // re-decided at a rebuild (the system stays symmetrisable unless a fragment's slip states appear).
+    // The symmetric preconditioner where the laws allow (solver.preconditioner; symmetric_preconditioner.hpp).
     if (krylov_ && kind_ == IntegratorKind::Ida && s_.solver.preconditioner != "lu" && o.schur_from > 0 &&
         sys_.symmetrisable())
       o.symmetric_particles = sys_.numParticles();

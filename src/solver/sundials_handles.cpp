@@ -235,12 +235,13 @@ int tSetup(SUNLinearSolver S, SUNMatrix A) {
     }
   } else if (const long lu = r == 0 ? umfpackFactorNonzeros(factor) : -1; lu >= 0) {
     t.klu_lu_nnz_max = std::max(t.klu_lu_nnz_max, lu);
-  } else if (const long f = r == 0 ? symmetricFactorNonzeros(factor) : -1; f >= 0) {
+  } else if (r == 0 && fell_before >= 0) {
     // the symmetric preconditioner: a Cholesky factor R (counted as L + U = 2 nnz(R) - n), or its LU fallback
     if (symmetricFallbacks(factor) > fell_before) {
       ++t.cholesky_fallbacks;
     } else {
       ++t.cholesky_factorizations;
+      const long f = symmetricFactorNonzeros(factor);
       t.klu_lu_nnz_max = std::max(t.klu_lu_nnz_max, 2 * f - long(SUNSparseMatrix_Columns(factorised)));
     }
   }

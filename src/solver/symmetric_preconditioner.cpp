@@ -188,7 +188,7 @@ LinSolPtr makeSymmetricPreconditioner(SUNMatrix S, const SymmetricScaling* scali
 }
 
 long symmetricFallbacks(SUNLinearSolver S) {
-  return S && S->ops && S->ops->setup == ySetup ? content(S)->fallbacks : 0;
+  return S && S->ops && S->ops->setup == ySetup ? content(S)->fallbacks : -1;
 }
 
 long symmetricFactorNonzeros(SUNLinearSolver S) {

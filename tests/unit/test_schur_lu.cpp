@@ -196,7 +196,10 @@ long expectSymmetricSolve(System& sys, double alpha) {
   EXPECT_EQ(SUNLinSolSolve(sym.get(), M.get(), xv.get(), bv.get(), 0.0), 0);
   const std::vector<double> x(N_VGetArrayPointer(xv.get()), N_VGetArrayPointer(xv.get()) + n);
   double xmax = 0, dmax = 0;
-  for (Index k = 0; k < n; ++k) xmax = std::max(xmax, std::abs(xref[k])), dmax = std::max(dmax, std::abs(x[k] - xref[k]));
+  for (Index k = 0; k < n; ++k) {
+    xmax = std::max(xmax, std::abs(xref[k]));
+    dmax = std::max(dmax, std::abs(x[k] - xref[k]));
+  }
   const SUNLinearSolver inner = schurInnerSolver(sym.get());
   const double be = backwardError(M.get(), x, b);
   std::cout << "[schur symmetric] alpha " << alpha << ": backward error " << be << ", |x - x_full|_inf / |x|_inf = "
