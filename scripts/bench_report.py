@@ -466,7 +466,12 @@ def targets(res):
              "the factor's memory kept "
              "in the heap): kernel benchmark 0.84x KLU's refactorisation time at N = 150, 0.19x at N = 1000, 12.4 s "
              "at N = 10^4 where one KLU factorisation did not end in 6 min (README 'Linear algebra'; the kernels "
-             "variant measures it in its own run); CHOLMOD not tried (the Newton matrices are not symmetric)"),
+             "variant measures it in its own run); CHOLMOD's supernodal Cholesky as the quasi-static GMRES path's "
+             "preconditioner (solver.preconditioner, default auto: the Schur complement row-scaled to the Hessian "
+             "of the potential, symmetric at equilibrium): kernels at N = 1000 54 against 69 ms per factorisation, "
+             "1.06 against 2.48 ms per solve, at N = 10^4 2.27 s against 4.59 s and 38 against 78 ms; the N = 1000 "
+             "template 21 % faster on the same path; in the event relaxation the matrices were not positive "
+             "definite (README 'Linear algebra')"),
             ("Newton system reduced to the position/rotation block (Schur complement)",
              "implemented (solver.schur_reduction, default on; src/solver/schur_lu.hpp): the integrators factorise "
              "the Schur complement of the Maxwell variables, the event relaxation its fast block; measured on "
