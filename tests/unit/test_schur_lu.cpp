@@ -85,24 +85,42 @@ double backwardError(SUNMatrix M, const std::vector<double>& x, const std::vecto
   return inf(r) / (inf(rowsum) * inf(x) + inf(b));
 }
 
+/// n values uniform in [-1, 1] (a right-hand side).
+std::vector<double> randomVector(Index n, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> b(n);
+  for (double& e : b) e = u(rng);
+  return b;
+}
+
+/// x with M x = b by the solver ls (initialised and set up on M here).
+std::vector<double> solveBy(SUNLinearSolver ls, SUNMatrix M, const std::vector<double>& b, SUNContext ctx) {
+  const Index n = Index(b.size());
+  VectorPtr xv = makeVector(n, ctx), bv = makeVector(n, ctx);
+  std::copy(b.begin(), b.end(), N_VGetArrayPointer(bv.get()));
+  EXPECT_EQ(SUNLinSolInitialize(ls), 0);
+  EXPECT_EQ(SUNLinSolSetup(ls, M), 0);
+  EXPECT_EQ(SUNLinSolSolve(ls, M, xv.get(), bv.get(), 0.0), 0);
+  const double* x = N_VGetArrayPointer(xv.get());
+  return {x, x + n};
+}
+
+/// The reference solution of M x = b: KLU on the whole matrix.
+std::vector<double> kluSolve(SUNMatrix M, const std::vector<double>& b, SUNContext ctx) {
+  VectorPtr tmpl = makeVector(Index(b.size()), ctx);
+  LinSolPtr full = makeSparseLu(tmpl.get(), M, {"klu", "amd"}, ctx);
+  return solveBy(full.get(), M, b, ctx);
+}
+
 void expectSchurSolvesTheFullSystem(System& sys, double alpha, double beta) {
   ContextPtr ctx = makeContext();
   const Index n = sys.size(), ns = sys.fastComponents();
   ASSERT_TRUE(schurApplies(sys.pattern(), ns));
   MatrixPtr M = newtonMatrix(sys, alpha, beta, ctx.get());
-  std::mt19937 rng(11);
-  std::uniform_real_distribution<double> u(-1, 1);
-  std::vector<double> b(n);
-  for (double& e : b) e = u(rng);
-  VectorPtr xv = makeVector(n, ctx.get()), bv = makeVector(n, ctx.get());
-  std::copy(b.begin(), b.end(), N_VGetArrayPointer(bv.get()));
-  // the reference: KLU on the whole matrix
-  LinSolPtr full = makeSparseLu(xv.get(), M.get(), {"klu", "amd"}, ctx.get());
-  ASSERT_EQ(SUNLinSolInitialize(full.get()), 0);
-  ASSERT_EQ(SUNLinSolSetup(full.get(), M.get()), 0);
-  ASSERT_EQ(SUNLinSolSolve(full.get(), M.get(), xv.get(), bv.get(), 0.0), 0);
-  const double* xr = N_VGetArrayPointer(xv.get());
-  const std::vector<double> xref(xr, xr + n);
+  const std::vector<double> b = randomVector(n, 11);
+  const std::vector<double> xref = kluSolve(M.get(), b, ctx.get());
+  VectorPtr xv = makeVector(n, ctx.get());
   double xmax = 0;
   for (double e : xref) xmax = std::max(xmax, std::abs(e));
   for (const SparseLu& lu : {SparseLu{"klu", "amd"}, SparseLu{"umfpack", "metis"}}) {
@@ -179,22 +197,10 @@ long expectSymmetricSolve(System& sys, double alpha) {
   sys.initialState(y.data());
   SymmetricScaling scaling{sys.numParticles(), std::vector<double>(36 * std::size_t(sys.numParticles()))};
   sys.symmetricRowScaling(y.data(), scaling.blocks.data());
-  std::mt19937 rng(5);
-  std::uniform_real_distribution<double> u(-1, 1);
-  std::vector<double> b(n);
-  for (double& e : b) e = u(rng);
-  VectorPtr xv = makeVector(n, ctx.get()), bv = makeVector(n, ctx.get());
-  std::copy(b.begin(), b.end(), N_VGetArrayPointer(bv.get()));
-  LinSolPtr full = makeSparseLu(xv.get(), M.get(), {"klu", "amd"}, ctx.get());
-  EXPECT_EQ(SUNLinSolInitialize(full.get()), 0);
-  EXPECT_EQ(SUNLinSolSetup(full.get(), M.get()), 0);
-  EXPECT_EQ(SUNLinSolSolve(full.get(), M.get(), xv.get(), bv.get(), 0.0), 0);
-  const std::vector<double> xref(N_VGetArrayPointer(xv.get()), N_VGetArrayPointer(xv.get()) + n);
+  const std::vector<double> b = randomVector(n, 5);
+  const std::vector<double> xref = kluSolve(M.get(), b, ctx.get());
   LinSolPtr sym = makeSchurLu(M.get(), ns, {"umfpack", "amd"}, ctx.get(), &scaling);
-  EXPECT_EQ(SUNLinSolInitialize(sym.get()), 0);
-  EXPECT_EQ(SUNLinSolSetup(sym.get(), M.get()), 0);
-  EXPECT_EQ(SUNLinSolSolve(sym.get(), M.get(), xv.get(), bv.get(), 0.0), 0);
-  const std::vector<double> x(N_VGetArrayPointer(xv.get()), N_VGetArrayPointer(xv.get()) + n);
+  const std::vector<double> x = solveBy(sym.get(), M.get(), b, ctx.get());
   double xmax = 0, dmax = 0;
   for (Index k = 0; k < n; ++k) {
     xmax = std::max(xmax, std::abs(xref[k]));
