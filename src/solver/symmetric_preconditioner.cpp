@@ -1,5 +1,6 @@
 // The symmetrised Cholesky preconditioner of the quasi-static Newton systems (see symmetric_preconditioner.hpp).
-// The ops are C callbacks: they neither allocate (but CHOLMOD's first analysis) nor throw.
+// The ops are C callbacks and do not throw; CHOLMOD allocates the factor at the first setup (its analysis) and the
+// solve's workspace at the first solve, and reuses both.
 #include "solver/symmetric_preconditioner.hpp"
 
 #include <cholmod.h>
