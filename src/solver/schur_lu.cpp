@@ -36,8 +36,6 @@ struct Schur {
 };
 Schur* content(SUNLinearSolver L) { return static_cast<Schur*>(L->content); }
 
-SUNLinearSolver_Type sType(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
-SUNLinearSolver_ID sId(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
 int sInit(SUNLinearSolver L) { return SUNLinSolInitialize(content(L)->lu.get()); }
 
 int sSetup(SUNLinearSolver L, SUNMatrix M) {
@@ -93,14 +91,6 @@ int sSolve(SUNLinearSolver L, SUNMatrix, N_Vector x, N_Vector b, realtype) {
 }
 
 sunindextype sLastFlag(SUNLinearSolver L) { return SUNLinSolLastFlag(content(L)->lu.get()); }
-
-int sFree(SUNLinearSolver L) {
-  if (!L) return 0;
-  delete content(L);
-  L->content = nullptr;
-  SUNLinSolFreeEmpty(L);
-  return 0;
-}
 
 }  // namespace
 
@@ -175,7 +165,10 @@ LinSolPtr makeSchurLu(SUNMatrix A, Index ns, const SparseLu& lu, SUNContext ctx,
     std::vector<std::pair<Index, Index>> col;
     for (std::size_t e = first; e < sri.size(); ++e) col.emplace_back(sri[e], s->s_from[e]);
     std::sort(col.begin(), col.end());
-    for (std::size_t e = first; e < sri.size(); ++e) sri[e] = col[e - first].first, s->s_from[e] = col[e - first].second;
+    for (std::size_t e = first; e < sri.size(); ++e) {
+      sri[e] = col[e - first].first;
+      s->s_from[e] = col[e - first].second;
+    }
     scp[c + 1] = static_cast<Index>(sri.size());
   }
   s->S = makeSparseMatrix(SparsePattern(ns, std::move(scp), std::move(sri)), ctx);
@@ -188,17 +181,9 @@ LinSolPtr makeSchurLu(SUNMatrix A, Index ns, const SparseLu& lu, SUNContext ctx,
   s->rhs.assign(s->n, 0.0);
   s->b_val.assign(s->b_slot.size(), 0.0);
   s->c_val.assign(s->c_slot.size(), 0.0);
-  SUNLinearSolver L = SUNLinSolNewEmpty(ctx);
-  if (!L) throw SolverError("SUNLinSolNewEmpty (Schur-reduced LU) failed");
-  L->content = s.release();
-  L->ops->gettype = sType;
-  L->ops->getid = sId;
-  L->ops->initialize = sInit;
-  L->ops->setup = sSetup;
-  L->ops->solve = sSolve;
-  L->ops->lastflag = sLastFlag;
-  L->ops->free = sFree;
-  return LinSolPtr(L);
+  return makeCustomSolver(std::move(s),
+                          {.initialize = sInit, .setup = sSetup, .solve = sSolve, .lastflag = sLastFlag},
+                          ctx, "Schur-reduced LU");
 }
 
 LinSolPtr makeNewtonLu(N_Vector y, SUNMatrix A, Index schur_from, const SparseLu& lu, SUNContext ctx,

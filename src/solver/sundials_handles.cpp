@@ -206,6 +206,10 @@ namespace {
 struct Timed {
   SUNLinearSolver inner;
   Timers* t;
+  Timed(SUNLinearSolver inner_solver, Timers* timers) : inner(inner_solver), t(timers) {}
+  Timed(const Timed&) = delete;
+  Timed& operator=(const Timed&) = delete;
+  ~Timed() { SUNLinSolFree(inner); }
 };
 Timed* timed(SUNLinearSolver S) { return static_cast<Timed*>(S->content); }
 
@@ -254,17 +258,6 @@ int tSolve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype tol)
   return r;
 }
 sunindextype tLastFlag(SUNLinearSolver S) { return SUNLinSolLastFlag(timed(S)->inner); }
-int tFree(SUNLinearSolver S) {
-  if (!S) return 0;
-  if (S->content) {
-    SUNLinSolFree(timed(S)->inner);
-    delete timed(S);
-    S->content = nullptr;
-  }
-  SUNLinSolFreeEmpty(S);
-  return 0;
-}
-
 }  // namespace
 
 double wallClock() {
@@ -272,17 +265,26 @@ double wallClock() {
 }
 
 LinSolPtr makeTimedSolver(LinSolPtr inner, Timers* t, SUNContext ctx) {
+  auto timed = std::make_unique<Timed>(inner.get(), t);
+  inner.release();  // owned by timed from here on
+  return makeCustomSolver(std::move(timed),
+                          {.gettype = tType, .getid = tId, .initialize = tInit, .setup = tSetup, .solve = tSolve,
+                           .lastflag = tLastFlag},
+                          ctx, "timed");
+}
+
+SUNLinearSolver newCustomSolver(const LinSolOps& ops, int (*free_content)(SUNLinearSolver), SUNContext ctx,
+                                const char* what) {
   SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
-  if (!S) throw SolverError("SUNLinSolNewEmpty failed");
-  S->content = new Timed{inner.release(), t};
-  S->ops->gettype = tType;
-  S->ops->getid = tId;
-  S->ops->initialize = tInit;
-  S->ops->setup = tSetup;
-  S->ops->solve = tSolve;
-  S->ops->lastflag = tLastFlag;
-  S->ops->free = tFree;
-  return LinSolPtr(S);
+  if (!S) throw SolverError(std::string("SUNLinSolNewEmpty (") + what + ") failed");
+  S->ops->gettype = ops.gettype ? ops.gettype : [](SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; };
+  S->ops->getid = ops.getid ? ops.getid : [](SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; };
+  S->ops->initialize = ops.initialize;
+  S->ops->setup = ops.setup;
+  S->ops->solve = ops.solve;
+  S->ops->lastflag = ops.lastflag;
+  S->ops->free = free_content;
+  return S;
 }
 
 }  // namespace ibond

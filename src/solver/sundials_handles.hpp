@@ -100,4 +100,37 @@ struct KeptPreconditioner {
 /// A linear solver that forwards to `inner` and books wall time of setup (factorisation) and solve in `t`.
 LinSolPtr makeTimedSolver(LinSolPtr inner, Timers* t, SUNContext ctx);
 
+/// The operations of one of ibond's own SUNLinearSolvers (UMFPACK, the Schur reduction, the symmetric
+/// preconditioner, the timing wrapper); gettype and getid left null answer DIRECT and CUSTOM. There is no free:
+/// makeCustomSolver supplies it.
+struct LinSolOps {
+  SUNLinearSolver_Type (*gettype)(SUNLinearSolver) = nullptr;
+  SUNLinearSolver_ID (*getid)(SUNLinearSolver) = nullptr;
+  int (*initialize)(SUNLinearSolver) = nullptr;
+  int (*setup)(SUNLinearSolver, SUNMatrix) = nullptr;
+  int (*solve)(SUNLinearSolver, SUNMatrix, N_Vector, N_Vector, realtype) = nullptr;
+  sunindextype (*lastflag)(SUNLinearSolver) = nullptr;
+};
+
+/// An empty SUNLinearSolver with ops and a free op `free_content` (which must delete S->content); SolverError
+/// naming `what` when SUNDIALS cannot allocate it. Used by makeCustomSolver.
+SUNLinearSolver newCustomSolver(const LinSolOps& ops, int (*free_content)(SUNLinearSolver), SUNContext ctx,
+                                const char* what);
+
+/// A SUNLinearSolver with these operations around `content`, which it owns from here on: its free deletes the
+/// content (C's destructor releases what that holds).
+template <class C>
+LinSolPtr makeCustomSolver(std::unique_ptr<C> content, const LinSolOps& ops, SUNContext ctx, const char* what) {
+  const auto free_content = [](SUNLinearSolver S) -> int {
+    if (!S) return 0;
+    delete static_cast<C*>(S->content);
+    S->content = nullptr;
+    SUNLinSolFreeEmpty(S);
+    return 0;
+  };
+  SUNLinearSolver S = newCustomSolver(ops, free_content, ctx, what);
+  S->content = content.release();
+  return LinSolPtr(S);
+}
+
 }  // namespace ibond

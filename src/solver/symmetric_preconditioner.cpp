@@ -43,8 +43,6 @@ struct Symmetric {
 };
 Symmetric* content(SUNLinearSolver S) { return static_cast<Symmetric*>(S->content); }
 
-SUNLinearSolver_Type yType(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
-SUNLinearSolver_ID yId(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
 int yInit(SUNLinearSolver S) { return SUNLinSolInitialize(content(S)->lu.get()); }
 
 int ySetup(SUNLinearSolver S, SUNMatrix M) {
@@ -98,14 +96,6 @@ int ySolve(SUNLinearSolver S, SUNMatrix M, N_Vector x, N_Vector b, realtype tol)
 }
 
 sunindextype yLastFlag(SUNLinearSolver S) { return content(S)->use_lu ? SUNLinSolLastFlag(content(S)->lu.get()) : 0; }
-
-int yFree(SUNLinearSolver S) {
-  if (!S) return 0;
-  delete content(S);
-  S->content = nullptr;
-  SUNLinSolFreeEmpty(S);
-  return 0;
-}
 
 }  // namespace
 
@@ -175,17 +165,9 @@ LinSolPtr makeSymmetricPreconditioner(SUNMatrix S, const SymmetricScaling* scali
   // The fallback LU on S (its own vector template: the solver's x has S's length).
   VectorPtr tmpl = makeVector(n, ctx);
   s->lu = makeSparseLu(tmpl.get(), S, fallback, ctx);
-  SUNLinearSolver L = SUNLinSolNewEmpty(ctx);
-  if (!L) throw SolverError("SUNLinSolNewEmpty (symmetric preconditioner) failed");
-  L->content = s.release();
-  L->ops->gettype = yType;
-  L->ops->getid = yId;
-  L->ops->initialize = yInit;
-  L->ops->setup = ySetup;
-  L->ops->solve = ySolve;
-  L->ops->lastflag = yLastFlag;
-  L->ops->free = yFree;
-  return LinSolPtr(L);
+  return makeCustomSolver(std::move(s),
+                          {.initialize = yInit, .setup = ySetup, .solve = ySolve, .lastflag = yLastFlag},
+                          ctx, "symmetric preconditioner");
 }
 
 long symmetricFallbacks(SUNLinearSolver S) {

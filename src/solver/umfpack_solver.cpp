@@ -36,12 +36,14 @@ struct Umfpack {
     if (symbolic) umfpack_dl_free_symbolic(&symbolic);
     symbolic = nullptr;
   }
+  Umfpack() = default;
+  Umfpack(const Umfpack&) = delete;
+  Umfpack& operator=(const Umfpack&) = delete;
+  ~Umfpack() { freeSymbolic(); }
 };
 
 Umfpack* content(SUNLinearSolver S) { return static_cast<Umfpack*>(S->content); }
 
-SUNLinearSolver_Type uType(SUNLinearSolver) { return SUNLINEARSOLVER_DIRECT; }
-SUNLinearSolver_ID uId(SUNLinearSolver) { return SUNLINEARSOLVER_CUSTOM; }
 
 // CVODES and IDAS initialise their linear solver at the first step after every re-initialisation (every event):
 // the symbolic analysis is kept, since setup compares the pattern and redoes it only when that changed.
@@ -112,17 +114,6 @@ int uSolve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype) {
 
 sunindextype uLastFlag(SUNLinearSolver S) { return sunindextype(content(S)->last_flag); }
 
-int uFree(SUNLinearSolver S) {
-  if (!S) return 0;
-  if (S->content) {
-    content(S)->freeSymbolic();
-    delete content(S);
-    S->content = nullptr;
-  }
-  SUNLinSolFreeEmpty(S);
-  return 0;
-}
-
 }  // namespace
 
 void keepLargeBlocksInTheHeap(bool keep) {
@@ -150,17 +141,9 @@ LinSolPtr makeUmfpack(SUNMatrix A, const std::string& ordering, SUNContext ctx) 
   umfpack_dl_defaults(u->control);
   u->control[UMFPACK_IRSTEP] = 0;
   u->control[UMFPACK_ORDERING] = ordering == "metis" ? UMFPACK_ORDERING_METIS : UMFPACK_ORDERING_AMD;
-  SUNLinearSolver S = SUNLinSolNewEmpty(ctx);
-  if (!S) throw SolverError("SUNLinSolNewEmpty (UMFPACK) failed");
-  S->content = u.release();
-  S->ops->gettype = uType;
-  S->ops->getid = uId;
-  S->ops->initialize = uInit;
-  S->ops->setup = uSetup;
-  S->ops->solve = uSolve;
-  S->ops->lastflag = uLastFlag;
-  S->ops->free = uFree;
-  return LinSolPtr(S);
+  return makeCustomSolver(std::move(u),
+                          {.initialize = uInit, .setup = uSetup, .solve = uSolve, .lastflag = uLastFlag},
+                          ctx, "UMFPACK");
 }
 
 long umfpackFactorNonzeros(SUNLinearSolver S) {
