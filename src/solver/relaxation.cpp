@@ -173,7 +173,7 @@ void Relaxer::solve(double* x) {
   std::copy(r, r + ns_, x);
 }
 
-RelaxationStats Relaxer::relax(double t, double* y, double h_ref, double tol, int max_iter) {
+RelaxationStats Relaxer::relax(double t, double* y, double h_ref, double tol, int max_iter, double dtau0) {
   RelaxationStats st;
   krylov_iterations_ = 0;
   u_ = particleRhs(t, y, f_.data());  // iterate() keeps f_ the residual at y (u_ its potential) from here on
@@ -189,7 +189,7 @@ RelaxationStats Relaxer::relax(double t, double* y, double h_ref, double tol, in
       }
     }
   }
-  st.converged = iterate(t, y, h_ref, tol, max_iter, st, nullptr);
+  st.converged = iterate(t, y, h_ref, tol, max_iter, st, nullptr, dtau0);
   st.krylov_iterations = krylov_iterations_;
   return st;
 }
@@ -205,12 +205,12 @@ std::vector<Index> Relaxer::activeComponents(const double* y, double h_ref, doub
 }
 
 bool Relaxer::iterate(double t, double* y, double h_ref, double tol, int max_iter, RelaxationStats& st,
-                      LocalBlock* block) {
+                      LocalBlock* block, double dtau0) {
   const Index n = sys_.size();
   const std::vector<Index>* comps = block ? &block->components() : nullptr;
   const double step_tol = local_layers_ > 0 ? tol : 0.0;  // the step-size test comes with the local phase
   double res = norm(f_.data(), y, h_ref, comps);  // f_: the residual at y (relax(); kept so on every update below)
-  double dtau = h_ref;   // the pseudo-time step of the next factorisation
+  double dtau = dtau0 > 0 ? dtau0 : h_ref;  // the pseudo-time step of the next factorisation
   bool refactor = true;  // false: keep the factorisation (of an earlier y, at dtau_) for a chord step
   bool converged = false;
   bool small_step = false;  // the last accepted step moved every component by less than step_tol of its weight
@@ -334,6 +334,7 @@ bool Relaxer::iterate(double t, double* y, double h_ref, double tol, int max_ite
     }
   }
   st.residual = res;
+  if (!block) st.dtau = dtau;
   return converged;
 }
 

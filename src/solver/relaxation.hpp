@@ -32,7 +32,11 @@
 // displacements since the build add up to less than the skin (System::neighbourRoot >= 0). A step that would
 // leave that region is cut back to its boundary (bisection along the step) and the relaxation returns
 // needs_rebuild; the caller rebuilds the list there and relaxes on (the same after a step that brings a
-// candidate the pattern does not hold yet within range: System::hasUnpatternedContact). Without this, a fragment
+// candidate the pattern does not hold yet within range: System::hasUnpatternedContact), at the pseudo-time step
+// the stopped relaxation had reached (RelaxationStats::dtau). Restarted at h_ref instead, a relaxation stopped
+// while it followed a mechanism at a small dtau cut dtau x10 per rejected fresh step to get back there: on the
+// N = 1 000 scaling template, a quarter of 33 stops came at dtau <= 1e-2 h_ref, and 11 restarts rejected 26
+// fresh steps (1-4 each; README "Status", 2026-12-24). Without this, a fragment
 // freed by a breakage could be relaxed through an unlisted neighbour: measured on the default case with
 // relaxation_time_s = 1e-6, an overlap of ~6 um found at the next rebuild, whose Hertz energy (2.4e-6 J, 70 times
 // the plate work) the drag then dissipated.
@@ -85,6 +89,9 @@ struct RelaxationStats {
   /// Stopped because the wall clock passed the relaxer's deadline (setDeadline; the run's wall-time budget).
   bool interrupted = false;
   double residual = 0;  ///< final || h_ref f_s ||_WRMS
+  /// The pseudo-time step [s] the next fresh step of the global iteration would take (0 when it did not run): a
+  /// relaxation continued after needs_rebuild passes it back as relax()'s dtau0.
+  double dtau = 0;
   int local_iterations = 0;      ///< iterations of the local phase (not in `iterations`)
   int local_factorizations = 0;  ///< factorisations of its sub-system (not in `factorizations`)
   long local_components = 0;     ///< size of its active set (0: no local phase)
@@ -108,7 +115,10 @@ class Relaxer {
   void setDeadline(double wall_s) { deadline_ = wall_s; }
   /// Relaxes y in place to equilibrium at time t (plate at its position at t).
   /// At most max_iter iterations (solver.relaxation_max_iterations at events; not converged after them).
-  RelaxationStats relax(double t, double* y, double h_ref, double tol = kRelaxationTolerance, int max_iter = 200);
+  /// dtau0: the first pseudo-time step [s] of the global iteration; 0 means h_ref (a new relaxation), the
+  /// RelaxationStats::dtau of the stopped one continues it after a neighbour-list rebuild (see above).
+  RelaxationStats relax(double t, double* y, double h_ref, double tol = kRelaxationTolerance, int max_iter = 200,
+                        double dtau0 = 0);
   /// Shifts the (relaxed) y onto the slow manifold of the running plate (see header comment). Returns false and
   /// leaves y unchanged when the computed shift is not small against the error weights.
   bool startOnSlowManifold(double t, double* y, double h_ref);
@@ -130,7 +140,9 @@ class Relaxer {
   std::vector<Index> activeComponents(const double* y, double h_ref, double tol) const;
   /// The pseudo-transient iteration from y, on the sub-system of `block` when given (the other components held);
   /// true when converged (over the block's components for a block). f_ is the residual at y on entry and on exit.
-  bool iterate(double t, double* y, double h_ref, double tol, int max_iter, RelaxationStats& st, LocalBlock* block);
+  /// dtau0: its first pseudo-time step (h_ref when 0); the global iteration leaves its next one in st.dtau.
+  bool iterate(double t, double* y, double h_ref, double tol, int max_iter, RelaxationStats& st, LocalBlock* block,
+               double dtau0 = 0);
   /// Factorises I - dtau J(t, y); jacobian_current: jac_ already holds J(t, y) (krylovSolve assembled it).
   void factor(double t, const double* y, double dtau, bool jacobian_current = false);
   void solve(double* x);  // in place: x <- M^-1 x

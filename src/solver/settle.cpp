@@ -8,8 +8,8 @@
 
 namespace ibond {
 
-RelaxationStats settleOnce(Relaxer& relaxer, double t, double* y, double h_ref) {
-  return relaxer.relax(t, y, h_ref, kRelaxationTolerance, kSettleMaxIterations);
+RelaxationStats settleOnce(Relaxer& relaxer, double t, double* y, double h_ref, double dtau0) {
+  return relaxer.relax(t, y, h_ref, kRelaxationTolerance, kSettleMaxIterations, dtau0);
 }
 
 void checkSettled(const RelaxationStats& rs) {

@@ -32,8 +32,9 @@ constexpr int kSettleMaxIterations = 1000;
 
 /// One settling relaxation of y in place to equilibrium at t under the plate position at t (tolerance 1e-2, at most
 /// kSettleMaxIterations). It stops early with needs_rebuild when a particle reaches the neighbour list's validity
-/// radius (relaxation.hpp): the quasi-static run then rebuilds the list there and settles on (Simulation's settle).
-RelaxationStats settleOnce(Relaxer& relaxer, double t, double* y, double h_ref);
+/// radius (relaxation.hpp): the quasi-static run then rebuilds the list there and settles on (Simulation's settle),
+/// from the stopped one's pseudo-time step dtau0 (RelaxationStats::dtau; 0: h_ref).
+RelaxationStats settleOnce(Relaxer& relaxer, double t, double* y, double h_ref, double dtau0 = 0);
 
 /// Throws SolverError when a settling did not converge: not to 1e-2 and not below 1 either (below 1 what still
 /// moves is a slow mechanism the integrator resolves), or still asking for a neighbour-list rebuild.

@@ -116,7 +116,7 @@ class Runner {
   void settle(double t) {
     RelaxationStats rs;
     for (int rebuilds = 0;; ++rebuilds) {
-      rs = settleOnce(*relaxer_, t, y_.data(), s_.solver.max_step_s);
+      rs = settleOnce(*relaxer_, t, y_.data(), s_.solver.max_step_s, rebuilds > 0 ? rs.dtau : 0.0);
       R_.relax_factorizations += rs.factorizations;
       R_.relax_iterations += rs.iterations;
       if (!rs.needs_rebuild || rs.interrupted || rebuilds == kMaxRelaxationRebuilds) break;
@@ -514,10 +514,12 @@ class Runner {
     bool relaxed = false;
     if (relax) {
       std::vector<double> y_before;
-      const auto relaxOnce = [&] {  // from y_, kept in y_before for a relaxation the wall-time budget interrupts
+      // From y_, kept in y_before for a relaxation the wall-time budget interrupts; dtau0 > 0 continues a
+      // relaxation stopped for a neighbour-list rebuild at its pseudo-time step (relaxation.hpp).
+      const auto relaxOnce = [&](double dtau0) {
         y_before = y_;
-        const RelaxationStats rs =
-            relaxer_->relax(t, y_.data(), h_ref, kRelaxationTolerance, s_.solver.relaxation_max_iterations);
+        const RelaxationStats rs = relaxer_->relax(t, y_.data(), h_ref, kRelaxationTolerance,
+                                                   s_.solver.relaxation_max_iterations, dtau0);
         cost.relax_iterations += rs.iterations;
         R_.relax_iterations += rs.iterations;
         R_.relax_factorizations += rs.factorizations;
@@ -529,7 +531,7 @@ class Runner {
       int rebuilds = 0;
       for (int generation = 1;; ++generation) {
         double e0 = e;
-        RelaxationStats rs = relaxOnce();
+        RelaxationStats rs = relaxOnce(0.0);
         // A particle reached the list's validity radius: book the relaxation so far, rebuild the list there
         // (which re-creates the relaxer on the new pattern) and relax on, in the same generation. The stored
         // energy at y_ is unchanged by the rebuild: no unlisted pair was within the contact range.
@@ -538,7 +540,7 @@ class Runner {
           event_loss_ += e0 - e;
           e0 = e;
           rebuildNeighbours(t);
-          rs = relaxOnce();
+          rs = relaxOnce(rs.dtau);
         }
         if (rs.interrupted) {  // the wall-time budget is spent: keep the unrelaxed state, the run stops here
           y_ = y_before;

@@ -7,7 +7,8 @@
 //   - A relaxation on a list that misses A-B would pull B through A to its rest position z = 2 r (the relaxation
 //     sees only listed pairs). Instead, the first relax() stops where B has moved s = 0.2 r (the validity bound
 //     of the list: neighbourRoot = 0 to the bisection's precision) with needs_rebuild set.
-//   - Rebuilding and relaxing on (as Simulation::topologyChange does) converges with B resting on A. Equilibrium
+//   - Rebuilding and relaxing on (as Simulation::topologyChange does, from the pseudo-time step the stopped
+//     relaxation had reached) converges with B resting on A. Equilibrium
 //     along the axis: K_n (z_B - L0) = k_H delta^(3/2), delta = 2 r - (z_B - z_A), K_n = E_b pi R_b^2 / L0,
 //     k_H = 4/3 E* sqrt(r / 2), E* = E / (2 (1 - nu^2)) for two equal spheres. Solved here by bisection; the
 //     relaxed z_B must match to 1e-9 of r (the relaxation stops at || h_ref f ||_WRMS < 1e-2 with position
@@ -74,18 +75,18 @@ TEST(RelaxationNeighbours, AFragmentPulledPastAnUnlistedSphereStopsOnIt) {
   const int D = sys.dofs();
   ASSERT_EQ(sys.numPairCandidates(), 1);  // the bonded pair C-B only
   const SolverInput si = tightTolerances();
-  const auto relaxOnce = [&](RelaxationStats& st) {
+  const auto relaxOnce = [&](RelaxationStats& st, double dtau0) {
     std::vector<double> atol(sys.size());
     sys.absoluteTolerances(si, atol.data());
     Relaxer relaxer(sys, si.rtol, atol, SparseLu{});
-    st = relaxer.relax(0.0, y.data(), /*h_ref=*/1e-2, /*tol=*/1e-2, /*max_iter=*/200);
+    st = relaxer.relax(0.0, y.data(), /*h_ref=*/1e-2, /*tol=*/1e-2, /*max_iter=*/200, dtau0);
     // The relaxer's timed sparse LU books every factorisation of this relaxation, and solves with it.
     EXPECT_EQ(relaxer.timers().klu_factorizations, st.factorizations);
     EXPECT_EQ(relaxer.timers().klu_setup > 0, st.factorizations > 0);
     EXPECT_EQ(relaxer.timers().klu_solve > 0, st.iterations > 0);
   };
   RelaxationStats st;
-  relaxOnce(st);
+  relaxOnce(st, 0.0);
   ASSERT_TRUE(st.needs_rebuild);
   EXPECT_FALSE(st.converged);
   const double root = sys.neighbourRoot(y.data());
@@ -97,7 +98,7 @@ TEST(RelaxationNeighbours, AFragmentPulledPastAnUnlistedSphereStopsOnIt) {
   while (st.needs_rebuild && rebuilds < 50) {
     ++rebuilds;
     if (sys.rebuildNeighbours(y.data(), y_new) != System::NeighbourChange::Same) y = y_new;
-    relaxOnce(st);
+    relaxOnce(st, st.dtau);  // on from the pseudo-time step it stopped at, as Simulation::topologyChange does
   }
   ASSERT_TRUE(st.converged);
   EXPECT_EQ(sys.numPairCandidates(), 2);  // A-B entered the list
@@ -114,6 +115,36 @@ TEST(RelaxationNeighbours, AFragmentPulledPastAnUnlistedSphereStopsOnIt) {
   EXPECT_GE(rebuilds, 2);
   EXPECT_NEAR(zB, lo, 1e-9 * kR);
   EXPECT_LT(std::hypot(y[D], y[D + 1]), 1e-12 * kR);
+}
+
+// A relaxation stopped for a rebuild goes on at the pseudo-time step it had reached (relax()'s dtau0 =
+// RelaxationStats::dtau, relaxation.hpp). From the pulled state, relaxed at h_ref = 1e-2 s, the first step
+// already reaches the validity bound. Started at dtau0 = 1e-12 s (1e-5 of the drag time t_relax = 1e-7 s) instead,
+// B moves by ~1e-5 of its 5 r stretch per step at first, the residual stays nearly the same, so the energy
+// merit grows dtau by exactly x2 per accepted step (kEnergyGrowth): the bound (0.2 r) comes after
+// ~1 + log2(0.2 / 5e-5) = 13 steps, and the stop reports the pseudo-time step of its last step, dtau0 2^(n-1)
+// (measured: 13 iterations, 4.096e-9 s).
+TEST(RelaxationNeighbours, ARelaxationStartsAtTheGivenPseudoTimeStep) {
+  std::vector<double> y0;
+  std::unique_ptr<System> sys = pulledPastA(y0);
+  std::vector<double> atol(sys->size());
+  sys->absoluteTolerances(tightTolerances(), atol.data());
+  const auto relaxFrom = [&](double dtau0, std::vector<double>& y) {
+    y = y0;
+    Relaxer relaxer(*sys, 1e-8, atol, SparseLu{});
+    return relaxer.relax(0.0, y.data(), /*h_ref=*/1e-2, /*tol=*/1e-2, /*max_iter=*/200, dtau0);
+  };
+  std::vector<double> ya, yb;
+  const RelaxationStats a = relaxFrom(0.0, ya), b = relaxFrom(1e-12, yb);
+  std::cout << "[relaxation neighbours] to the validity bound: " << a.iterations << " iterations from h_ref, "
+            << b.iterations << " from 1e-12 s (reaching dtau " << b.dtau << " s)\n";
+  ASSERT_TRUE(a.needs_rebuild);
+  ASSERT_TRUE(b.needs_rebuild);
+  EXPECT_EQ(a.iterations, 1);
+  EXPECT_GE(b.iterations, 10);
+  EXPECT_DOUBLE_EQ(b.dtau, 1e-12 * std::ldexp(1.0, b.iterations - 1));
+  const int D = sys->dofs();
+  EXPECT_NEAR(ya[D + 2], yb[D + 2], 1e-6 * kR);  // both end on the bound: B moved by the skin
 }
 
 TEST(RelaxationNeighbours, APassedDeadlineInterruptsBeforeTheFirstIteration) {
