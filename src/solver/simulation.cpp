@@ -485,7 +485,8 @@ class Runner {
       // run (5.3e-4 of the peak). The explicit integrator has no history to keep (a restart costs it one force
       // evaluation) and restarts, with the rebase that comes with it, at every rebuild as before: without, the
       // explicit peer-yade n250 run (friction) broke 375 instead of 288 bonds with an energy balance error of
-      // 4.7 % of the plate work (not understood yet).
+      // 4.7 % of the plate work, within what a 0.1 % change of its step does to its cascades (275-350 bonds,
+      // -1.3 to -3.6 %; README "Peer comparison with Yade").
       if (rebuild_requested_ && !restart)
         restart = explicit_ || rebuildNeighbours(t) != System::NeighbourChange::Same || syncFlags(t);
       if (restart) {
