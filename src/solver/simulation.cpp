@@ -116,7 +116,7 @@ class Runner {
   void settle(double t) {
     RelaxationStats rs;
     for (int rebuilds = 0;; ++rebuilds) {
-      rs = settleOnce(*relaxer_, t, y_.data(), s_.solver.max_step_s, rebuilds > 0 ? rs.dtau : 0.0);
+      rs = settleOnce(*relaxer_, t, y_.data(), s_.solver.max_step_s, rs.dtau);  // 0 (h_ref) the first time
       R_.relax_factorizations += rs.factorizations;
       R_.relax_iterations += rs.iterations;
       if (!rs.needs_rebuild || rs.interrupted || rebuilds == kMaxRelaxationRebuilds) break;

@@ -221,7 +221,6 @@ int tSetup(SUNLinearSolver S, SUNMatrix A) {
   SUNLinearSolver inner = timed(S)->inner;
   const SUNMatrix reduced = schurReducedMatrix(inner);
   SUNLinearSolver factor = reduced ? schurInnerSolver(inner) : inner;  // the factor's size is that of S
-  const long fell_before = symmetricFallbacks(factor);
   const int r = SUNLinSolSetup(inner, A);
   const SUNMatrix factorised = reduced ? reduced : A;
   Timers& t = *timed(S)->t;
@@ -239,13 +238,12 @@ int tSetup(SUNLinearSolver S, SUNMatrix A) {
     }
   } else if (const long lu = r == 0 ? umfpackFactorNonzeros(factor) : -1; lu >= 0) {
     t.klu_lu_nnz_max = std::max(t.klu_lu_nnz_max, lu);
-  } else if (r == 0 && fell_before >= 0) {
+  } else if (r == 0 && symmetricFallbacks(factor) >= 0) {
     // the symmetric preconditioner: a Cholesky factor R (counted as L + U = 2 nnz(R) - n), or its LU fallback
-    if (symmetricFallbacks(factor) > fell_before) {
+    if (const long f = symmetricFactorNonzeros(factor); f < 0) {
       ++t.cholesky_fallbacks;
     } else {
       ++t.cholesky_factorizations;
-      const long f = symmetricFactorNonzeros(factor);
       t.klu_lu_nnz_max = std::max(t.klu_lu_nnz_max, 2 * f - long(SUNSparseMatrix_Columns(factorised)));
     }
   }

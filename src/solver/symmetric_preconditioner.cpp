@@ -31,7 +31,7 @@ struct Symmetric {
   LinSolPtr lu;         // the fallback
   bool use_lu = false;  // the last setup fell back
   long fallbacks = 0;
-  long factor_nnz = -1;
+  long factor_nnz = -1;  // nnz(R) of the last setup; -1 when it fell back (or before the first)
   Symmetric() { cholmod_l_start(&c); }
   ~Symmetric() {
     cholmod_l_free_dense(&B, &c), cholmod_l_free_dense(&X, &c), cholmod_l_free_dense(&Y, &c);
@@ -66,10 +66,8 @@ int ySetup(SUNLinearSolver S, SUNMatrix M) {
   }
   const int ok = cholmod_l_factorize(s.A, s.R, &s.c);
   s.use_lu = !ok || s.c.status != CHOLMOD_OK || s.R->minor < std::size_t(s.n);
-  if (!s.use_lu) {
-    s.factor_nnz = long(s.c.lnz);
-    return SUNLS_SUCCESS;
-  }
+  s.factor_nnz = s.use_lu ? -1 : long(s.c.lnz);
+  if (!s.use_lu) return SUNLS_SUCCESS;
   ++s.fallbacks;
   return SUNLinSolSetup(s.lu.get(), M);
 }

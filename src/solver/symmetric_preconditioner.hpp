@@ -36,8 +36,8 @@ struct SymmetricScaling {
 /// is read (copied) at every setup. lastflag: 0, or the fallback's.
 LinSolPtr makeSymmetricPreconditioner(SUNMatrix S, const SymmetricScaling* scaling, const SparseLu& fallback,
                                       SUNContext ctx);
-/// Setups that fell back to the sparse LU, and nnz(R) of the last Cholesky factor (-1: none yet); both -1 for
-/// another solver.
+/// Setups that fell back to the sparse LU, and nnz(R) of the last setup's Cholesky factor (-1: that setup fell back,
+/// or none yet); both -1 for another solver.
 long symmetricFallbacks(SUNLinearSolver S);
 long symmetricFactorNonzeros(SUNLinearSolver S);
 
