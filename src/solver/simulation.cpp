@@ -252,8 +252,12 @@ class Runner {
       if (R_.stopped_inside_event) return stopAtDeadline(t);
       if (status == Integrator::Status::ConvergenceFailure) continue;
       // A loose particle the step left unloaded without a contact release (pushed out to delta ~ 0+, grazing): a
-      // re-initialisation as at a force jump (its remaining force is ~0)
-      if (status != Integrator::Status::Root && removeLooseNow(t)) reinit(t, restartStep(integ_->lastStep()));
+      // re-initialisation as at a force jump (its remaining force is ~0), from the quadratures at t (q_ holds those
+      // of the last root or re-initialisation; LooseParticles.AParticleUnloadedWithinAStepLeavesWithTheBalanceClosed)
+      if (status != Integrator::Status::Root && removeLooseNow(t)) {
+        integ_->interpolateQuadratures(t, q_.data());
+        reinit(t, restartStep(integ_->lastStep()));
+      }
       progress(t);
       if (status == Integrator::Status::StopTime) return;
       if (budgetSpent()) return stopAtDeadline(t);

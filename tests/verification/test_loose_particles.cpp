@@ -13,6 +13,15 @@
 //    prescribed motion before the breakage, stays constant after it within 1e-3 of that contact energy.
 // 3. A loose sphere wedged between pin and plate (two loaded contacts) is kept while pressed (the curve equals the
 //    run without removal to 1e-9 of its peak) and leaves once the plate has let go of it in the unload.
+// 3b. The same sphere, unloaded to a plate position where both overlaps end between 0 and 1e-6 R and held there:
+//    no contact reaches its release root, so it leaves after an ordinary step (the check after every step). The
+//    restart there must take the quadratures (plate work, losses) at that time: the energy balance then changes
+//    from the first sample to the last as in the run without the removal, within 1e-6 of the largest plate work
+//    (the removal takes the contact energy of two 5e-7 R overlaps, ~1e-10 of the peak's). In both runs that change
+//    is 1.0e-2 of the work, measured (bounded at 2e-2; the plate work, ~1e-13 J, is only 1e5 times the energy
+//    quadratures' absolute tolerance of 1e-18 J). Until 2026-12-24 that restart took the quadratures of the last
+//    root or re-initialisation (here the start of the unload), and the balance of the run with the removal changed
+//    by 1.01 of the work (measured by this test before the fix).
 // 4. Bad set-ups are refused: a particle with an intact bond, a prescribed one (std::logic_error).
 #include <gtest/gtest.h>
 
@@ -204,6 +213,41 @@ TEST(LooseParticles, AWedgedLooseParticleStaysUntilItIsReleased) {
   EXPECT_GT(peak, 0.0);
   EXPECT_LT(worst, 1e-9 * peak);
   EXPECT_EQ(with.samples.back().m.contacts, 0);
+}
+
+TEST(LooseParticles, AParticleUnloadedWithinAStepLeavesWithTheBalanceClosed) {
+  // Pin and plate overlap the sphere by 1e-3 R each at t = 0 (both steel: the two overlaps stay equal). Loaded by
+  // 0.01 R, unloaded to d_end = -(2e-3 - 1e-6) R, where each overlap is 5e-7 R, and held.
+  const double v = 1e-5, d = 0.01 * kR, d_end = -(2e-3 - 1e-6) * kR;
+  const double t1 = d / v, t2 = t1 + (d - d_end) / v, t3 = t2 + 0.2 * t1;
+  auto run = [&](bool remove) {
+    SystemConfig c = wallConfig();
+    c.pin.top_z_m = -0.999 * kR;
+    c.plate_z0_m = 0.999 * kR;
+    Agglomerate a;
+    a.particles = {{1, Vec3(0, 0, 0), kR}};
+    System sys(a, c);
+    return runSimulation(sys, {{"load", 0.0, t1, 0.0, v}, {"unload", t1, t2, d, -v}, {"hold", t2, t3, d_end, 0.0}},
+                         tightSettings(remove));
+  };
+  const RunResult with = run(true), without = run(false);
+  ASSERT_EQ(with.removed_particles, 1);
+  const auto removal = std::find_if(with.events.begin(), with.events.end(),
+                                    [](const EventRecord& e) { return e.kind == "particle_removed"; });
+  // kept, the sphere never leaves its contacts (no release root): the removal is the after-step check's
+  for (const EventRecord& e : without.events) EXPECT_NE(e.kind, "contact_off");
+  double work = 0;
+  for (const Sample& s : without.samples) work = std::max(work, std::abs(s.plate_work));
+  const auto drift = [](const RunResult& r) {
+    return energyBalance(r.samples.back()).error - energyBalance(r.samples.front()).error;
+  };
+  std::cout << "[loose] sphere unloaded within a step: removed at t = " << removal->t << " s (unload " << t1 << " - "
+            << t2 << " s); energy balance change " << drift(with) / work << " (removed) and " << drift(without) / work
+            << " (kept) of the largest plate work " << work << " J\n";
+  EXPECT_GT(removal->t, t1);
+  EXPECT_GT(work, 0.0);
+  EXPECT_LT(std::abs(drift(without)), 2e-2 * work);
+  EXPECT_LT(std::abs(drift(with) - drift(without)), 1e-6 * work);
 }
 
 TEST(LooseParticles, OnlyALooseFreeParticleCanBeRemoved) {
