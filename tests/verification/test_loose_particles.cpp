@@ -178,22 +178,24 @@ TEST(LooseParticles, AFreedParticleLeavesAtTheEventItIsPushedOutAt) {
   EXPECT_LT(e.balance_drift, 1e-3 * e.e_freed);
 }
 
+/// One sphere without bonds between pin and plate, both overlapping it by 1e-3 R at t = 0, under `protocol`.
+RunResult runWedgedSphere(const std::vector<Segment>& protocol, bool remove) {
+  SystemConfig c = wallConfig();
+  c.pin.top_z_m = -0.999 * kR;
+  c.plate_z0_m = 0.999 * kR;
+  Agglomerate a;
+  a.particles = {{1, Vec3(0, 0, 0), kR}};
+  System sys(a, c);
+  return runSimulation(sys, protocol, tightSettings(remove));
+}
+
 TEST(LooseParticles, AWedgedLooseParticleStaysUntilItIsReleased) {
   // One sphere without bonds pressed between pin and plate (both overlapping it by 1e-3 R at t = 0: two loaded
   // contacts): loaded from d = 0 to 0.01 R and back to -0.005 R. It stays while the plate presses it (the curve is
   // that of the run without removal, to 1e-9 of the peak), and leaves once the plate has let go of it.
   const double v = 1e-5, d = 0.01 * kR;
-  auto run = [&](bool remove) {
-    SystemConfig c = wallConfig();
-    c.pin.top_z_m = -0.999 * kR;
-    c.plate_z0_m = 0.999 * kR;
-    Agglomerate a;
-    a.particles = {{1, Vec3(0, 0, 0), kR}};
-    System sys(a, c);
-    return runSimulation(sys, {{"load", 0.0, d / v, 0.0, v}, {"unload", d / v, 2.5 * d / v, d, -v}},
-                         tightSettings(remove));
-  };
-  const RunResult with = run(true), without = run(false);
+  const std::vector<Segment> protocol = {{"load", 0.0, d / v, 0.0, v}, {"unload", d / v, 2.5 * d / v, d, -v}};
+  const RunResult with = runWedgedSphere(protocol, true), without = runWedgedSphere(protocol, false);
   ASSERT_EQ(with.removed_particles, 1);
   const auto removal = std::find_if(with.events.begin(), with.events.end(),
                                     [](const EventRecord& e) { return e.kind == "particle_removed"; });
@@ -220,17 +222,9 @@ TEST(LooseParticles, AParticleUnloadedWithinAStepLeavesWithTheBalanceClosed) {
   // 0.01 R, unloaded to d_end = -(2e-3 - 1e-6) R, where each overlap is 5e-7 R, and held.
   const double v = 1e-5, d = 0.01 * kR, d_end = -(2e-3 - 1e-6) * kR;
   const double t1 = d / v, t2 = t1 + (d - d_end) / v, t3 = t2 + 0.2 * t1;
-  auto run = [&](bool remove) {
-    SystemConfig c = wallConfig();
-    c.pin.top_z_m = -0.999 * kR;
-    c.plate_z0_m = 0.999 * kR;
-    Agglomerate a;
-    a.particles = {{1, Vec3(0, 0, 0), kR}};
-    System sys(a, c);
-    return runSimulation(sys, {{"load", 0.0, t1, 0.0, v}, {"unload", t1, t2, d, -v}, {"hold", t2, t3, d_end, 0.0}},
-                         tightSettings(remove));
-  };
-  const RunResult with = run(true), without = run(false);
+  const std::vector<Segment> protocol = {
+      {"load", 0.0, t1, 0.0, v}, {"unload", t1, t2, d, -v}, {"hold", t2, t3, d_end, 0.0}};
+  const RunResult with = runWedgedSphere(protocol, true), without = runWedgedSphere(protocol, false);
   ASSERT_EQ(with.removed_particles, 1);
   const auto removal = std::find_if(with.events.begin(), with.events.end(),
                                     [](const EventRecord& e) { return e.kind == "particle_removed"; });
