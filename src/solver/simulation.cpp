@@ -88,7 +88,6 @@ class Runner {
     record(t, y_.data(), q_.data());
     for (std::size_t k = 0; k < segs_.size(); ++k) {
       if (k > 0) {
-        integ_->interpolateQuadratures(t, q_.data());
         setSegment(k);
         reinit(t, restartStep(integ_->lastStep()));
       }
@@ -239,6 +238,12 @@ class Runner {
     int next = 1;
     for (;;) {
       const auto status = integ_->step(t, y_.data());
+      // q_ holds the quadratures at the run's time t from here on: every re-initialisation (roots, a recovery, a
+      // loose particle leaving after the step, the next segment) and the last sample start from them. (Each site
+      // interpolated them itself until 2026-12-24, and the one after an ordinary step did not: the balance lost
+      // what was integrated since the last root; test
+      // LooseParticles.AParticleUnloadedWithinAStepLeavesWithTheBalanceClosed.)
+      integ_->interpolateQuadratures(t, q_.data());
       noteStep(t);
       for (; next <= s_.samples_per_segment; ++next) {
         const double ts = next == s_.samples_per_segment ? seg.t_end : seg.t_start + next * dt;
@@ -252,12 +257,8 @@ class Runner {
       if (R_.stopped_inside_event) return stopAtDeadline(t);
       if (status == Integrator::Status::ConvergenceFailure) continue;
       // A loose particle the step left unloaded without a contact release (pushed out to delta ~ 0+, grazing): a
-      // re-initialisation as at a force jump (its remaining force is ~0), from the quadratures at t (q_ holds those
-      // of the last root or re-initialisation; LooseParticles.AParticleUnloadedWithinAStepLeavesWithTheBalanceClosed)
-      if (status != Integrator::Status::Root && removeLooseNow(t)) {
-        integ_->interpolateQuadratures(t, q_.data());
-        reinit(t, restartStep(integ_->lastStep()));
-      }
+      // re-initialisation as at a force jump (its remaining force is ~0)
+      if (status != Integrator::Status::Root && removeLooseNow(t)) reinit(t, restartStep(integ_->lastStep()));
       progress(t);
       if (status == Integrator::Status::StopTime) return;
       if (budgetSpent()) return stopAtDeadline(t);
@@ -269,7 +270,6 @@ class Runner {
   /// The wall-time budget is spent at protocol time t (after an accepted step): the state reached becomes the last
   /// sample and the run ends there (RunSettings::wall_deadline).
   void stopAtDeadline(double t) {
-    integ_->interpolateQuadratures(t, q_.data());
     if (R_.samples.empty() || R_.samples.back().t < t) record(t, y_.data(), q_.data());
     R_.stopped_at_s = t;
     if (s_.progress)
@@ -413,7 +413,6 @@ class Runner {
 
   void handleRoots(double t) {
     const std::vector<int> found = integ_->rootsFound();
-    integ_->interpolateQuadratures(t, q_.data());
     std::vector<std::pair<int, int>> broke;
     bool rebase = false, jump = false;  // jump: a contact force is discontinuous at this event (re-initialise)
     std::optional<double> e_before;  // stored energy before the first contact-state toggle (its jump is booked)
@@ -602,7 +601,6 @@ class Runner {
                         " recoveries at this time did not help)");
     ++R_.recoveries;
     R_.events.push_back({t, sys_.plate().displacement(t), "integrator_recovery", -1, -1, "", 0, 0, 0});
-    integ_->interpolateQuadratures(t, q_.data());
     const bool inertial = sys_.mode() == SolverMode::Inertial;
     topologyChange(t, {}, relaxer_.has_value(), s_.solver.max_step_s, 0.0,
                    inertial ? 0.1 * R_.explicit_step_s : 0.0);
@@ -705,6 +703,8 @@ class Runner {
   const std::vector<Segment>& segs_;
   const RunSettings& s_;
   Index n_;
+  // y_, q_: state and quadratures at the run's time (q_ refreshed after every step, runSegment); ys_, qs_: a
+  // sample's
   std::vector<double> y_, ys_, q_, qs_;
   std::unique_ptr<Integrator> integ_;
   Integrator::Callbacks cb_;
