@@ -7,6 +7,7 @@
 #include <sunmatrix/sunmatrix_sparse.h>
 
 #include <algorithm>
+#include <cstdint>
 #include <memory>
 #include <utility>
 
@@ -17,11 +18,14 @@ struct Symmetric {
   Index n = 0;
   const SymmetricScaling* scaling = nullptr;
   std::vector<double> L;  // the scaling copied at the last setup (the solve applies the same one)
-  // L S on its pattern: per entry, the S entries of the same particle block in that column, [ls_ptr[e], ls_ptr[e+1])
-  // in ls_src (S entry) and ls_k (its row within the block, 0..5)
-  std::vector<Index> ls_row, ls_ptr, ls_src;
-  std::vector<int> ls_k;
-  std::vector<double> ls;
+  // L S on its pattern, by segments: in column j, each particle block p that S touches is one segment g, the S
+  // entries [seg_ptr[g], seg_ptr[g + 1]) (p's rows, sorted), and gives the six L S entries 6 g + a (rows 6 p + a, a
+  // = 0..5). The segments tile S's entries in order; s_k holds each entry's row within its block. About 10 bytes
+  // per L S entry (its value included); an index per source entry, as before, took ~100 (531 MB at N = 10^4).
+  std::vector<Index> seg_ptr;           // per segment, and its end: nseg + 1
+  std::vector<std::int32_t> seg_block;  // its particle block p
+  std::vector<std::uint8_t> s_k;        // per S entry: its row % 6
+  std::vector<double> ls;               // 6 nseg values
   // A = -(L S + (L S)^T) / 2, upper triangle, CHOLMOD's CSC: per entry the L S entries (i, j) and (j, i) (-1: none)
   std::vector<Index> a_ij, a_ji;
   cholmod_common c;
@@ -50,12 +54,14 @@ int ySetup(SUNLinearSolver S, SUNMatrix M) {
   if (SUNSparseMatrix_Columns(M) != s.n) return SUNLS_ILL_INPUT;
   const double* sv = SUNSparseMatrix_Data(M);
   s.L = s.scaling->blocks;
-  for (std::size_t e = 0; e < s.ls.size(); ++e) {  // (L S)_ij = sum_k L_p(i, k) S_kj over the rows k of i's block
-    const Index i = s.ls_row[e];
-    const double* Lp = s.L.data() + 36 * (i / 6) + 6 * (i % 6);
-    double v = 0;
-    for (Index q = s.ls_ptr[e]; q < s.ls_ptr[e + 1]; ++q) v += Lp[s.ls_k[q]] * sv[s.ls_src[q]];
-    s.ls[e] = v;
+  const Index nseg = Index(s.seg_block.size());
+  for (Index g = 0; g < nseg; ++g) {  // (L S)_ij = sum_k L_p(i, k) S_kj over the rows k of i's block p
+    const double* Lp = s.L.data() + 36 * Index(s.seg_block[g]);
+    for (int a = 0; a < 6; ++a) {
+      double v = 0;
+      for (Index q = s.seg_ptr[g]; q < s.seg_ptr[g + 1]; ++q) v += Lp[6 * a + s.s_k[q]] * sv[q];
+      s.ls[6 * g + a] = v;
+    }
   }
   double* ax = static_cast<double*>(s.A->x);
   for (std::size_t e = 0; e < s.a_ij.size(); ++e)
@@ -114,47 +120,58 @@ LinSolPtr makeSymmetricPreconditioner(SUNMatrix S, const SymmetricScaling* scali
   s->c.nmethods = 1;
   s->c.method[0].ordering = n >= kMetisAutoEquations ? CHOLMOD_METIS : CHOLMOD_AMD;
   s->c.postorder = 1;
-  // The pattern of L S: in every column, each particle block that S touches, whole (its 6 rows).
-  s->ls_ptr.push_back(0);
-  std::vector<Index> col_ptr(n + 1, 0);
-  std::vector<Index> where(6, -1);
+  // The segments of L S (see Symmetric): in every column, each particle block that S touches, whole (its 6 rows).
+  const Index nnz_s = cp[n];
+  std::vector<Index> col_seg(n + 1, 0);  // per column j: its segments [col_seg[j], col_seg[j + 1])
+  s->s_k.resize(std::size_t(nnz_s));
+  s->seg_ptr.push_back(0);
   for (Index j = 0; j < n; ++j) {
     for (Index q = cp[j]; q < cp[j + 1];) {
       const Index p = ri[q] / 6;
-      std::fill(where.begin(), where.end(), -1);
-      for (; q < cp[j + 1] && ri[q] / 6 == p; ++q) where[ri[q] % 6] = q;  // rows sorted: a block is contiguous
-      for (int a = 0; a < 6; ++a) {
-        s->ls_row.push_back(6 * p + a);
-        for (int k = 0; k < 6; ++k)
-          if (where[k] >= 0) s->ls_src.push_back(where[k]), s->ls_k.push_back(k);
-        s->ls_ptr.push_back(Index(s->ls_src.size()));
-      }
+      for (; q < cp[j + 1] && ri[q] / 6 == p; ++q) s->s_k[q] = std::uint8_t(ri[q] % 6);  // rows sorted: contiguous
+      s->seg_block.push_back(std::int32_t(p));
+      s->seg_ptr.push_back(q);
     }
-    col_ptr[j + 1] = Index(s->ls_row.size());
+    col_seg[j + 1] = Index(s->seg_block.size());
   }
-  s->ls.assign(s->ls_row.size(), 0.0);
-  // The upper triangle of A: entries (i, j), i <= j, of L S or of its transpose.
+  s->seg_block.shrink_to_fit(), s->seg_ptr.shrink_to_fit();
+  s->ls.assign(6 * s->seg_block.size(), 0.0);
   const auto find = [&](Index i, Index j) -> Index {  // the L S entry (i, j), or -1
-    const auto b = s->ls_row.begin() + col_ptr[j], e = s->ls_row.begin() + col_ptr[j + 1];
-    const auto it = std::lower_bound(b, e, i);
-    return it != e && *it == i ? Index(it - s->ls_row.begin()) : -1;
+    const auto b = s->seg_block.begin() + col_seg[j], e = s->seg_block.begin() + col_seg[j + 1];
+    const auto it = std::lower_bound(b, e, std::int32_t(i / 6));
+    return it != e && *it == i / 6 ? 6 * Index(it - s->seg_block.begin()) + i % 6 : -1;
   };
-  std::vector<std::vector<Index>> upper(n);  // rows i <= j per column j
-  for (Index j = 0; j < n; ++j)
-    for (Index e = col_ptr[j]; e < col_ptr[j + 1]; ++e) {
-      const Index i = s->ls_row[e];
-      if (i <= j) upper[j].push_back(i);
-      else upper[i].push_back(j);  // (j, i) of the transpose
-    }
-  std::vector<long> ap(n + 1, 0), ai;
+  // The upper triangle of A: entries (i, j), i <= j, of L S or of its transpose, bucketed by column (counted,
+  // filled), then sorted and made unique per column.
+  std::vector<long> ap(n + 1, 0);
+  const auto forEachEntry = [&](auto&& f) {  // f(i, j) for every entry of L S
+    for (Index j = 0; j < n; ++j)
+      for (Index g = col_seg[j]; g < col_seg[j + 1]; ++g)
+        for (Index a = 0; a < 6; ++a) f(6 * Index(s->seg_block[g]) + a, j);
+  };
+  forEachEntry([&](Index i, Index j) { ++ap[(i <= j ? j : i) + 1]; });
+  for (Index j = 0; j < n; ++j) ap[j + 1] += ap[j];
+  std::vector<long> ai(static_cast<std::size_t>(ap[n]));
+  std::vector<long> fill(ap.begin(), ap.end() - 1);  // the next free slot per column
+  forEachEntry([&](Index i, Index j) { ai[std::size_t(fill[i <= j ? j : i]++)] = long(i <= j ? i : j); });
+  std::vector<long>().swap(fill);
+  s->a_ij.reserve(ai.size()), s->a_ji.reserve(ai.size());
+  long out = 0;
   for (Index j = 0; j < n; ++j) {
-    auto& u = upper[j];
-    std::sort(u.begin(), u.end());
-    u.erase(std::unique(u.begin(), u.end()), u.end());
-    for (Index i : u) ai.push_back(long(i)), s->a_ij.push_back(find(i, j)), s->a_ji.push_back(find(j, i));
-    ap[j + 1] = long(ai.size());
-    std::vector<Index>().swap(u);
+    const auto b = ai.begin() + ap[j], e = ai.begin() + ap[j + 1];
+    std::sort(b, e);
+    const auto u = std::unique(b, e);
+    const long begin = out;
+    for (auto it = b; it != u; ++it) {
+      const Index i = Index(*it);
+      ai[std::size_t(out++)] = *it;
+      s->a_ij.push_back(find(i, j)), s->a_ji.push_back(find(j, i));
+    }
+    ap[j] = begin;
   }
+  ap[n] = out;
+  ai.resize(std::size_t(out));
+  s->a_ij.shrink_to_fit(), s->a_ji.shrink_to_fit();
   s->A = cholmod_l_allocate_sparse(n, n, ai.size(), /*sorted=*/1, /*packed=*/1, /*stype=*/1, CHOLMOD_REAL, &s->c);
   s->B = cholmod_l_allocate_dense(n, 1, n, CHOLMOD_REAL, &s->c);
   if (!s->A || !s->B) throw SolverError("CHOLMOD could not allocate the symmetric preconditioner");

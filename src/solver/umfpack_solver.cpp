@@ -122,6 +122,23 @@ void keepLargeBlocksInTheHeap(bool keep) {
   if (!ok) throw SolverError("mallopt refused the allocator settings for UMFPACK");
 }
 
+const char* umfpackStatusName(long status) {
+  switch (status) {
+    case UMFPACK_OK: return "ok";
+    case UMFPACK_WARNING_singular_matrix: return "singular matrix";
+    case UMFPACK_ERROR_out_of_memory: return "out of memory";
+    case UMFPACK_ERROR_invalid_Numeric_object: return "invalid Numeric object";
+    case UMFPACK_ERROR_invalid_Symbolic_object: return "invalid Symbolic object";
+    case UMFPACK_ERROR_argument_missing: return "argument missing";
+    case UMFPACK_ERROR_n_nonpositive: return "n not positive";
+    case UMFPACK_ERROR_invalid_matrix: return "invalid matrix";
+    case UMFPACK_ERROR_different_pattern: return "different pattern";
+    case UMFPACK_ERROR_ordering_failed: return "ordering failed";
+    case UMFPACK_ERROR_internal_error: return "internal error";
+    default: return "unknown status";
+  }
+}
+
 bool oneBlasThreadUnlessAsked() {
   if (std::getenv("OPENBLAS_NUM_THREADS")) return false;
   using SetThreads = void (*)(int);

@@ -41,6 +41,9 @@ LinSolPtr makeUmfpack(SUNMatrix A, const std::string& ordering, SUNContext ctx);
 /// without; throws SolverError when glibc refuses.
 void keepLargeBlocksInTheHeap(bool keep = true);
 
+/// UMFPACK's status code (a solver's lastflag, UMFPACK_OK = 0) in words, e.g. "out of memory" for -1.
+const char* umfpackStatusName(long status);
+
 /// openblas_set_num_threads(1) when the process's BLAS is OpenBLAS and OPENBLAS_NUM_THREADS is not set; returns
 /// whether it set the count.
 bool oneBlasThreadUnlessAsked();
