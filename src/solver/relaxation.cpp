@@ -163,7 +163,7 @@ void Relaxer::factor(double t, const double* y, double dtau, bool jacobian_curre
   for (std::size_t e = 0; e < jfast_.size(); ++e) a[e] = -dtau * jfast_[e];
   for (Index d : fast_diag_) a[d] += 1.0;
   const int flag = SUNLinSolSetup(ls_.get(), A_.get());
-  if (flag < 0) {  // the package's own status says why (at N = 10^5: UMFPACK -18, METIS ran out of memory)
+  if (flag < 0) {  // the package's own status says why (at N = 10^5: UMFPACK -18, ordering failed under a 12 GiB limit)
     const long status = long(SUNLinSolLastFlag(ls_.get()));
     check(flag, "SUNLinSolSetup (relaxation factorisation, solver.sparse_lu)",
           lu_package_ + " status " + std::to_string(status) +
