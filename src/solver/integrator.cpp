@@ -24,7 +24,14 @@ void Integrator::call(int flag, const char* what) const {
     pending_ = nullptr;
     std::rethrow_exception(e);
   }
-  check(flag, what, last_message_, flag_name_);
+  // SUNDIALS says only that the linear solver's setup failed; the timed solver says how (lastSetupFailure)
+  const std::string lu = lastSetupFailure(ls_.get());
+  std::string detail = last_message_;
+  if (!lu.empty()) {
+    if (!detail.empty() && detail.back() == '.') detail.pop_back();
+    detail += (detail.empty() ? "" : "; ") + lu;
+  }
+  check(flag, what, detail, flag_name_);
 }
 
 void Integrator::createLinearSolvers(N_Vector y) {

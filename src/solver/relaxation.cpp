@@ -2,7 +2,6 @@
 #include "solver/relaxation.hpp"
 
 #include "solver/local_block.hpp"
-#include "solver/umfpack_solver.hpp"
 
 #include <sunlinsol/sunlinsol_spgmr.h>
 #include <sunmatrix/sunmatrix_sparse.h>
@@ -51,7 +50,6 @@ Relaxer::Relaxer(System& sys, double rtol, std::vector<double> atol, const Spars
   b_ = makeVector(ns_, ctx_.get());
   A_ = makeSparseMatrix(fast_pattern_, ctx_.get());
   ls_ = makeTimedSolver(makeSparseLu(x_.get(), A_.get(), sparse_lu, ctx_.get()), &timers_, ctx_.get());
-  lu_package_ = sparse_lu.package;
   check(SUNLinSolInitialize(ls_.get()), "SUNLinSolInitialize (relaxation)");
   jac_.resize(sys.pattern().nnz());
   jfast_.resize(fast_slots_.size());
@@ -162,14 +160,9 @@ void Relaxer::factor(double t, const double* y, double dtau, bool jacobian_curre
   double* a = SUNSparseMatrix_Data(A_.get());
   for (std::size_t e = 0; e < jfast_.size(); ++e) a[e] = -dtau * jfast_[e];
   for (Index d : fast_diag_) a[d] += 1.0;
+  // the package's own status says why it failed (at N = 10^5: UMFPACK -18, ordering failed under a 12 GiB limit)
   const int flag = SUNLinSolSetup(ls_.get(), A_.get());
-  if (flag < 0) {  // the package's own status says why (at N = 10^5: UMFPACK -18, ordering failed under a 12 GiB limit)
-    const long status = long(SUNLinSolLastFlag(ls_.get()));
-    check(flag, "SUNLinSolSetup (relaxation factorisation, solver.sparse_lu)",
-          lu_package_ + " status " + std::to_string(status) +
-              (lu_package_ == "umfpack" ? std::string(" (") + umfpackStatusName(status) + ")" : std::string()) +
-              ", " + std::to_string(ns_) + " equations");
-  }
+  check(flag, "SUNLinSolSetup (relaxation factorisation, solver.sparse_lu)", lastSetupFailure(ls_.get()));
   dtau_ = dtau;
   have_factor_ = true;
   stale_factor_ = false;

@@ -64,7 +64,6 @@
 // BDF first predictor is then right and BDF restarts at a large step instead of climbing back from ~t_relax.
 #pragma once
 #include <cmath>
-#include <string>
 #include <vector>
 
 #include "solver/sundials_handles.hpp"
@@ -165,7 +164,6 @@ class Relaxer {
   VectorPtr x_, b_;
   MatrixPtr A_;
   LinSolPtr ls_;
-  std::string lu_package_;  // solver.sparse_lu's package (klu | umfpack), for the message of a failed factorisation
   std::vector<double> jac_, f_, ytry_, ftry_;
   // The fast block J_ff (rows and columns < ns_) that the linear algebra works on (see the header comment).
   SparsePattern fast_pattern_;

@@ -206,12 +206,27 @@ namespace {
 struct Timed {
   SUNLinearSolver inner;
   Timers* t;
+  std::string failure;  // lastSetupFailure
   Timed(SUNLinearSolver inner_solver, Timers* timers) : inner(inner_solver), t(timers) {}
   Timed(const Timed&) = delete;
   Timed& operator=(const Timed&) = delete;
   ~Timed() { SUNLinSolFree(inner); }
 };
 Timed* timed(SUNLinearSolver S) { return static_cast<Timed*>(S->content); }
+
+/// lastSetupFailure's text for flag r of a setup of `factor` (the sparse LU, or the preconditioner) on `matrix`.
+std::string setupFailure(int r, SUNLinearSolver factor, SUNMatrix matrix) {
+  std::string msg = "the factorisation";
+  if (matrix && SUNMatGetID(matrix) == SUNMATRIX_SPARSE)
+    msg += " of " + std::to_string(long(SUNSparseMatrix_Columns(matrix))) + " equations";
+  const char* name = linearSolverFlagName(r);
+  msg += std::string(" returned ") + (name ? name : "flag") + " (" + std::to_string(r) + ")";
+  if (isUmfpack(factor)) {
+    const long status = long(SUNLinSolLastFlag(factor));
+    msg += ", UMFPACK status " + std::to_string(status) + " (" + umfpackStatusName(status) + ")";
+  }
+  return msg;
+}
 
 SUNLinearSolver_Type tType(SUNLinearSolver S) { return SUNLinSolGetType(timed(S)->inner); }
 SUNLinearSolver_ID tId(SUNLinearSolver S) { return SUNLinSolGetID(timed(S)->inner); }
@@ -223,6 +238,7 @@ int tSetup(SUNLinearSolver S, SUNMatrix A) {
   SUNLinearSolver factor = reduced ? schurInnerSolver(inner) : inner;  // the factor's size is that of S
   const int r = SUNLinSolSetup(inner, A);
   const SUNMatrix factorised = reduced ? reduced : A;
+  timed(S)->failure = r < 0 ? setupFailure(r, factor, factorised) : std::string();
   Timers& t = *timed(S)->t;
   t.klu_setup += wallClock() - t0;
   ++t.klu_factorizations;
@@ -257,6 +273,10 @@ int tSolve(SUNLinearSolver S, SUNMatrix A, N_Vector x, N_Vector b, realtype tol)
 }
 sunindextype tLastFlag(SUNLinearSolver S) { return SUNLinSolLastFlag(timed(S)->inner); }
 }  // namespace
+
+std::string lastSetupFailure(SUNLinearSolver S) {
+  return S && S->ops->setup == tSetup ? timed(S)->failure : std::string();
+}
 
 double wallClock() {
   return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();

@@ -99,6 +99,11 @@ struct KeptPreconditioner {
 
 /// A linear solver that forwards to `inner` and books wall time of setup (factorisation) and solve in `t`.
 LinSolPtr makeTimedSolver(LinSolPtr inner, Timers* t, SUNContext ctx);
+/// Why the last setup (factorisation) of the timed solver S failed, in words: the size, the SUNLinearSolver flag
+/// and, for UMFPACK, its own status (e.g. "out of memory", "ordering failed"); "" after a setup that succeeded or
+/// failed recoverably (a singular pivot), and for another solver. The integrators and the event relaxation append
+/// it to their error messages: SUNDIALS' own says only "the linear solver setup failed unrecoverably".
+std::string lastSetupFailure(SUNLinearSolver S);
 
 /// The operations of one of ibond's own SUNLinearSolvers (UMFPACK, the Schur reduction, the symmetric
 /// preconditioner, the timing wrapper); gettype and getid left null answer DIRECT and CUSTOM. There is no free:

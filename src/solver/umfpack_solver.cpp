@@ -163,6 +163,8 @@ LinSolPtr makeUmfpack(SUNMatrix A, const std::string& ordering, SUNContext ctx) 
                           ctx, "UMFPACK");
 }
 
+bool isUmfpack(SUNLinearSolver S) { return S && S->ops->setup == uSetup; }
+
 long umfpackFactorNonzeros(SUNLinearSolver S) {
   if (!S || S->ops->setup != uSetup || !content(S)->numeric) return -1;
   SuiteSparse_long lnz = 0, unz = 0, nr = 0, nc = 0, nzud = 0;

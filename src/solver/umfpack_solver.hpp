@@ -43,6 +43,8 @@ void keepLargeBlocksInTheHeap(bool keep = true);
 
 /// UMFPACK's status code (a solver's lastflag, UMFPACK_OK = 0) in words, e.g. "out of memory" for -1.
 const char* umfpackStatusName(long status);
+/// Whether S is one of makeUmfpack's solvers (its lastflag is then UMFPACK's status).
+bool isUmfpack(SUNLinearSolver S);
 
 /// openblas_set_num_threads(1) when the process's BLAS is OpenBLAS and OPENBLAS_NUM_THREADS is not set; returns
 /// whether it set the count.

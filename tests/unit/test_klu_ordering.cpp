@@ -7,7 +7,8 @@
 // M x = b equals KLU-amd's to 1e-10 relative, and its residual is below 1e-10 of |b|. The factor sizes (lnz + unz)
 // are printed, not asserted. UMFPACK's own behaviour as a SUNLinearSolver: a refactorisation with new values reuses
 // the symbolic analysis and solves the new system; a matrix of another pattern is analysed afresh; x may be b; a
-// singular matrix is a recoverable setup failure (SUNLS_LUFACT_FAIL, as KLU's). The automatic choices
+// singular matrix is a recoverable setup failure (SUNLS_LUFACT_FAIL, as KLU's), an invalid one an unrecoverable
+// failure that the timed solver describes (lastSetupFailure: size, flag, UMFPACK's status). The automatic choices
 // (chooseSparseLu, on the equations of the factorised matrix): package auto is UMFPACK from kUmfpackAutoEquations
 // equations on, KLU below (and KLU when the ordering is KLU-only); ordering auto is METIS from kMetisAutoEquations
 // on, AMD below; explicit choices are kept.
@@ -198,6 +199,36 @@ TEST(Umfpack, ASingularMatrixIsARecoverableSetupFailure) {
   check(SUNLinSolInitialize(ls.get()), "SUNLinSolInitialize");
   EXPECT_EQ(SUNLinSolSetup(ls.get(), A.get()), SUNLS_LUFACT_FAIL);
   EXPECT_EQ(umfpackFactorNonzeros(ls.get()), -1);  // no factorisation kept
+}
+
+TEST(Umfpack, AnUnrecoverableSetupFailureIsDescribedByTheTimedSolver) {
+  // lastSetupFailure: what the integrators and the event relaxation add to SUNDIALS' "the linear solver setup failed
+  // unrecoverably". Two row indices of one column swapped make the CSC matrix invalid for UMFPACK (its rows must be
+  // sorted): status -8 at the symbolic analysis; a valid matrix after it clears the description, and a singular one
+  // (recoverable, a smaller step helps) leaves none.
+  ContextPtr ctx = makeContext();
+  GridSystem g = gridSystem();
+  MatrixPtr A = makeSparseMatrix(g.p, ctx.get());
+  std::copy(g.vals.begin(), g.vals.end(), SUNSparseMatrix_Data(A.get()));
+  Timers timers;
+  LinSolPtr ls = makeTimedSolver(makeUmfpack(A.get(), "amd", ctx.get()), &timers, ctx.get());
+  check(SUNLinSolInitialize(ls.get()), "SUNLinSolInitialize");
+  sunindextype* ri = SUNSparseMatrix_IndexValues(A.get());
+  const sunindextype q0 = SUNSparseMatrix_IndexPointers(A.get())[7];
+  ASSERT_LT(ri[q0], ri[q0 + 1]);
+  std::swap(ri[q0], ri[q0 + 1]);
+  EXPECT_EQ(SUNLinSolSetup(ls.get(), A.get()), SUNLS_PACKAGE_FAIL_UNREC);
+  const std::string why = lastSetupFailure(ls.get());
+  EXPECT_NE(why.find("of " + std::to_string(kN) + " equations"), std::string::npos) << why;
+  EXPECT_NE(why.find("SUNLS_PACKAGE_FAIL_UNREC"), std::string::npos) << why;
+  EXPECT_NE(why.find("UMFPACK status -8 (invalid matrix)"), std::string::npos) << why;
+  std::swap(ri[q0], ri[q0 + 1]);
+  EXPECT_EQ(SUNLinSolSetup(ls.get(), A.get()), 0);
+  EXPECT_EQ(lastSetupFailure(ls.get()), "");
+  for (Index q = g.p.colPtr()[5]; q < g.p.colPtr()[6]; ++q) SUNSparseMatrix_Data(A.get())[q] = 0.0;
+  EXPECT_EQ(SUNLinSolSetup(ls.get(), A.get()), SUNLS_LUFACT_FAIL);
+  EXPECT_EQ(lastSetupFailure(ls.get()), "");
+  EXPECT_EQ(lastSetupFailure(nullptr), "");  // not a timed solver
 }
 
 /// x = M^-1 b for the grid matrix with `shift` on its diagonal: with `scaled`, A = M S with the columns scaled by
