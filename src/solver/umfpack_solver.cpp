@@ -166,7 +166,7 @@ LinSolPtr makeUmfpack(SUNMatrix A, const std::string& ordering, SUNContext ctx) 
 bool isUmfpack(SUNLinearSolver S) { return S && S->ops->setup == uSetup; }
 
 long umfpackFactorNonzeros(SUNLinearSolver S) {
-  if (!S || S->ops->setup != uSetup || !content(S)->numeric) return -1;
+  if (!isUmfpack(S) || !content(S)->numeric) return -1;
   SuiteSparse_long lnz = 0, unz = 0, nr = 0, nc = 0, nzud = 0;
   if (umfpack_dl_get_lunz(&lnz, &unz, &nr, &nc, &nzud, content(S)->numeric) != UMFPACK_OK) return -1;
   return long(lnz + unz);  // both with their diagonal, as KLU's lnz + unz (Timers)
