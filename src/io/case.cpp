@@ -121,6 +121,7 @@ std::vector<Field> solverFields(SolverInput& s) {
       integer("relaxation_local_layers", closed(0, 10), s.relaxation_local_layers),
       integer("relaxation_max_iterations", closed(1, 10000), s.relaxation_max_iterations),
       boolean("remove_loose_particles", s.remove_loose_particles),
+      integer("loose_fragment_max_particles", closed(1, 1000), s.loose_fragment_max_particles),
       choice<std::string>("klu_ordering", {{"auto", "auto"}, {"amd", "amd"}, {"colamd", "colamd"},
                                            {"natural", "natural"}, {"metis", "metis"}},
                           s.klu_ordering),
@@ -329,9 +330,19 @@ void checkSolverChoices(const Source& src, const toml::table& t, const SolverInp
 }
 
 /// solver.remove_loose_particles needs bonds (a multisphere clump is one body without any) and a contact model
-/// without per-contact slip states (not hertz_mindlin; system_loose.cpp).
+/// without per-contact slip states (not hertz_mindlin; system_loose.cpp); solver.loose_fragment_max_particles > 1
+/// needs it.
 void checkLooseParticleRemoval(const Source& src, const toml::table& root, const Case& c) {
-  if (!c.solver.remove_loose_particles) return;
+  if (!c.solver.remove_loose_particles) {
+    if (c.solver.loose_fragment_max_particles > 1) {
+      const toml::node* k = root.at_path("solver.loose_fragment_max_particles").node();
+      src.fail(k ? lineOf(*k) : 1, "solver.loose_fragment_max_particles",
+               fmt::format("{} has no effect without solver.remove_loose_particles = true",
+                           c.solver.loose_fragment_max_particles),
+               "1, or 1 to 1000 with remove_loose_particles = true");
+    }
+    return;
+  }
   const toml::node* n = root.at_path("solver.remove_loose_particles").node();
   const int line = n ? lineOf(*n) : 1;
   const char* allowed = "false, or true with the bonded representation and a contact model other than hertz_mindlin";

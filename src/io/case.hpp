@@ -125,6 +125,9 @@ struct SolverInput {
   /// A particle without an intact bond (a rattler at the start, or freed by a breakage) leaves the simulation
   /// (system_loose.cpp); bonded representation, frictionless contact models only
   bool remove_loose_particles = false;
+  /// With remove_loose_particles: the largest fragment (particles joined by intact bonds, bonded to no others) that
+  /// leaves once it is unloaded, as a single loose particle does (system_loose.cpp); 1: single particles only
+  int loose_fragment_max_particles = 1;
   /// amd | colamd | natural | metis (nested dissection, sundials_handles.cpp) | auto (metis for a factorised
   /// matrix of kMetisAutoEquations equations or more, amd below: solver/sparse_lu.hpp)
   std::string klu_ordering = "auto";

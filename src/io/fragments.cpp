@@ -7,28 +7,16 @@
 #include <numeric>
 #include <unordered_map>
 
+#include "core/union_find.hpp"
 #include "solver/system.hpp"
 
 namespace ibond {
-namespace {
-
-struct UnionFind {
-  std::vector<int> root;
-  explicit UnionFind(int n) : root(n) { std::iota(root.begin(), root.end(), 0); }
-  int find(int p) {
-    while (root[p] != p) p = root[p] = root[root[p]];  // path halving
-    return p;
-  }
-  void join(int a, int b) { root[find(a)] = find(b); }
-};
-
-}  // namespace
 
 FragmentSummary fragmentSummary(const System& sys, const std::vector<EventRecord>& events) {
   const int np = sys.numParticles();
   UnionFind uf(np);
   for (int b = 0; b < sys.numBonds(); ++b)
-    if (sys.bondAlive(b)) {
+    if (sys.bondIntact(b)) {  // alive, or retired with a removed fragment
       const auto [i, j] = sys.bondEnds(b);
       uf.join(i, j);
     }

@@ -25,7 +25,8 @@
 //                           and the protocol time / plate displacement reached against the whole protocol's
 //                           end time and largest commanded displacement (the outputs cover what was reached)
 //   final_particles.csv     id, x_m, y_m, z_m, radius_m (readable as particles.csv), removed (1: a loose particle
-//                           taken out of the run, solver.remove_loose_particles; its position at the removal)
+//                           or a member of a loose fragment taken out of the run, solver.remove_loose_particles;
+//                           its position at the removal)
 //   final_bonds.csv         i, j, radius_m, broken, break_time_s, break_mode
 #pragma once
 #include <filesystem>

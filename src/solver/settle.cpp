@@ -46,7 +46,8 @@ std::vector<double> settledInertialStart(const Agglomerate& agglomerate, const S
   twin.plate() = {first.t_start, first.d_start, first.v};
   std::vector<double> yq(twin.size()), atol(twin.size()), y(target.size());
   twin.initialState(yq.data());
-  if (solver.remove_loose_particles) removeLooseParticles(twin, first.t_start, yq.data());  // as the run does
+  if (solver.remove_loose_particles)  // as the run does
+    removeLooseParticles(twin, first.t_start, yq.data(), solver.loose_fragment_max_particles);
   target.initialState(y.data());
   twin.absoluteTolerances(solver, atol.data());
   Relaxer relaxer(twin, solver, atol);

@@ -46,8 +46,7 @@ class Runner {
     // the settling: logged, their energy is not in the balance, which starts from the settled state.
     if (s.solver.remove_loose_particles) {
       sys.syncContacts(segs[0].t_start, y_.data());
-      for (int p : sys.looseUnloadedParticles(segs[0].t_start, y_.data()))
-        logRemoval(segs[0].t_start, p, sys.removeParticle(p));
+      takeOut(segs[0].t_start, looseNow(segs[0].t_start));
     }
     if (!s.start_state.empty()) {
       if (Index(s.start_state.size()) != n_)
@@ -361,18 +360,30 @@ class Runner {
 
   /// The particles solver.remove_loose_particles takes out now (System::looseUnloadedParticles; none if off).
   std::vector<int> looseNow(double t) const {
-    return s_.solver.remove_loose_particles ? sys_.looseUnloadedParticles(t, y_.data()) : std::vector<int>{};
+    return s_.solver.remove_loose_particles
+               ? sys_.looseUnloadedParticles(t, y_.data(), s_.solver.loose_fragment_max_particles)
+               : std::vector<int>{};
   }
 
-  /// Removes `loose` (looseNow) at rest, the stored energy they take booked as removed; e_before is the stored
-  /// energy now, the one after is returned.
-  double removeLoose(double t, const std::vector<int>& loose, double e_before) {
-    if (loose.empty()) return e_before;
-    for (int p : loose) {
-      logRemoval(t, p, sys_.removeParticle(p));
+  /// Takes `loose` (looseNow: single particles and the members of loose fragments) out of the run at rest, with
+  /// the bonds within the fragments, and logs each.
+  void takeOut(double t, const std::vector<int>& loose) {
+    std::vector<char> in_fragment(loose.size());
+    for (std::size_t k = 0; k < loose.size(); ++k) in_fragment[k] = sys_.intactBonds(loose[k]) > 0;
+    sys_.retireBondsWithin(loose);
+    for (std::size_t k = 0; k < loose.size(); ++k) {
+      const int p = loose[k];
+      logRemoval(t, p, sys_.removeParticle(p), in_fragment[k] ? "fragment" : "loose");
       if (sys_.dofs() == 12)  // inertial: it leaves at rest, its kinetic energy with it
         std::fill(y_.begin() + Index(p) * 12 + 6, y_.begin() + Index(p + 1) * 12, 0.0);
     }
+  }
+
+  /// Removes `loose` (takeOut), the stored energy they take booked as removed; e_before is the stored energy now,
+  /// the one after is returned.
+  double removeLoose(double t, const std::vector<int>& loose, double e_before) {
+    if (loose.empty()) return e_before;
+    takeOut(t, loose);
     const double e_after = storedEnergy(t, y_.data());
     removed_energy_ += e_before - e_after;
     return e_after;
@@ -388,10 +399,10 @@ class Runner {
   }
 
   /// Logs the removal of loose particle p (solver.remove_loose_particles, system_loose.cpp) and the contacts it
-  /// ended.
-  void logRemoval(double t, int p, const std::vector<RootId>& ended) {
+  /// ended; target "loose" (a single particle) or "fragment" (a member of a loose fragment).
+  void logRemoval(double t, int p, const std::vector<RootId>& ended, const char* target) {
     for (const RootId& r : ended) logContact(t, r, false);
-    R_.events.push_back({t, sys_.plate().displacement(t), "particle_removed", sys_.particleIds()[p], -1, "loose", 0,
+    R_.events.push_back({t, sys_.plate().displacement(t), "particle_removed", sys_.particleIds()[p], -1, target, 0,
                          0, 0});
     ++R_.removed_particles;
   }

@@ -29,7 +29,8 @@
 //  - loose particles (solver.remove_loose_particles): a particle without an intact bond leaves the run once it
 //    carries no load (system_loose.cpp; at the start, after a breakage, a contact release, a re-initialisation or
 //    a step), logged as particle_removed, its stored energy booked as removed; a removal outside an event
-//    re-initialises as a force jump;
+//    re-initialises as a force jump; with solver.loose_fragment_max_particles > 1 the same for small bonded
+//    fragments (their bonds leave with them, not broken);
 // Between rebuilds the KLU symbolic analysis is kept: broken bonds keep their pattern entries as explicit zeros.
 #pragma once
 #include <functional>
@@ -78,7 +79,8 @@ struct EventRecord {
                      ///< attach, detach (jkr), unload, reload (thornton_ning), tail_on, tail_off (dmt),
                      ///< bridge_on, bridge_off (liquid bridge), neighbour_rebuild (id_a = number of
                      ///< pair candidates after it, target = pairs), particle_removed (id_a = particle
-                     ///< id, target = loose; solver.remove_loose_particles)
+                     ///< id, target = loose, or fragment for a member of a loose fragment;
+                     ///< solver.remove_loose_particles)
   long id_a = -1, id_b = -1;  ///< bond: bond index and -1; contact: particle ids (b = -1 for pin/plate)
   std::string target;         ///< pin, plate, particle, bond
   double sigma = 0, tau = 0;  ///< stresses at breakage [Pa]

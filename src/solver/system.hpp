@@ -202,8 +202,14 @@ class System {
   const PlateMotion& plate() const { return plate_; }
   double plateZ(double t) const { return plate_z0_ - plate_.displacement(t); }
   bool bondAlive(int b) const { return alive_[b] != 0; }
+  /// Not broken: alive, or retired with a loose fragment that left the run (retireBondsWithin).
+  bool bondIntact(int b) const { return alive_[b] != 0 || (!retired_.empty() && retired_[b]); }
   /// True when particle p moves with a prescribed velocity (its rows are not force balances).
   bool isPrescribed(int p) const { return !prescribed_.empty() && prescribed_[p]; }
+  /// Loose-fragment removal (solver.loose_fragment_max_particles > 1): the intact bonds between the particles
+  /// `ps` leave the mechanics with them (no load, Jacobian block, root or Maxwell rate; their stored energy is the
+  /// caller's to book), counted as intact, not broken (Measures::intact_bonds, bondIntact). Returns their number.
+  int retireBondsWithin(const std::vector<int>& ps);
   /// Loose-particle removal (solver.remove_loose_particles, simulation.cpp): particle p leaves the simulation. It
   /// stays where it is, as a prescribed particle at rest (its rows dx/dt = 0, dg/dt = 0), and takes part in no
   /// contact any more: its pin, plate and sphere–sphere contacts end (flags apart, contact states cleared) and the
@@ -214,11 +220,14 @@ class System {
   bool isRemoved(int p) const { return !removed_.empty() && removed_[p]; }
   /// Intact bonds of particle p.
   int intactBonds(int p) const;
-  /// The particles that solver.remove_loose_particles takes out at state y (system_loose.cpp): not prescribed
-  /// (nor removed already), without an intact bond, and unloaded — at most one of their contacts (pin, plate,
-  /// sphere–sphere) overlaps by more than kLoadedOverlap of its length scale (radius, or sum of radii, as the
-  /// contact roots), since a frictionless contact alone holds no force in equilibrium.
-  std::vector<int> looseUnloadedParticles(double t, const double* y) const;
+  /// The particles that solver.remove_loose_particles takes out at state y (system_loose.cpp): the members of
+  /// every loose fragment — a single particle without an intact bond, or a set of 2 to max_fragment particles
+  /// (solver.loose_fragment_max_particles) joined by intact bonds, bonded to no other particle and smaller than the
+  /// largest such set (the specimen stays), none of them prescribed (nor removed already) — that is unloaded: at
+  /// most one of its contacts with the rest (pin, plate, sphere–sphere to a particle outside it) overlaps by more
+  /// than kLoadedOverlap of its length scale (radius, or sum of radii, as the contact roots), since a single
+  /// frictionless contact force holds no body in equilibrium.
+  std::vector<int> looseUnloadedParticles(double t, const double* y, int max_fragment = 1) const;
   static constexpr double kLoadedOverlap = 1e-6;
   const BondLaw& bondLaw(int b) const { return law_[b]; }
   std::pair<int, int> bondEnds(int b) const { return {bi_[b], bj_[b]}; }
@@ -403,6 +412,7 @@ class System {
   std::vector<BondReference> ref_;
   std::vector<BondLaw> law_;
   std::vector<char> alive_;
+  std::vector<char> retired_;  // per bond (empty: none), retireBondsWithin: intact, but out of the run
   std::vector<Index> woff_;
   std::vector<int> plastic_;  // elastic_plastic bonds (their yield / failure roots)
   // sphere–sphere contact candidates (bonded pairs are candidates once their bond is broken)
@@ -469,6 +479,6 @@ class System {
 
 /// Removes the loose, unloaded particles of sys at state y (System::looseUnloadedParticles; the rattlers of a
 /// packing before the run); returns them.
-std::vector<int> removeLooseParticles(System& sys, double t, const double* y);
+std::vector<int> removeLooseParticles(System& sys, double t, const double* y, int max_fragment = 1);
 
 }  // namespace ibond

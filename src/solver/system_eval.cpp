@@ -592,7 +592,7 @@ Measures System::measure(double t, const double* y) {
   m.bond_energy_J = tl.bond_energy;
   m.contact_energy_J = tl.contact_energy;
   m.contacts = tl.contacts;
-  for (char a : alive_) m.intact_bonds += a;
+  for (int b = 0; b < numBonds(); ++b) m.intact_bonds += bondIntact(b);
   if (rig_ >= 0) m.rig_energy_J = rigEnergy(rig_law_, y[rig_]), m.rig_deflection_m = -y[rig_];
   if (D_ == 12)
     for (int p = 0; p < numParticles(); ++p)

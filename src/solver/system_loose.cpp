@@ -19,8 +19,19 @@
 //   - its pin, plate and sphere–sphere contacts end: touching flags apart, ContactState cleared; the loads,
 //     Jacobian, roots (constant +1), contact-state syncs and the neighbour list (no new pair) skip it.
 // The stored energy it takes is the caller's to book (Sample::removed_energy).
+// Loose fragments (solver.loose_fragment_max_particles = K > 1): after the cascades, small bonded fragments (2-5
+// particles) are the same mechanism as a loose particle, rocking and sliding on their frictionless contacts (on the
+// N = 1000 scaling template the contacts that switched most often after the peak, up to 106 times in 0.7 s, were of
+// such fragments; README "Loose particles"). A fragment of 2 to K particles joined by intact bonds, smaller than the
+// largest fragment (the specimen), leaves by the same rule: once at most one of its contacts with anything outside
+// it is loaded (a single frictionless contact force holds no rigid body in equilibrium either; contacts between
+// its own members are internal). retireBondsWithin takes its bonds out with it: dead to the mechanics like broken
+// ones (no load, Jacobian block, root or Maxwell rate), but not broken (no breakage event or time; counted intact
+// in Measures::intact_bonds and in the fragment summary), their stored energy booked with the removal.
+#include <algorithm>
 #include <stdexcept>
 
+#include "core/union_find.hpp"
 #include "solver/system.hpp"
 
 namespace ibond {
@@ -34,38 +45,63 @@ int System::intactBonds(int p) const {
   return n;
 }
 
-std::vector<int> System::looseUnloadedParticles(double t, const double* y) const {
-  // Called after every step: the candidates (no intact bond, not prescribed) first, and the contact geometry only
-  // when there is one (most steps of a run have none).
+std::vector<int> System::looseUnloadedParticles(double t, const double* y, int max_fragment) const {
+  // Called after every step: the fragments over the intact bonds first, and the contact geometry only when one is
+  // small enough (most steps of a run have none).
   const int np = numParticles();
-  std::vector<char> loose(np, 1);
+  if (np == 0) return {};
+  UnionFind uf(np);
   for (int b = 0; b < numBonds(); ++b)
-    if (alive_[b]) loose[bi_[b]] = loose[bj_[b]] = 0;
+    if (alive_[b]) uf.join(bi_[b], bj_[b]);
+  std::vector<int> root(np), size(np, 0);
+  for (int p = 0; p < np; ++p) ++size[root[p] = uf.find(p)];
+  // Per fragment root: a candidate. The largest fragment (the specimen) is never one, unless it is a single particle
+  // (then every particle is loose; a single particle follows the rule of max_fragment = 1 in any case).
+  const int largest = *std::max_element(size.begin(), size.end());
+  std::vector<char> loose(np, 0);
+  for (int p = 0; p < np; ++p) {
+    const int s = size[root[p]];
+    loose[root[p]] = s == 1 || (s <= max_fragment && s < largest);
+  }
+  for (int p = 0; p < np; ++p)
+    if (isPrescribed(p)) loose[root[p]] = 0;  // removed already, or driven: not a free fragment
   bool any = false;
-  for (int p = 0; p < np; ++p) {
-    loose[p] = loose[p] && !isPrescribed(p);
-    any = any || loose[p];
-  }
+  for (int p = 0; p < np; ++p) any = any || loose[root[p]];
   if (!any) return {};
-  std::vector<int> loaded(np, 0);  // contacts overlapping by more than kLoadedOverlap, of the candidates
+  std::vector<int> loaded(np, 0);  // per fragment root: contacts with the rest overlapping by more than kLoadedOverlap
   for (int k = 0; k < numPairCandidates(); ++k) {
-    const int i = ci_[k], j = cj_[k];
-    if (!(loose[i] || loose[j]) || !pairInteracts(k)) continue;
+    const int i = ci_[k], j = cj_[k], ri = root[i], rj = root[j];
+    if (!(loose[ri] || loose[rj]) || ri == rj || !pairInteracts(k)) continue;  // a pair within a fragment: internal
     const double L = r_[i] + r_[j];
-    if ((L - (Map3(y + Index(j) * D_) - Map3(y + Index(i) * D_)).norm()) / L > kLoadedOverlap) ++loaded[i], ++loaded[j];
+    const double overlap = (L - (Map3(y + Index(j) * D_) - Map3(y + Index(i) * D_)).norm()) / L;
+    if (overlap > kLoadedOverlap) ++loaded[ri], ++loaded[rj];
   }
-  std::vector<int> out;
-  for (int p = 0; p < np; ++p) {
-    if (!loose[p]) continue;
-    if (!pin_law_.empty() && !clump_) {
+  if (!pin_law_.empty() && !clump_)
+    for (int p = 0; p < np; ++p) {
+      if (!loose[root[p]]) continue;
       const Map3 x(y + Index(p) * D_);
       const auto pin = pinContact<double>(x, r_[p], pin_.center_x_m, pin_.center_y_m, pin_.radius_m, pinTopZ(y));
-      loaded[p] += pin.delta / r_[p] > kLoadedOverlap;
-      loaded[p] += plateContact<double>(x, r_[p], plateZ(t)).delta / r_[p] > kLoadedOverlap;
+      loaded[root[p]] += pin.delta / r_[p] > kLoadedOverlap;
+      loaded[root[p]] += plateContact<double>(x, r_[p], plateZ(t)).delta / r_[p] > kLoadedOverlap;
     }
-    if (loaded[p] <= 1) out.push_back(p);
-  }
+  std::vector<int> out;
+  for (int p = 0; p < np; ++p)
+    if (loose[root[p]] && loaded[root[p]] <= 1) out.push_back(p);
   return out;
+}
+
+int System::retireBondsWithin(const std::vector<int>& ps) {
+  std::vector<char> in(numParticles(), 0);
+  for (int p : ps) in[p] = 1;
+  int n = 0;
+  for (int b = 0; b < numBonds(); ++b) {
+    if (!alive_[b] || !in[bi_[b]] || !in[bj_[b]]) continue;
+    if (retired_.empty()) retired_.assign(numBonds(), 0);
+    alive_[b] = 0;  // from here on a dead bond to loads, Jacobian, roots and Maxwell rates
+    retired_[b] = 1;
+    ++n;
+  }
+  return n;
 }
 
 std::vector<RootId> System::removeParticle(int p) {
@@ -96,8 +132,9 @@ std::vector<RootId> System::removeParticle(int p) {
   return ended;
 }
 
-std::vector<int> removeLooseParticles(System& sys, double t, const double* y) {
-  const std::vector<int> loose = sys.looseUnloadedParticles(t, y);
+std::vector<int> removeLooseParticles(System& sys, double t, const double* y, int max_fragment) {
+  const std::vector<int> loose = sys.looseUnloadedParticles(t, y, max_fragment);
+  sys.retireBondsWithin(loose);
   for (int p : loose) sys.removeParticle(p);
   return loose;
 }

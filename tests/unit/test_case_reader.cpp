@@ -208,7 +208,7 @@ TEST(CaseReader, ErrorsNameFileLineKeyAndRange) {
                                                "max_step_s, relaxation_time_s, drag_frame, max_order, integrator, "
                                                "max_newton_iterations, relax_at_events, relaxation_chord_steps, relaxation_merit, relaxation_local_layers, "
                                                "relaxation_max_iterations, "
-                                               "remove_loose_particles, "
+                                               "remove_loose_particles, loose_fragment_max_particles, "
                                                "klu_ordering, linear_solver, sparse_lu, preconditioner, schur_reduction, assembly_threads, neighbour_skin_ratio, "
             "max_steps, explicit_safety_factor)");
   EXPECT_EQ(err("[contact]\nmodel = \"hertz\"\nstiffness = 1\n"),
