@@ -27,26 +27,16 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
-#include <numbers>
 #include <vector>
 
-#include "models/registry.hpp"
 #include "solver/simulation.hpp"
 #include "solver/system.hpp"
-#include "tests/verification/sphere_between_walls.hpp"
-#include "tests/verification/tight_run_settings.hpp"
+#include "tests/verification/loose_removal_setups.hpp"
 
 namespace ibond {
 namespace {
 
-using namespace sphere_walls_test;
-
-RunSettings fragmentSettings(int max_fragment) {
-  RunSettings rs = tightRunSettings(50);
-  rs.solver.remove_loose_particles = true;
-  rs.solver.loose_fragment_max_particles = max_fragment;
-  return rs;
-}
+using namespace loose_removal_test;
 
 /// A vertical dimer on the pin face (z = -R: its lower sphere overlaps it by 0.01 R) and, when trimer, a third
 /// sphere bonded on top; the plate at plate_z; with column, a bonded column of 4 spheres at x = 10 R beside it
@@ -111,16 +101,13 @@ RunResult runColumn(bool dimer, int max_fragment) {
   c.plate_z0_m = 5 * kR;
   System sys(columnWithDimer(dimer), c);
   const double v = 1e-5, d = 0.01 * kR;
-  return runSimulation(sys, {{"load", 0.0, d / v, 0.0, v}}, fragmentSettings(max_fragment));
+  return runSimulation(sys, {{"load", 0.0, d / v, 0.0, v}}, removalSettings(true, max_fragment));
 }
 
 TEST(LooseFragments, ARattlingDimerRemovedAtTheStartIsAsIfItWereNeverThere) {
   const RunResult with = runColumn(true, 2), without = runColumn(false, 2), kept = runColumn(true, 1);
   ASSERT_EQ(with.samples.size(), without.samples.size());
-  double peak = 0, worst = 0;
-  for (const Sample& s : without.samples) peak = std::max(peak, s.m.plate_force_N);
-  for (std::size_t k = 0; k < with.samples.size(); ++k)
-    worst = std::max(worst, std::abs(with.samples[k].m.plate_force_N - without.samples[k].m.plate_force_N));
+  const auto [peak, worst] = plateForceDifference(with, without);
   std::cout << "[fragments] dimer removed vs never there: peak plate force " << peak << " N, largest difference "
             << worst / peak << " of it\n";
   EXPECT_GT(peak, 0.0);
@@ -149,31 +136,20 @@ struct FreedDimer {
   bool a_removed = false, b_removed = false, ab_intact = false;
 };
 
-/// Test 3's run with the given limit.
+/// Test 3's run with the given limit: the cradle of loose_removal_setups.hpp, B (index 4) bonded to A (bond 1) on
+/// its far side, and a free bonded trimer (indices 5-7) far away.
 FreedDimer freedDimer(int max_fragment) {
-  SystemConfig c = wallConfig();
-  c.walls = false;
-  c.bond = resolveModelParams(*findModel("bond", "elastic"),
-                              {{"tensile_strength_Pa", 2e5}, {"shear_strength_Pa", 2e5}}, "test");
-  const double v = 1e-6, deg = std::numbers::pi / 180.0;
-  const Vec3 xa(2 * kR, 0, 0);
-  Agglomerate a;  // P pulls A (bonded) in -x into the cradle of S (at -70 deg from -x) and Q (+60 deg); B trails A
-  a.particles = {{1, Vec3(0, 0, 0), kR},
-                 {2, xa, kR},
-                 {3, xa + 2 * kR * Vec3(-std::cos(70 * deg), -std::sin(70 * deg), 0), kR},
-                 {4, xa + 2 * kR * Vec3(-std::cos(60 * deg), std::sin(60 * deg), 0), kR},
-                 {5, xa + Vec3(2 * kR, 0, 0), kR}};
-  a.bonds = {{0, 1, 0.5 * kR}, {1, 4, 0.5 * kR}};
+  CradleSetup setup = cradleSetup();
+  Agglomerate& a = setup.agglomerate;
+  a.particles.push_back({5, a.particles[1].x + Vec3(2 * kR, 0, 0), kR});
+  a.bonds.push_back({1, 4, 0.5 * kR});
   for (int k = 0; k < 3; ++k) a.particles.push_back({6 + k, Vec3(40 * kR + 2 * k * kR, 0, 0), kR});
   a.bonds.push_back({5, 6, 0.5 * kR});
   a.bonds.push_back({6, 7, 0.5 * kR});
-  c.prescribed = {1, 0, 1, 1, 0, 0, 0, 0};
-  c.prescribed_velocity.assign(8, Vec3::Zero());
-  c.prescribed_velocity[0] = Vec3(-v, 0, 0);
-  c.prescribed_angular_velocity.assign(8, Vec3::Zero());
-  System sys(a, c);
+  prescribeCradle(setup);
+  System sys(a, setup.config);
   FreedDimer out;
-  out.r = runSimulation(sys, {{"pull", 0.0, 0.04, 0.0, 0.0}}, fragmentSettings(max_fragment));
+  out.r = runSimulation(sys, cradleProtocol(), removalSettings(true, max_fragment));
   const RunResult& r = out.r;
   EXPECT_EQ(r.bond_break_mode[0], "tensile");
   out.tb = r.bond_break_time[0];
@@ -182,17 +158,10 @@ FreedDimer freedDimer(int max_fragment) {
   out.a_removed = sys.isRemoved(1);
   out.b_removed = sys.isRemoved(4);
   out.ab_intact = sys.bondIntact(1) && std::isnan(r.bond_break_time[1]);
-  bool first = true;
-  double e0 = 0;
-  for (const Sample& s : r.samples) {
-    if (s.t <= out.tb) {
-      out.e_freed = s.m.contact_energy_J;
-      continue;
-    }
-    if (first) e0 = energyBalance(s).error, first = false;
-    out.balance_drift = std::max(out.balance_drift, std::abs(energyBalance(s).error - e0));
-  }
-  EXPECT_FALSE(first);
+  const BalanceAfterBreakage b = balanceAfterBreakage(r, out.tb);
+  out.e_freed = b.e_freed;
+  out.balance_drift = b.drift;
+  EXPECT_TRUE(b.any_after);
   return out;
 }
 

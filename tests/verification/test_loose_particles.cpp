@@ -28,25 +28,16 @@
 #include <algorithm>
 #include <cmath>
 #include <iostream>
-#include <numbers>
 #include <vector>
 
-#include "models/registry.hpp"
 #include "solver/simulation.hpp"
 #include "solver/system.hpp"
-#include "tests/verification/sphere_between_walls.hpp"
-#include "tests/verification/tight_run_settings.hpp"
+#include "tests/verification/loose_removal_setups.hpp"
 
 namespace ibond {
 namespace {
 
-using namespace sphere_walls_test;
-
-RunSettings tightSettings(bool remove) {
-  RunSettings rs = tightRunSettings(50);
-  rs.solver.remove_loose_particles = remove;
-  return rs;
-}
+using namespace loose_removal_test;
 
 /// Two bonded spheres stacked on the pin face (z = -R) under the plate (z = 3R); optionally a rattler beside them
 /// on the pin face, overlapping it by 0.01 R (id 3).
@@ -65,16 +56,13 @@ RunResult runColumn(bool rattler, bool remove, SolverMode mode = SolverMode::Qua
   c.plate_z0_m = 3 * kR;
   System sys(column(rattler), c);
   const double v = 1e-5, d = 0.01 * kR;
-  return runSimulation(sys, {{"load", 0.0, d / v, 0.0, v}}, tightSettings(remove));
+  return runSimulation(sys, {{"load", 0.0, d / v, 0.0, v}}, removalSettings(remove));
 }
 
 TEST(LooseParticles, ARattlerRemovedAtTheStartIsAsIfItWereNeverThere) {
   const RunResult with = runColumn(true, true), without = runColumn(false, false), kept = runColumn(true, false);
   ASSERT_EQ(with.samples.size(), without.samples.size());
-  double peak = 0, worst = 0;
-  for (const Sample& s : without.samples) peak = std::max(peak, s.m.plate_force_N);
-  for (std::size_t k = 0; k < with.samples.size(); ++k)
-    worst = std::max(worst, std::abs(with.samples[k].m.plate_force_N - without.samples[k].m.plate_force_N));
+  const auto [peak, worst] = plateForceDifference(with, without);
   std::cout << "[loose] rattler removed vs never there: peak plate force " << peak << " N, largest difference "
             << worst / peak << " of it\n";
   EXPECT_GT(peak, 0.0);
@@ -93,11 +81,7 @@ TEST(LooseParticles, ARattlerRemovedAtTheStartIsAsIfItWereNeverThere) {
   // The same in the inertial mode (CVODES, masses as given): removed before the first step.
   const RunResult iw = runColumn(true, true, SolverMode::Inertial), io = runColumn(false, false, SolverMode::Inertial);
   ASSERT_EQ(iw.samples.size(), io.samples.size());
-  double ipeak = 0, iworst = 0;
-  for (std::size_t k = 0; k < io.samples.size(); ++k) {
-    ipeak = std::max(ipeak, std::abs(io.samples[k].m.plate_force_N));
-    iworst = std::max(iworst, std::abs(iw.samples[k].m.plate_force_N - io.samples[k].m.plate_force_N));
-  }
+  const auto [ipeak, iworst] = plateForceDifference(iw, io);
   std::cout << "[loose] inertial: largest difference " << iworst / ipeak << " of the peak " << ipeak << " N\n";
   EXPECT_EQ(iw.removed_particles, 1);
   EXPECT_GT(ipeak, 0.0);
@@ -110,26 +94,13 @@ struct Cradle {
   long releases_at_removal = 0;
 };
 
-/// Test 2's run.
+/// Test 2's run (the cradle of loose_removal_setups.hpp).
 Cradle cradle() {
-  SystemConfig c = wallConfig();
-  c.walls = false;
-  c.bond = resolveModelParams(*findModel("bond", "elastic"),
-                              {{"tensile_strength_Pa", 2e5}, {"shear_strength_Pa", 2e5}}, "test");
-  const double v = 1e-6, deg = std::numbers::pi / 180.0;
-  const Vec3 xa(2 * kR, 0, 0);
-  Agglomerate a;  // P pulls A (bonded) in -x into the cradle of S (at -70 deg from -x) and Q (+60 deg)
-  a.particles = {{1, Vec3(0, 0, 0), kR},
-                 {2, xa, kR},
-                 {3, xa + 2 * kR * Vec3(-std::cos(70 * deg), -std::sin(70 * deg), 0), kR},
-                 {4, xa + 2 * kR * Vec3(-std::cos(60 * deg), std::sin(60 * deg), 0), kR}};
-  a.bonds = {{0, 1, 0.5 * kR}};
-  c.prescribed = {1, 0, 1, 1};
-  c.prescribed_velocity = {Vec3(-v, 0, 0), Vec3::Zero(), Vec3::Zero(), Vec3::Zero()};
-  c.prescribed_angular_velocity.assign(4, Vec3::Zero());
-  System sys(a, c);
+  CradleSetup setup = cradleSetup();
+  prescribeCradle(setup);
+  System sys(setup.agglomerate, setup.config);
   Cradle out;
-  out.r = runSimulation(sys, {{"pull", 0.0, 0.04, 0.0, 0.0}}, tightSettings(true));
+  out.r = runSimulation(sys, cradleProtocol(), removalSettings(true));
   const RunResult& r = out.r;
   EXPECT_EQ(r.bond_break_mode[0], "tensile");
   out.tb = r.bond_break_time[0];
@@ -145,17 +116,10 @@ Cradle cradle() {
   });
   // The energy balance misses the work of P's prescribed motion until the bond breaks, nothing after it: its error
   // must stay constant from the breakage on (drag or event loss + removed energy = the contact energy A had).
-  bool first = true;
-  double e0 = 0;
-  for (const Sample& s : r.samples) {
-    if (s.t <= out.tb) {
-      out.e_freed = s.m.contact_energy_J;
-      continue;
-    }
-    if (first) e0 = energyBalance(s).error, first = false;
-    out.balance_drift = std::max(out.balance_drift, std::abs(energyBalance(s).error - e0));
-  }
-  EXPECT_FALSE(first);
+  const BalanceAfterBreakage b = balanceAfterBreakage(r, out.tb);
+  out.e_freed = b.e_freed;
+  out.balance_drift = b.drift;
+  EXPECT_TRUE(b.any_after);
   EXPECT_EQ(r.samples.back().m.contact_energy_J, 0.0);
   EXPECT_EQ(r.samples.back().m.contacts, 0);
   return out;
@@ -186,7 +150,7 @@ RunResult runWedgedSphere(const std::vector<Segment>& protocol, bool remove) {
   Agglomerate a;
   a.particles = {{1, Vec3(0, 0, 0), kR}};
   System sys(a, c);
-  return runSimulation(sys, protocol, tightSettings(remove));
+  return runSimulation(sys, protocol, removalSettings(remove));
 }
 
 TEST(LooseParticles, AWedgedLooseParticleStaysUntilItIsReleased) {
