@@ -55,8 +55,9 @@ std::vector<int> System::looseUnloadedParticles(double t, const double* y, int m
     if (alive_[b]) uf.join(bi_[b], bj_[b]);
   std::vector<int> root(np), size(np, 0);
   for (int p = 0; p < np; ++p) ++size[root[p] = uf.find(p)];
-  // Per fragment root: a candidate. The largest fragment (the specimen) is never one, unless it is a single particle
-  // (then every particle is loose; a single particle follows the rule of max_fragment = 1 in any case).
+  // Per fragment root: a candidate. A single particle always is (the rule of max_fragment = 1, even where every
+  // fragment is a single particle); a larger fragment when it has at most max_fragment particles and is smaller
+  // than the largest fragment (the specimen never leaves).
   const int largest = *std::max_element(size.begin(), size.end());
   std::vector<char> loose(np, 0);
   for (int p = 0; p < np; ++p) {
