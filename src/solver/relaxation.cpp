@@ -160,8 +160,9 @@ void Relaxer::factor(double t, const double* y, double dtau, bool jacobian_curre
   double* a = SUNSparseMatrix_Data(A_.get());
   for (std::size_t e = 0; e < jfast_.size(); ++e) a[e] = -dtau * jfast_[e];
   for (Index d : fast_diag_) a[d] += 1.0;
-  const int flag = SUNLinSolSetup(ls_.get(), A_.get());  // first: lastSetupFailure describes this setup
-  check(flag, "SUNLinSolSetup (relaxation factorisation, solver.sparse_lu)", lastSetupFailure(ls_.get()));
+  const int flag = SUNLinSolSetup(ls_.get(), A_.get());
+  if (flag < 0)  // lastSetupFailure describes this setup, so it is read after it
+    check(flag, "SUNLinSolSetup (relaxation factorisation, solver.sparse_lu)", lastSetupFailure(ls_.get()));
   dtau_ = dtau;
   have_factor_ = true;
   stale_factor_ = false;
