@@ -138,7 +138,8 @@ std::vector<Field> solverFields(SolverInput& s) {
 }
 
 std::vector<Field> outputFields(OutputInput& o) {
-  return {integer("samples_per_segment", closed(1, 1e7), o.samples_per_segment)};
+  return {integer("samples_per_segment", closed(1, 1e7), o.samples_per_segment),
+          integer("snapshots_per_segment", closed(0, 1e5), o.snapshots_per_segment)};
 }
 
 /// [agglomerate.generate]: a sphere needs radius_m, an ellipsoid semi_axes_m.
@@ -479,6 +480,13 @@ Case readCaseTable(Case c, const toml::table& root, const Source& src) {
   if (!have_contact) c.contact = resolveModelParams(*findModel("contact", "hertz"), {}, src.file + ": contact");
   checkRig(src, root, c);
   checkLooseParticleRemoval(src, root, c);
+  if (c.output.snapshots_per_segment > 0 && c.agglomerate.representation == Representation::Multisphere) {
+    const toml::node* n = root.at_path("output.snapshots_per_segment").node();
+    src.fail(n ? lineOf(*n) : 1, "output.snapshots_per_segment",
+             "not available with agglomerate.representation = \"multisphere\" yet (a snapshot holds spheres, not "
+             "the members of a clump)",
+             "0, or 0 to 100000 with the bonded representation");
+  }
   if (c.agglomerate.placement && c.agglomerate.placement->rest_on_pin && !(c.plate.preload_displacement_m > 0)) {
     const toml::node* n = root.at_path("agglomerate.placement.rest_on_pin").node();
     src.fail(n ? lineOf(*n) : 1, "agglomerate.placement.rest_on_pin",

@@ -158,6 +158,9 @@ struct SolverInput {
 
 struct OutputInput {
   int samples_per_segment = 200;
+  /// Particle snapshots for visualisation at this many evenly spaced times of each segment, plus the start (0: none;
+  /// io/snapshots.hpp).
+  int snapshots_per_segment = 0;
 };
 
 /// One value that replaces (or adds) a key of the case file before it is checked: `key` is "section.key"

@@ -13,6 +13,7 @@
 #include "io/csv.hpp"
 #include "io/load_cell.hpp"
 #include "io/process_usage.hpp"
+#include "io/snapshots.hpp"
 
 namespace ibond {
 namespace {
@@ -334,6 +335,7 @@ void writeOutputs(const std::filesystem::path& dir, const Case& c, const Agglome
                          r.bond_break_mode[b]);
   }
   writeFileAtomic(dir / "final_bonds.csv", bonds);
+  writeSnapshots(dir, sys, r.snapshots);
 }
 
 }  // namespace ibond

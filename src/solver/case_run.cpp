@@ -39,6 +39,7 @@ CaseRun runCase(const Case& c, bool quiet, double until_s, double wall_time_limi
                  c.solver.integrator == IntegratorChoice::Explicit ? ", explicit integrator" : "");
   RunSettings rs{c.solver, c.output.samples_per_segment, !quiet, {}};
   rs.wall_deadline = wall_start_s + wall_time_limit_s;
+  rs.snapshots_per_segment = c.output.snapshots_per_segment;
   if (run.setup.config.mode == SolverMode::Inertial && run.segments.front().d_start > 0)
     rs.start_state = settledInertialStart(run.agglomerate, run.setup.config, sys, c.solver, run.segments.front());
   run.result = runSimulation(sys, run.segments, rs);

@@ -85,6 +85,7 @@ class Runner {
     if (!s_.start_state.empty()) initial_energy_ = storedEnergy(t, y_.data());
     R_.start_state = y_;
     record(t, y_.data(), q_.data());
+    if (s_.snapshots_per_segment > 0) snapshot(t, y_.data());
     for (std::size_t k = 0; k < segs_.size(); ++k) {
       if (k > 0) {
         setSegment(k);
@@ -235,6 +236,8 @@ class Runner {
     integ_->setStopTime(seg.t_end);
     const double dt = (seg.t_end - seg.t_start) / s_.samples_per_segment;
     int next = 1;
+    const int snaps = s_.snapshots_per_segment;
+    int next_snap = 1;
     for (;;) {
       const auto status = integ_->step(t, y_.data());
       // q_ holds the quadratures at the run's time t from here on: every re-initialisation (roots, a recovery, a
@@ -250,6 +253,13 @@ class Runner {
         integ_->interpolate(ts, ys_.data());
         integ_->interpolateQuadratures(ts, qs_.data());
         record(ts, ys_.data(), qs_.data());
+      }
+      // Taken before the roots at t are handled, as the samples: the bonds and particles present are those at ts.
+      for (; next_snap <= snaps; ++next_snap) {
+        const double ts = next_snap == snaps ? seg.t_end : seg.t_start + next_snap * (seg.t_end - seg.t_start) / snaps;
+        if (ts > t) break;
+        integ_->interpolate(ts, ys_.data());
+        snapshot(ts, ys_.data());
       }
       if (status == Integrator::Status::Root) handleRoots(t);
       if (status == Integrator::Status::ConvergenceFailure) recover(t);
@@ -270,6 +280,7 @@ class Runner {
   /// sample and the run ends there (RunSettings::wall_deadline).
   void stopAtDeadline(double t) {
     if (R_.samples.empty() || R_.samples.back().t < t) record(t, y_.data(), q_.data());
+    if (s_.snapshots_per_segment > 0 && (R_.snapshots.empty() || R_.snapshots.back().t < t)) snapshot(t, y_.data());
     R_.stopped_at_s = t;
     if (s_.progress)
       std::fprintf(stderr, "ibond: wall-time budget spent: stopped at t = %.6g s%s\n", t,
@@ -331,6 +342,22 @@ class Runner {
     s.friction_loss = q[kFrictionLoss];
     s.initial_energy = initial_energy_;
     R_.samples.push_back(s);
+  }
+
+  /// The particles present and the bonds intact now, at the positions of y (the state at t).
+  void snapshot(double t, const double* y) {
+    Snapshot s;
+    s.t = t;
+    s.plate_displacement_m = sys_.plate().displacement(t);
+    const int D = sys_.dofs();
+    for (int p = 0; p < sys_.numParticles(); ++p) {
+      if (sys_.isRemoved(p)) continue;
+      s.particles.push_back(p);
+      s.positions.insert(s.positions.end(), y + Index(p) * D, y + Index(p) * D + 3);
+    }
+    for (int b = 0; b < sys_.numBonds(); ++b)
+      if (sys_.bondAlive(b)) s.bonds.push_back(sys_.bondEnds(b));
+    R_.snapshots.push_back(std::move(s));
   }
 
   double storedEnergy(double t, const double* y) {

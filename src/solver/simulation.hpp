@@ -111,8 +111,18 @@ struct StepRecord {
   double wall_s = 0;
 };
 
+/// The particles at one time, for the snapshots (RunSettings::snapshots_per_segment; written by io/snapshots.hpp).
+struct Snapshot {
+  double t = 0;                     ///< [s]
+  double plate_displacement_m = 0;  ///< [m]
+  std::vector<int> particles;       ///< the particles present at t (removed loose particles left out), by index
+  std::vector<double> positions;    ///< their centres, x y z per particle [m]
+  std::vector<std::pair<int, int>> bonds;  ///< the bonds intact at t, as particle indices
+};
+
 struct RunResult {
   std::vector<Sample> samples;
+  std::vector<Snapshot> snapshots;  ///< the start, then snapshots_per_segment per segment (empty: none)
   std::vector<EventRecord> events;
   std::vector<EventCost> event_costs;
   std::vector<StepRecord> step_log;     ///< every accepted step
@@ -172,6 +182,9 @@ struct RunSettings {
   /// accepted integrator step (an event relaxation in progress finishes first); the state reached is recorded as
   /// the last sample and RunResult::stopped_at_s is set. inf: no budget.
   double wall_deadline = std::numeric_limits<double>::infinity();
+  /// Particle snapshots at the start and at this many evenly spaced times of each segment (0: none); a run stopped by
+  /// its budget ends with one at the time reached.
+  int snapshots_per_segment = 0;
 };
 
 RunResult runSimulation(System& sys, const std::vector<Segment>& segments, const RunSettings& s);
