@@ -131,6 +131,7 @@ int runCommand(const std::string& case_file, const std::string& out_dir, bool do
                  run.result.stopped_at_s, run.protocol_end_s, run.result.samples.back().displacement,
                  run.result.protocol_max_displacement_m);
   if (do_plot) plot("plot_force_displacement.py", out_dir);
+  if (do_plot && !run.result.snapshots.empty()) plot("plot_snapshots.py", out_dir);
   return 0;
 }
 
@@ -193,7 +194,7 @@ int main(int argc, char** argv) {
   auto* run = app.add_subcommand("run", "run a compression case");
   run->add_option("case", case_file, "case file (TOML)")->required();
   run->add_option("--out", out_dir, "output directory (created; files written atomically)")->required();
-  run->add_flag("--no-plot", no_plot, "do not call scripts/plot_force_displacement.py");
+  run->add_flag("--no-plot", no_plot, "do not call scripts/plot_force_displacement.py (nor plot_snapshots.py)");
   run->add_flag("--quiet", quiet, "no progress on stderr");
   addCaseOptions(run, opts, true);
   double wall_time_limit_s = HUGE_VAL;

@@ -99,7 +99,11 @@ std::string snapshotVtp(const System& sys, const Snapshot& s) {
   x += "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
   x += "  <PolyData>\n    <FieldData>\n";
   // Field data arrays need their tuple count (VTK reads them as empty without it).
-  for (const auto& [name, v] : {std::pair{"time_s", s.t}, std::pair{"plate_displacement_m", s.plate_displacement_m}})
+  for (const auto& [name, v] : {std::pair{"time_s", s.t}, std::pair{"plate_displacement_m", s.plate_displacement_m},
+                                std::pair{"plate_z_m", s.plate_z_m}, std::pair{"pin_top_z_m", s.pin_top_z_m},
+                                std::pair{"pin_radius_m", sys.pin().radius_m},
+                                std::pair{"pin_center_x_m", sys.pin().center_x_m},
+                                std::pair{"pin_center_y_m", sys.pin().center_y_m}})
     x += fmt::format("      <DataArray type=\"Float64\" Name=\"{}\" NumberOfTuples=\"1\" format=\"ascii\">{:.17g}"
                      "</DataArray>\n", name, v);
   x += "    </FieldData>\n";

@@ -12,7 +12,8 @@
 //   PointData  id (the particle id of the input), radius_m [m], bonds (the particle's intact bonds at t) and
 //              fragment (its connected component over the bonds intact at t, numbered by size: 0 is the largest,
 //              ties by the smallest particle index);
-//   FieldData  time_s [s], plate_displacement_m [m].
+//   FieldData  time_s [s], plate_displacement_m [m], plate_z_m and pin_top_z_m [m] (the faces of plate and pin),
+//              pin_radius_m, pin_center_x_m, pin_center_y_m [m] (the pin's axis is along z).
 // To see spheres in ParaView: open snapshots.pvd, Glyph filter, Glyph Type Sphere, Scale Array radius_m, Scale
 // Factor 2 (the sphere source's radius is 0.5). Each file is written atomically; snapshots of an earlier run in the
 // same directory (snapshots.pvd, snapshots/particles_*.vtp) are removed, so that the directory describes one run.

@@ -349,6 +349,8 @@ class Runner {
     Snapshot s;
     s.t = t;
     s.plate_displacement_m = sys_.plate().displacement(t);
+    s.plate_z_m = sys_.plateZ(t);
+    s.pin_top_z_m = sys_.pinTopZ(y);
     const int D = sys_.dofs();
     for (int p = 0; p < sys_.numParticles(); ++p) {
       if (sys_.isRemoved(p)) continue;

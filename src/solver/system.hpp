@@ -151,6 +151,7 @@ class System {
   Index rigOffset() const { return rig_; }
   /// Pin face height at state y: top_z_m + z_r.
   double pinTopZ(const double* y) const { return *pin_.top_z_m + (rig_ >= 0 ? y[rig_] : 0.0); }
+  const PinInput& pin() const { return pin_; }  ///< the pin's geometry (top_z_m resolved) and material
   /// Per fast component, the time within which its rate can act: +inf for particle coordinates, the slip time
   /// tau_s for a slip state (which relaxes to its cone within tau_s).
   std::vector<double> fastTimeScales() const;
