@@ -9,8 +9,9 @@ Runs `IBOND run CASE --out OUT --set output.snapshots_per_segment=S` three times
          time of force_displacement.csv (the sample grid, 200 per segment, holds the snapshot grid; within 1e-9 of
          the protocol's end time); the declared counts match the arrays (3 coordinates per point, one vertex per
          point, offsets 1..N and 2, 4, ..., 2 L, connectivity within the points); its lines are as many as the
-         intact_bonds of that sample and the per-point `bonds` sum to twice their number; the fragment labels are
-         0..F-1 with sizes that do not increase; the last snapshot's points are final_particles.csv's particles
+         intact_bonds of that sample and the per-point `bonds` sum to twice their number; plate_z_m +
+         plate_displacement_m is the same in every file (the plate's face moves by its displacement); the fragment
+         labels are 0..F-1 with sizes that do not increase; the last snapshot's points are final_particles.csv's particles
          that were not removed, at their positions within 1e-9 of their radius;
   S = 2: the files beyond 1 + 2 x segments that the first run left are gone, the pvd lists the new ones;
   S = 0: snapshots.pvd and snapshots/ are gone.
@@ -91,7 +92,9 @@ def check_file(path, t_pvd, samples, t_scale):
         fail(f"{path}: t = {t_pvd} s is not one sample time of force_displacement.csv")
     if int(match[0]["intact_bonds"]) != nl:
         fail(f"{path}: {nl} lines against intact_bonds = {match[0]['intact_bonds']} at t = {t_pvd} s")
-    return dict(zip(ids, zip(pts[0::3], pts[1::3], pts[2::3], radii))), nl
+    field = poly.find("FieldData")
+    plate_top = numbers(data_array(field, "plate_z_m"))[0] + numbers(data_array(field, "plate_displacement_m"))[0]
+    return dict(zip(ids, zip(pts[0::3], pts[1::3], pts[2::3], radii))), nl, plate_top
 
 
 def main():
@@ -108,10 +111,13 @@ def main():
     if times[0] != float(samples[0]["time_s"]):
         fail(f"first snapshot at {times[0]} s, first sample at {samples[0]['time_s']} s")
     t_scale = max(abs(times[-1]), 1e-300)
-    lines = []
+    lines, plate_tops = [], []
     for t, f in entries:
-        last, nl = check_file(Path(out) / f, t, samples, t_scale)
+        last, nl, plate_top = check_file(Path(out) / f, t, samples, t_scale)
         lines.append(nl)
+        plate_tops.append(plate_top)
+    if max(plate_tops) - min(plate_tops) > 1e-12 * max(abs(v) for v in plate_tops):
+        fail(f"plate_z_m + plate_displacement_m is not constant: {plate_tops}")
     final = {int(r["id"]): r for r in csv.DictReader(open(Path(out) / "final_particles.csv")) if r["removed"] == "0"}
     if set(final) != set(last):
         fail(f"last snapshot holds {len(last)} particles, final_particles.csv {len(final)} not removed")
