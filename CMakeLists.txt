@@ -28,7 +28,15 @@ find_library(NLOPT_LIBRARY nlopt REQUIRED)
 # The model library (pure force laws + registry) and the solver core.
 file(GLOB IBOND_MODEL_SOURCES CONFIGURE_DEPENDS models/*.cpp)
 file(GLOB IBOND_CORE_SOURCES CONFIGURE_DEPENDS src/core/*.cpp src/geometry/*.cpp src/solver/*.cpp src/io/*.cpp src/effects/*.cpp)
-add_library(ibond_lib STATIC ${IBOND_MODEL_SOURCES} ${IBOND_CORE_SOURCES})
+# The build information (src/core/build_info.hpp): regenerated at every build, rewritten only when it changes.
+set(IBOND_BUILD_INFO ${CMAKE_CURRENT_BINARY_DIR}/generated/build_info.cpp)
+add_custom_target(ibond_build_info
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR} -DOUT=${IBOND_BUILD_INFO}
+          -DVERSION=${PROJECT_VERSION} -DBUILD_TYPE=${CMAKE_BUILD_TYPE} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/build_info.cmake
+  BYPRODUCTS ${IBOND_BUILD_INFO}
+  COMMENT "build information (version, git commit)")
+add_library(ibond_lib STATIC ${IBOND_MODEL_SOURCES} ${IBOND_CORE_SOURCES} ${IBOND_BUILD_INFO})
+add_dependencies(ibond_lib ibond_build_info)
 target_include_directories(ibond_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_SOURCE_DIR} ${KLU_INCLUDE_DIR} ${NLOPT_INCLUDE_DIR})
 target_link_libraries(ibond_lib PUBLIC
   Eigen3::Eigen

@@ -22,6 +22,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "core/build_info.hpp"
 #include "cli/build_agglomerate.hpp"
 #include "cli/build_clump.hpp"
 #include "core/errors.hpp"
@@ -186,6 +187,7 @@ int main(int argc, char** argv) {
   ibond::oneBlasThreadUnlessAsked();  // before any BLAS work (solver/umfpack_solver.hpp, "Threads")
   CLI::App app{"ibond: implicit solver for bonded-particle agglomerates (SUNDIALS IDAS/CVODES BDF + KLU). SI units throughout."};
   app.require_subcommand(1);
+  app.set_version_flag("--version", versionLine(), "print the version, git commit and build type, and exit");
   app.failure_message([](const CLI::App* a, const CLI::Error& e) { return "error: " + CLI::FailureMessage::simple(a, e); });
   std::string case_file, out_dir;
   bool no_plot = false, quiet = false;

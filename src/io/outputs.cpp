@@ -9,6 +9,10 @@
 
 #include <Eigen/Eigenvalues>
 
+#include <SuiteSparse_config.h>
+#include <sundials/sundials_config.h>
+
+#include "core/build_info.hpp"
 #include "io/atomic_file.hpp"
 #include "io/csv.hpp"
 #include "io/load_cell.hpp"
@@ -96,12 +100,24 @@ nlohmann::json explicitSummary(const RunResult& r) {
           {"wall_s_per_step", r.stats.steps > 0 ? r.wall_s / r.stats.steps : 0.0}};
 }
 
+nlohmann::json provenance() {
+  const BuildInfo& b = buildInfo();
+  return {{"version", b.version},
+          {"git_commit", b.git_commit},
+          {"git_dirty", b.git_dirty},
+          {"build_type", b.build_type},
+          {"sundials", SUNDIALS_VERSION},
+          {"suitesparse", fmt::format("{}.{}.{}", SUITESPARSE_MAIN_VERSION, SUITESPARSE_SUB_VERSION,
+                                      SUITESPARSE_SUBSUB_VERSION)}};
+}
+
 nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Segment>& segs, const RunResult& r) {
   using nlohmann::json;
   json j;
   j["case"] = c.file.string();
   j["title"] = c.title;
   j["mode"] = sys.mode() == SolverMode::QuasiStatic ? "quasi-static" : "inertial";
+  j["ibond"] = provenance();
   j["integrator"] = r.integrator;
   j["sparse_lu"] = {{"package", r.sparse_lu.package}, {"ordering", r.sparse_lu.ordering}};
   j["particles"] = sys.numParticles();

@@ -40,6 +40,10 @@
 namespace ibond {
 
 /// The statistics and key results of a run (the content of solver_stats.json).
+/// What produced the outputs: ibond's version, git commit (and whether the tree was modified), build type, and the
+/// SUNDIALS and SuiteSparse versions it was compiled against (solver_stats.json "ibond"; core/build_info.hpp).
+nlohmann::json provenance();
+
 nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Segment>& segs, const RunResult& r);
 
 /// The "explicit" block of solver_stats.json (step statistics of the explicit integrator; null for the others).
