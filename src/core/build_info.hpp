@@ -1,6 +1,6 @@
 // What built this binary, for `ibond --version` and the provenance block of solver_stats.json (io/outputs.cpp):
 // the project version, the git commit of the source tree at build time (git_dirty: tracked files differed from
-// it) and the CMake build type. Defined in the build tree by cmake/build_info.cmake, regenerated at every build.
+// it) and the CMake build type. Defined in the build tree by scripts/build_info.cmake, regenerated at every build.
 #pragma once
 #include <string>
 
