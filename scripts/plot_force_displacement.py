@@ -12,6 +12,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from plotting import save_atomically  # noqa: E402  (scripts/plotting.py)
 
 
 def read(path):
@@ -50,10 +51,7 @@ def main(out_dir):
     bx.grid(alpha=0.3)
     fig.suptitle(os.path.basename(os.path.normpath(out_dir)))
     fig.tight_layout()
-    target = os.path.join(out_dir, "force_displacement.png")
-    tmp = target + ".tmp.png"
-    fig.savefig(tmp, dpi=120)
-    os.replace(tmp, target)
+    save_atomically(fig, os.path.join(out_dir, "force_displacement.png"))
 
 
 if __name__ == "__main__":

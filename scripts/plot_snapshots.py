@@ -15,6 +15,7 @@ import matplotlib
 
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
+from plotting import save_atomically  # noqa: E402  (scripts/plotting.py)
 from matplotlib.collections import LineCollection, PatchCollection  # noqa: E402
 from matplotlib.patches import Circle, Rectangle  # noqa: E402
 
@@ -80,10 +81,7 @@ def main(out_dir):
     fig.suptitle(f"{os.path.basename(os.path.normpath(out_dir))}: side view (x-z), colour = fragment "
                  "(grey: the largest)", fontsize=10)
     fig.tight_layout()
-    target = os.path.join(out_dir, "snapshots.png")
-    tmp = target + ".tmp.png"
-    fig.savefig(tmp, dpi=120)
-    os.replace(tmp, target)
+    save_atomically(fig, os.path.join(out_dir, "snapshots.png"))
 
 
 if __name__ == "__main__":

@@ -22,9 +22,9 @@
 #include <filesystem>
 #include <iostream>
 
-#include "core/build_info.hpp"
 #include "cli/build_agglomerate.hpp"
 #include "cli/build_clump.hpp"
+#include "core/build_info.hpp"
 #include "core/errors.hpp"
 #include "effects/effects.hpp"
 #include "io/atomic_file.hpp"
