@@ -26,6 +26,7 @@
 #include "cli/build_clump.hpp"
 #include "core/build_info.hpp"
 #include "core/errors.hpp"
+#include "solver/case_check.hpp"
 #include "effects/effects.hpp"
 #include "io/atomic_file.hpp"
 #include "io/placement_report.hpp"
@@ -212,6 +213,10 @@ int main(int argc, char** argv) {
   compare->add_option("--explicit-until-s", until_s,
                       "stop the explicit run at this protocol time [s]; its cost is extrapolated to the whole protocol");
   addCaseOptions(compare, opts, false);
+  auto* check = app.add_subcommand("check", "check a case without running it: its errors, or a summary of what a run "
+                                            "would integrate (nothing written)");
+  check->add_option("case", case_file, "case file (TOML)")->required();
+  addCaseOptions(check, opts, true);
   auto* effects = app.add_subcommand("effects", "list every registered effect and how s maps to case keys");
   auto* models = app.add_subcommand("models", "list every model and its parameters");
   bool markdown = false;
@@ -235,6 +240,10 @@ int main(int argc, char** argv) {
     if (*build_clump.app) return build_clump.run();
     if (*effects) {
       std::cout << ibond::formatEffectTable();
+      return 0;
+    }
+    if (*check) {
+      std::cout << caseCheckReport(readCaseWith(case_file, opts));
       return 0;
     }
     if (*compare) return compareCommand(case_file, out_dir, !no_plot, quiet, opts, until_s);

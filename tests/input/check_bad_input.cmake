@@ -1,7 +1,8 @@
 # One bad-input test (registered by tests/bad_input.cmake):
 #   cmake -DIBOND=<ibond> -DCASE=<case.toml> -DEXPECT=<regex> -DOUT=<dir> -P check_bad_input.cmake
 #   cmake -DIBOND=<ibond> -DARGS="<subcommand and options>" -DINPUT=<tests/input> -DEXPECT=... -DOUT=... -P ...
-# Runs `ibond run CASE --out OUT` (or `ibond ARGS --out OUT`, %INPUT% in ARGS replaced by INPUT) and passes
+# Runs `ibond run CASE --out OUT` (or `ibond ARGS --out OUT`, %INPUT% in ARGS replaced by INPUT; `ibond check
+# ...` without --out) and passes
 # only if ibond rejects the input cleanly: exit status exactly 2 (not 0, not 1, not a crash or signal), an
 # "error: " message on stderr matching EXPECT, and no OUT directory.
 foreach(var IBOND EXPECT OUT)
@@ -13,7 +14,11 @@ endforeach()
 if(DEFINED ARGS)
   string(REPLACE "%INPUT%" "${INPUT}" _args "${ARGS}")
   separate_arguments(_args UNIX_COMMAND "${_args}")
-  set(_command "${IBOND}" ${_args} --out "${OUT}")
+  if(_args MATCHES "^check;")  # `ibond check` has no --out (it writes nothing)
+    set(_command "${IBOND}" ${_args})
+  else()
+    set(_command "${IBOND}" ${_args} --out "${OUT}")
+  endif()
 elseif(DEFINED CASE)
   set(_command "${IBOND}" run "${CASE}" --out "${OUT}")
 else()

@@ -1,0 +1,51 @@
+// The summary of `ibond check` (case_check.hpp).
+#include "solver/case_check.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "io/agglomerate_input.hpp"
+#include "io/setup.hpp"
+#include "solver/system.hpp"
+
+namespace ibond {
+
+std::string caseCheckReport(const Case& c) {
+  const Agglomerate a = loadAgglomerate(c, nullptr);
+  const Setup setup = makeSetup(c, a);
+  const System sys(a, setup.config);
+  double rmin = HUGE_VAL, rmax = 0;
+  for (const Particle& p : a.particles) rmin = std::min(rmin, p.radius), rmax = std::max(rmax, p.radius);
+  const bool quasi_static = c.solver.mode == SolverMode::QuasiStatic;
+  const char* integrator = c.solver.integrator == IntegratorChoice::Explicit ? "explicit"
+                           : c.solver.integrator == IntegratorChoice::Cvode  ? "cvode"
+                           : c.solver.integrator == IntegratorChoice::Ida    ? "ida"
+                           : quasi_static                                    ? "auto (ida)"
+                                                                             : "auto (cvode)";
+  std::string s = fmt::format("case: {}{}\n", c.file.string(), c.title.empty() ? "" : " (" + c.title + ")");
+  s += fmt::format("agglomerate: {} particles (radius {:.3g} to {:.3g} m), {} bonds, height {:.4g} m\n",
+                   a.particles.size(), rmin, rmax, a.bonds.size(), setup.height_m);
+  s += fmt::format("models: bond {}, contact {}; mode {}, integrator {}\n", c.bond.model, c.contact.model,
+                   quasi_static ? "quasi-static" : "inertial", integrator);
+  s += fmt::format("system: {} equations, {} Jacobian entries\n", sys.size(), sys.pattern().nnz());
+  const std::vector<Segment>& segs = setup.segments;
+  const double duration = segs.back().t_end - segs.front().t_start;
+  const double h = c.solver.explicit_safety_factor * sys.explicitCriticalStep();
+  s += fmt::format("explicit critical step sqrt(m_min / K_max) over the bonds: {:.4g} s; at the safety factor {} an "
+                   "explicit run of this protocol takes {:.3g} steps of {:.3g} s (more once contacts stiffen it)\n",
+                   sys.explicitCriticalStep(), c.solver.explicit_safety_factor, duration / h, h);
+  s += fmt::format("protocol: {} segment(s), {:.6g} s\n", segs.size(), duration);
+  for (const Segment& g : segs)
+    s += fmt::format("  {}: {:.6g} s, plate speed {:.4g} m/s, displacement {:.4g} -> {:.4g} m\n", g.name,
+                     g.t_end - g.t_start, g.v, g.d_start, g.d_start + g.v * (g.t_end - g.t_start));
+  const int snaps = c.output.snapshots_per_segment;
+  s += fmt::format("outputs: {} samples per segment; {}\n", c.output.samples_per_segment,
+                   snaps > 0 ? fmt::format("{} snapshots per segment ({} files)", snaps, 1 + snaps * segs.size())
+                             : std::string("no snapshots"));
+  s += "ok: the case is valid (nothing was run or written)\n";
+  return s;
+}
+
+}  // namespace ibond
