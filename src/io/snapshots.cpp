@@ -43,7 +43,7 @@ void removeStaleSnapshots(const fs::path& dir, std::size_t keep) {
     const std::string digits = name.substr(10, name.size() - 14);
     if (digits.empty() || !std::all_of(digits.begin(), digits.end(), [](char c) { return c >= '0' && c <= '9'; }))
       continue;
-    if (std::stoull(digits) >= keep) stale.push_back(entry.path());
+    if (digits.size() > 18 || std::stoull(digits) >= keep) stale.push_back(entry.path());  // (no overflow)
   }
   for (const fs::path& p : stale) fs::remove(p);
   if (keep == 0 && fs::is_empty(sub, ec)) fs::remove(sub, ec);
