@@ -3,7 +3,8 @@
 
 Usage: plot_snapshots.py OUT_DIR   -> OUT_DIR/snapshots.png (written atomically)
 Three side views (x-z plane) from snapshots.pvd: the start, the snapshot at the largest plate displacement and the
-last one. Each particle is a circle of its radius at its centre, coloured by its fragment at that time (grey: the
+last one. Each sphere (a particle, or a member of a multi-sphere clump) is a circle of its radius at its centre,
+coloured by its fragment at that time (grey: the
 largest fragment; colours: the others), intact bonds as thin lines, the plate and the pin (face and radius) in
 light grey. Reads the .vtp files with Python's XML parser; uses Debian's python3-matplotlib (Agg backend). Units: um.
 """
@@ -53,7 +54,7 @@ def panel(ax, arrays, lines, title, limits):
     ax.set_aspect("equal")
     nfrag = max(frag) + 1 if frag else 0
     ax.set_title(f"{title}\nt = {arrays['time_s'][0]:.3g} s, d = {arrays['plate_displacement_m'][0] * um:.3g} um, "
-                 f"{len(x)} particles, {len(lines) // 2} bonds, {nfrag} fragments", fontsize=8)
+                 f"{len(x)} spheres, {len(lines) // 2} bonds, {nfrag} fragments", fontsize=8)
     ax.set_xlabel("x [um]")
     ax.set_ylabel("z [um]")
 

@@ -480,13 +480,6 @@ Case readCaseTable(Case c, const toml::table& root, const Source& src) {
   if (!have_contact) c.contact = resolveModelParams(*findModel("contact", "hertz"), {}, src.file + ": contact");
   checkRig(src, root, c);
   checkLooseParticleRemoval(src, root, c);
-  if (c.output.snapshots_per_segment > 0 && c.agglomerate.representation == Representation::Multisphere) {
-    const toml::node* n = root.at_path("output.snapshots_per_segment").node();
-    src.fail(n ? lineOf(*n) : 1, "output.snapshots_per_segment",
-             "not available with agglomerate.representation = \"multisphere\" yet (a snapshot holds spheres, not "
-             "the members of a clump)",
-             "0, or 0 to 100000 with the bonded representation");
-  }
   if (c.agglomerate.placement && c.agglomerate.placement->rest_on_pin && !(c.plate.preload_displacement_m > 0)) {
     const toml::node* n = root.at_path("agglomerate.placement.rest_on_pin").node();
     src.fail(n ? lineOf(*n) : 1, "agglomerate.placement.rest_on_pin",

@@ -54,15 +54,19 @@ void removeStaleSnapshots(const fs::path& dir, std::size_t keep) {
 std::vector<int> snapshotFragments(const Snapshot& s, int num_particles) {
   UnionFind uf(num_particles);
   for (const auto& [i, j] : s.bonds) uf.join(i, j);
+  // sizes in bodies: a clump's members share their body, which counts once
   std::vector<int> size(num_particles, 0), first(num_particles, num_particles);
+  std::vector<char> counted(num_particles, 0);
   for (int p : s.particles) {
+    if (counted[p]) continue;
+    counted[p] = 1;
     const int r = uf.find(p);
     ++size[r];
     first[r] = std::min(first[r], p);
   }
   std::vector<int> roots;
-  for (int p : s.particles)
-    if (uf.find(p) == p) roots.push_back(p);
+  for (int p = 0; p < num_particles; ++p)
+    if (counted[p] && uf.find(p) == p) roots.push_back(p);
   std::sort(roots.begin(), roots.end(), [&](int a, int b) {
     return size[a] != size[b] ? size[a] > size[b] : first[a] < first[b];
   });
@@ -76,24 +80,25 @@ std::vector<int> snapshotFragments(const Snapshot& s, int num_particles) {
 
 std::string snapshotVtp(const System& sys, const Snapshot& s) {
   const int np = sys.numParticles();
-  std::vector<long> point_of(np, -1);  // particle index -> point index
-  for (std::size_t k = 0; k < s.particles.size(); ++k) point_of[s.particles[k]] = static_cast<long>(k);
-  std::vector<long> lines, line_offsets, verts(s.particles.size()), vert_offsets(s.particles.size());
-  std::vector<int> bonds_of(s.particles.size(), 0);
+  const std::size_t n = s.particles.size();
+  std::vector<long> point_of(np, -1);  // particle index -> point index (bonded particles: one sphere each)
+  std::vector<int> bonds_of_particle(np, 0);
+  for (std::size_t k = 0; k < n; ++k) point_of[s.particles[k]] = static_cast<long>(k);
+  std::vector<long> lines, line_offsets, verts(n), vert_offsets(n);
   for (const auto& [i, j] : s.bonds) {
     if (point_of[i] < 0 || point_of[j] < 0)  // a removed particle's bonds are broken or retired with it
       throw std::logic_error(fmt::format("snapshot at t = {} s: an intact bond joins a removed particle", s.t));
     lines.push_back(point_of[i]);
     lines.push_back(point_of[j]);
     line_offsets.push_back(static_cast<long>(lines.size()));
-    ++bonds_of[point_of[i]];
-    ++bonds_of[point_of[j]];
+    ++bonds_of_particle[i];
+    ++bonds_of_particle[j];
   }
   std::iota(verts.begin(), verts.end(), 0L);
   std::iota(vert_offsets.begin(), vert_offsets.end(), 1L);
   std::vector<long> ids;
-  std::vector<double> radii;
-  for (int p : s.particles) ids.push_back(sys.particleIds()[p]), radii.push_back(sys.radius(p));
+  std::vector<int> bonds_of;
+  for (int p : s.particles) ids.push_back(sys.particleIds()[p]), bonds_of.push_back(bonds_of_particle[p]);
   std::string x = "<?xml version=\"1.0\"?>\n";
   x += "<!-- ibond particle snapshot, SI units: positions and radius_m in m, time_s in s (README \"Outputs\") -->\n";
   x += "<VTKFile type=\"PolyData\" version=\"1.0\" byte_order=\"LittleEndian\" header_type=\"UInt64\">\n";
@@ -109,10 +114,10 @@ std::string snapshotVtp(const System& sys, const Snapshot& s) {
   x += "    </FieldData>\n";
   x += fmt::format("    <Piece NumberOfPoints=\"{}\" NumberOfVerts=\"{}\" NumberOfLines=\"{}\" NumberOfStrips=\"0\" "
                    "NumberOfPolys=\"0\">\n",
-                   s.particles.size(), s.particles.size(), s.bonds.size());
+                   n, n, s.bonds.size());
   x += "      <PointData Scalars=\"radius_m\">\n";
   x += dataArray("Int64", "id", 1, ids, "{} ");
-  x += dataArray("Float64", "radius_m", 1, radii, "{:.17g} ");
+  x += dataArray("Float64", "radius_m", 1, s.radii, "{:.17g} ");
   x += dataArray("Int32", "bonds", 1, bonds_of, "{} ");
   x += dataArray("Int32", "fragment", 1, snapshotFragments(s, np), "{} ");
   x += "      </PointData>\n      <Points>\n";

@@ -6,12 +6,13 @@
 //   <out>/snapshots.pvd                    the collection: timestep = t [s], file = snapshots/particles_<n>.vtp
 //   <out>/snapshots/particles_<n>.vtp      n = 000000, 000001, ... in time order
 // A snapshot holds, at its time t:
-//   Points     the centres x_i [m] of the particles present (a loose particle removed before t is left out);
-//   Verts      one vertex per particle, so that they show without a filter;
+//   Points     the centres [m] of the spheres present: each particle (a loose particle removed before t is left
+//              out), or each member sphere of a multi-sphere clump (System::spheres);
+//   Verts      one vertex per sphere, so that they show without a filter;
 //   Lines      one line i-j per bond intact at t;
-//   PointData  id (the particle id of the input), radius_m [m], bonds (the particle's intact bonds at t) and
-//              fragment (its connected component over the bonds intact at t, numbered by size: 0 is the largest,
-//              ties by the smallest particle index);
+//   PointData  id (the particle id of the input; a clump's members share their body's), radius_m [m], bonds (the
+//              particle's intact bonds at t) and fragment (its connected component over the bonds intact at t,
+//              numbered by size in particles: 0 is the largest, ties by the smallest particle index);
 //   FieldData  time_s [s], plate_displacement_m [m], plate_z_m and pin_top_z_m [m] (the faces of plate and pin),
 //              pin_radius_m, pin_center_x_m, pin_center_y_m [m] (the pin's axis is along z).
 // To see spheres in ParaView: open snapshots.pvd, Glyph filter, Glyph Type Sphere, Scale Array radius_m, Scale

@@ -344,19 +344,14 @@ class Runner {
     R_.samples.push_back(s);
   }
 
-  /// The particles present and the bonds intact now, at the positions of y (the state at t).
+  /// The spheres present (a clump's members) and the bonds intact now, at the positions of y (the state at t).
   void snapshot(double t, const double* y) {
     Snapshot s;
     s.t = t;
     s.plate_displacement_m = sys_.plate().displacement(t);
     s.plate_z_m = sys_.plateZ(t);
     s.pin_top_z_m = sys_.pinTopZ(y);
-    const int D = sys_.dofs();
-    for (int p = 0; p < sys_.numParticles(); ++p) {
-      if (sys_.isRemoved(p)) continue;
-      s.particles.push_back(p);
-      s.positions.insert(s.positions.end(), y + Index(p) * D, y + Index(p) * D + 3);
-    }
+    sys_.spheres(y, s.particles, s.positions, s.radii);
     for (int b = 0; b < sys_.numBonds(); ++b)
       if (sys_.bondAlive(b)) s.bonds.push_back(sys_.bondEnds(b));
     R_.snapshots.push_back(std::move(s));

@@ -117,8 +117,9 @@ struct Snapshot {
   double plate_displacement_m = 0;  ///< [m]
   double plate_z_m = 0;             ///< the plate's face [m]
   double pin_top_z_m = 0;           ///< the pin's face (with a compliant rig, where it has yielded to) [m]
-  std::vector<int> particles;       ///< the particles present at t (removed loose particles left out), by index
-  std::vector<double> positions;    ///< their centres, x y z per particle [m]
+  std::vector<int> particles;       ///< per sphere present at t: its particle (body) index (System::spheres)
+  std::vector<double> positions;    ///< per sphere its centre, x y z [m]
+  std::vector<double> radii;        ///< per sphere its radius [m]
   std::vector<std::pair<int, int>> bonds;  ///< the bonds intact at t, as particle indices
 };
 

@@ -152,6 +152,10 @@ class System {
   /// Pin face height at state y: top_z_m + z_r.
   double pinTopZ(const double* y) const { return *pin_.top_z_m + (rig_ >= 0 ? y[rig_] : 0.0); }
   const PinInput& pin() const { return pin_; }  ///< the pin's geometry (top_z_m resolved) and material
+  /// The spheres present at state y, appended to the three lists: per sphere its body (particle index), centre
+  /// (x y z) [m] and radius [m]. A particle is one sphere (removed loose particles left out); a multi-sphere clump is
+  /// its members, at x_p + R(g_p) c_k (system_clump.cpp).
+  void spheres(const double* y, std::vector<int>& body, std::vector<double>& centres, std::vector<double>& radii) const;
   /// Per fast component, the time within which its rate can act: +inf for particle coordinates, the slip time
   /// tau_s for a slip state (which relaxes to its cone within tau_s).
   std::vector<double> fastTimeScales() const;

@@ -151,4 +151,24 @@ void System::clumpEulerJacobian(const double* y, double* vals) const {
   }
 }
 
+void System::spheres(const double* y, std::vector<int>& body, std::vector<double>& centres,
+                     std::vector<double>& radii) const {
+  if (!clump_) {
+    for (int p = 0; p < numParticles(); ++p) {
+      if (isRemoved(p)) continue;
+      body.push_back(p);
+      centres.insert(centres.end(), y + Index(p) * D_, y + Index(p) * D_ + 3);
+      radii.push_back(r_[p]);
+    }
+    return;
+  }
+  for (std::size_t k = 0; k < mbody_.size(); ++k) {
+    const double* s = y + Index(mbody_[k]) * D_;
+    const Vec3 x = Map3(s) + memberArm<double>(Map3(s + 3), marm_[k]);
+    body.push_back(mbody_[k]);
+    centres.insert(centres.end(), x.data(), x.data() + 3);
+    radii.push_back(mr_[k]);
+  }
+}
+
 }  // namespace ibond

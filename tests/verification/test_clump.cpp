@@ -11,6 +11,7 @@
 //    completes and carries a positive plate force.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <numbers>
@@ -91,8 +92,9 @@ struct Bounce {
 };
 
 /// Two spheres (radius r, centres 1.2 r apart along the axis tilted by `tilt` from the horizontal) between a wide
-/// pin face (z = -gap) and the fixed plate (z = 2 r + gap above the lowest point), moving up at v0.
-Bounce bounce(double tilt) {
+/// pin face (z = -gap) and the fixed plate (z = 2 r + gap above the lowest point), moving up at v0. With `run`, the
+/// run with `snapshots` snapshots is returned there.
+Bounce bounce(double tilt, RunResult* run = nullptr, int snapshots = 0) {
   const double r = kR, d = 1.2 * r, v0 = 0.05;
   const Vec3 axis(std::cos(tilt), 0, std::sin(tilt));
   const Clump k = unionMassProperties({-0.5 * d * axis, 0.5 * d * axis}, {r, r});
@@ -109,8 +111,9 @@ Bounce bounce(double tilt) {
   RunSettings rs = tight(1e-10);
   rs.start_state = y;
   rs.samples_per_segment = 2000;
+  rs.snapshots_per_segment = snapshots;
   const double T = 24 * (2 * gap) / v0;  // about two dozen flights
-  const RunResult res = runSimulation(sys, {{"hold", 0.0, T, 0.0, 0.0}}, rs);
+  RunResult res = runSimulation(sys, {{"hold", 0.0, T, 0.0, 0.0}}, rs);
   Bounce b;
   b.v0 = v0;
   const Measures m0 = sys.measure(0.0, y.data());
@@ -120,6 +123,7 @@ Bounce bounce(double tilt) {
   for (const EventRecord& e : res.events) b.impacts += e.kind == "contact_on";
   // |omega| at the end (after a dozen impacts)
   b.omega_end = Eigen::Map<const Vec3>(res.final_state.data() + 9).norm();
+  if (run) *run = std::move(res);
   return b;
 }
 
@@ -135,6 +139,30 @@ TEST(Clump, TwoSphereClumpBouncingConservesEnergyAndSpinsWhenTilted) {
   EXPECT_LT(tilted.energy_error, 1e-4);
   EXPECT_LT(flat.omega_end, 1e-6 * flat.v0 / kR);
   EXPECT_GT(tilted.omega_end, 1e-2 * tilted.v0 / kR);
+}
+
+TEST(Clump, SnapshotsHoldTheMemberSpheresWhereTheBodyHasMovedThem) {
+  // The tilted clump of the bounce, with 12 snapshots (System::spheres, io/snapshots.hpp): every snapshot holds the
+  // two members (one body, radius r), 1.2 r apart (a rigid body); the first along the input axis about the body's
+  // start position, the last about the body's final position, and turned from the input axis (the clump spins).
+  RunResult r;
+  bounce(0.4, &r, 12);
+  ASSERT_EQ(r.snapshots.size(), 13u);
+  const Vec3 axis0(std::cos(0.4), 0, std::sin(0.4));
+  auto member = [](const Snapshot& s, int k) { return Vec3(s.positions[3 * k], s.positions[3 * k + 1], s.positions[3 * k + 2]); };
+  for (const Snapshot& s : r.snapshots) {
+    ASSERT_EQ(s.particles, (std::vector<int>{0, 0}));
+    EXPECT_EQ(s.radii, (std::vector<double>{kR, kR}));
+    EXPECT_NEAR((member(s, 1) - member(s, 0)).norm(), 1.2 * kR, 1e-9 * kR) << "t = " << s.t;
+  }
+  const Snapshot &first = r.snapshots.front(), &last = r.snapshots.back();
+  const Vec3 x0 = Eigen::Map<const Vec3>(r.start_state.data()), x1 = Eigen::Map<const Vec3>(r.final_state.data());
+  EXPECT_LT((0.5 * (member(first, 0) + member(first, 1)) - x0).norm(), 1e-9 * kR);
+  EXPECT_LT((0.5 * (member(last, 0) + member(last, 1)) - x1).norm(), 1e-9 * kR);
+  EXPECT_LT(((member(first, 1) - member(first, 0)).normalized() - axis0).norm(), 1e-12);
+  const double turned = std::acos(std::clamp((member(last, 1) - member(last, 0)).normalized().dot(axis0), -1.0, 1.0));
+  std::cout << "[clump snapshots] the member axis turned by " << turned << " rad\n";
+  EXPECT_GT(turned, 1e-3);
 }
 
 TEST(Clump, EveryNormalLawOfTheRegistryPressesTheClump) {

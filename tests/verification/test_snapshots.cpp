@@ -79,6 +79,7 @@ TEST(Snapshots, VtpDeclaresWhatTheSnapshotHolds) {
   s.plate_displacement_m = 1.5e-6;
   s.particles = {0, 1, 3};
   s.positions.assign(9, 0.0);
+  s.radii.assign(3, kR);
   s.bonds = {{0, 1}};
   const std::string x = snapshotVtp(sys, s);
   EXPECT_NE(x.find("NumberOfPoints=\"3\" NumberOfVerts=\"3\" NumberOfLines=\"1\""), std::string::npos) << x;
