@@ -32,10 +32,10 @@ std::string caseCheckReport(const Case& c) {
   s += fmt::format("system: {} equations, {} Jacobian entries\n", sys.size(), sys.pattern().nnz());
   const std::vector<Segment>& segs = setup.segments;
   const double duration = segs.back().t_end - segs.front().t_start;
-  const double h = c.solver.explicit_safety_factor * sys.explicitCriticalStep();
+  const double h_crit = sys.explicitCriticalStep(), h = c.solver.explicit_safety_factor * h_crit;
   s += fmt::format("explicit critical step sqrt(m_min / K_max) over the bonds: {:.4g} s; at the safety factor {} an "
                    "explicit run of this protocol takes {:.3g} steps of {:.3g} s (more once contacts stiffen it)\n",
-                   sys.explicitCriticalStep(), c.solver.explicit_safety_factor, duration / h, h);
+                   h_crit, c.solver.explicit_safety_factor, duration / h, h);
   s += fmt::format("protocol: {} segment(s), {:.6g} s\n", segs.size(), duration);
   for (const Segment& g : segs)
     s += fmt::format("  {}: {:.6g} s, plate speed {:.4g} m/s, displacement {:.4g} -> {:.4g} m\n", g.name,
