@@ -330,9 +330,8 @@ void checkSolverChoices(const Source& src, const toml::table& t, const SolverInp
              "auto, amd, metis with sparse_lu = \"umfpack\"");
 }
 
-/// solver.remove_loose_particles needs bonds (a multisphere clump is one body without any) and a contact model
-/// without per-contact slip states (not hertz_mindlin; system_loose.cpp); solver.loose_fragment_max_particles > 1
-/// needs it.
+/// solver.remove_loose_particles needs bonds (a multisphere clump is one body without any; system_loose.cpp);
+/// solver.loose_fragment_max_particles > 1 needs it.
 void checkLooseParticleRemoval(const Source& src, const toml::table& root, const Case& c) {
   if (!c.solver.remove_loose_particles) {
     if (c.solver.loose_fragment_max_particles > 1) {
@@ -346,11 +345,9 @@ void checkLooseParticleRemoval(const Source& src, const toml::table& root, const
   }
   const toml::node* n = root.at_path("solver.remove_loose_particles").node();
   const int line = n ? lineOf(*n) : 1;
-  const char* allowed = "false, or true with the bonded representation and a contact model other than hertz_mindlin";
   if (c.agglomerate.representation == Representation::Multisphere)
-    src.fail(line, "solver.remove_loose_particles", "a multisphere clump has no bonds to lose", allowed);
-  if (c.contact.model == "hertz_mindlin")
-    src.fail(line, "solver.remove_loose_particles", "not available with contact.model = \"hertz_mindlin\" yet", allowed);
+    src.fail(line, "solver.remove_loose_particles", "a multisphere clump has no bonds to lose",
+             "false, or true with the bonded representation");
 }
 
 Case readCaseTable(Case c, const toml::table& root, const Source& src);

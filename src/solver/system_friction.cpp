@@ -227,7 +227,9 @@ void finishFriction(FrictionEval<S, Q>& r, const MindlinLaw& law, const MindlinL
   if (r.rolling) r.Q_ += finishSpring(r.r, *rlaw, *wr, r.active, r.delta, r.psi, ddelta, dpsi, V);
 }
 
-/// rlaw, wr: the rolling law and plastic rolling state, or nullptr (no rolling spring evaluated).
+/// rlaw, wr: the rolling law and plastic rolling state, or nullptr (no rolling spring evaluated). candidate: the
+/// pair exerts contact forces (System::pairInteracts: no intact bond, neither end removed); otherwise, as out of
+/// contact, the contact is inactive and w follows u.
 template <class S>
 FrictionEval<S, 12> pairFriction(const MindlinLaw& law, const MindlinLaw* rlaw, const TangentialReference& ref,
                                  double ri, double rj, bool candidate, const V3<S>& xi, const V3<S>& gi,
@@ -253,10 +255,11 @@ FrictionEval<S, 12> pairFriction(const MindlinLaw& law, const MindlinLaw* rlaw, 
   return r;
 }
 
+/// candidate: false for a removed particle (solver.remove_loose_particles), whose wall contacts are then inactive.
 template <class S>
 FrictionEval<S, 6> wallFriction(const MindlinLaw& law, const MindlinLaw* rlaw, const TangentialReference& ref,
-                                double r, double nz, const ContactGeometry<S>& geo, bool pin, const V3<S>& x,
-                                const V3<S>& g, const V2<S>& w, const V2<S>* wr,
+                                double r, double nz, bool candidate, const ContactGeometry<S>& geo, bool pin,
+                                const V3<S>& x, const V3<S>& g, const V2<S>& w, const V2<S>* wr,
                                 const Eigen::Matrix<double, 6, 1>* V) {
   FrictionEval<S, 6> out;
   out.t.kin = wallTangential<S>(ref, r, nz, x, g);
@@ -271,7 +274,7 @@ FrictionEval<S, 6> wallFriction(const MindlinLaw& law, const MindlinLaw* rlaw, c
     out.psi = psi;
     dp.template segment<3>(0) = dpsi;
   }
-  out.active = val(out.delta) > 0 && val(out.psi) > 0;
+  out.active = candidate && val(out.delta) > 0 && val(out.psi) > 0;
   if (out.active) dd.template segment<3>(0) = -geo.normal;
   finishFriction(out, law, rlaw, w, wr, dd, dp, V);
   return out;
@@ -294,7 +297,7 @@ void System::frictionLoads(double t, const double* y, double* ydot, FrictionTall
   };
   for (std::size_t k = 0; k < ci_.size(); ++k) {
     const int i = ci_[k], j = cj_[k];
-    const bool candidate = cbond_[k] < 0 || !alive_[cbond_[k]];
+    const bool candidate = pairInteracts(k);
     const Index s = pair_soff_ + fs_ * Index(k);
     Eigen::Matrix<double, 12, 1> V;
     if (inertial) V << Map3(y + Index(i) * D_ + 6), Map3(y + Index(i) * D_ + 9), Map3(y + Index(j) * D_ + 6),
@@ -324,7 +327,8 @@ void System::frictionLoads(double t, const double* y, double* ydot, FrictionTall
       const Index s = wall_soff_ + 2 * fs_ * Index(p) + fs_ * wall;
       const Eigen::Vector2d wr = rolling_ ? slip(s + 2) : Eigen::Vector2d::Zero();
       const auto r = wallFriction<double>(law, rlaw, pin ? pin_tref_[p] : plate_tref_[p], r_[p], pin ? 1.0 : -1.0,
-                                          geo, pin, pos(p), rot(p), slip(s), &wr, inertial ? &V : nullptr);
+                                          !isRemoved(p), geo, pin, pos(p), rot(p), slip(s), &wr,
+                                          inertial ? &V : nullptr);
       if (r.active) {
         F_[p] += r.Q_.segment<3>(0), T_[p] += r.Q_.segment<3>(3);
         if (tally) (pin ? tally->pin_fz : tally->plate_fz) += pin ? r.Q_[2] : -r.Q_[2];
@@ -364,7 +368,7 @@ void System::frictionJacobianT(double t, const double* y, double* vals) {
 
   for (std::size_t k = 0; k < ci_.size(); ++k) {
     const int ends[2] = {ci_[k], cj_[k]};
-    const bool candidate = cbond_[k] < 0 || !alive_[cbond_[k]];
+    const bool candidate = pairInteracts(k);
     const Index s = pair_soff_ + fs_ * Index(k);
     Eigen::Matrix<double, 12, 1> V;
     if (inertial)
@@ -427,8 +431,8 @@ void System::frictionJacobianT(double t, const double* y, double* vals) {
       V2<ADW> w(ADW(y[s], NW, 6), ADW(y[s + 1], NW, 7));
       V2<ADW> wr(ADW(0.0), ADW(0.0));
       if (rolling_) wr = V2<ADW>(ADW(y[s + 2], NW, 8), ADW(y[s + 3], NW, 9));
-      const auto r = wallFriction<ADW>(law, rlaw, pin ? pin_tref_[p] : plate_tref_[p], r_[p], pin ? 1.0 : -1.0, geo,
-                                       pin, x, g, w, &wr, inertial ? &V : nullptr);
+      const auto r = wallFriction<ADW>(law, rlaw, pin ? pin_tref_[p] : plate_tref_[p], r_[p], pin ? 1.0 : -1.0,
+                                       !isRemoved(p), geo, pin, x, g, w, &wr, inertial ? &V : nullptr);
       const Index* f = fw + (2 * Index(p) + wall) * kWallStride;
       if (r.active) {
         const Mat6 S = rowScale(p, y);
@@ -517,7 +521,7 @@ double System::frictionRoot(const RootId& rid, double t, const double* y) const 
     const Index s = pair_soff_ + fs_ * Index(k);
     const Eigen::Vector2d wr = roll ? Eigen::Vector2d(y[s + 2], y[s + 3]) : Eigen::Vector2d::Zero();
     const auto r = pairFriction<double>(pair_mindlin_[k], roll ? &pair_roll_[k] : nullptr, pair_tref_[k], r_[i],
-                                        r_[j], cbond_[k] < 0 || !alive_[cbond_[k]], pos(i), rot(i), pos(j), rot(j),
+                                        r_[j], pairInteracts(k), pos(i), rot(i), pos(j), rot(j),
                                         Eigen::Vector2d(y[s], y[s + 1]), &wr, nullptr);
     const auto& sp = roll ? r.r : r.t;
     x = sp.x, c = sp.c, L = r_[i] + r_[j], stick = (roll ? pair_hold_ : pair_stick_)[k];
@@ -531,8 +535,8 @@ double System::frictionRoot(const RootId& rid, double t, const double* y) const 
     const Eigen::Vector2d wr = roll ? Eigen::Vector2d(y[s + 2], y[s + 3]) : Eigen::Vector2d::Zero();
     const MindlinLaw* rlaw = roll ? &(pin ? pin_roll_ : plate_roll_)[p] : nullptr;
     const auto r = wallFriction<double>(pin ? pin_mindlin_[p] : plate_mindlin_[p], rlaw,
-                                        pin ? pin_tref_[p] : plate_tref_[p], r_[p], pin ? 1.0 : -1.0, geo, pin, pos(p),
-                                        rot(p), Eigen::Vector2d(y[s], y[s + 1]), &wr, nullptr);
+                                        pin ? pin_tref_[p] : plate_tref_[p], r_[p], pin ? 1.0 : -1.0, !isRemoved(p),
+                                        geo, pin, pos(p), rot(p), Eigen::Vector2d(y[s], y[s + 1]), &wr, nullptr);
     const auto& sp = roll ? r.r : r.t;
     x = sp.x, c = sp.c, L = r_[p];
     stick = roll ? (pin ? pin_hold_ : plate_hold_)[p] : (pin ? pin_stick_ : plate_stick_)[p];

@@ -19,6 +19,12 @@
 //   - its pin, plate and sphere–sphere contacts end: touching flags apart, ContactState cleared; the loads,
 //     Jacobian, roots (constant +1), contact-state syncs and the neighbour list (no new pair) skip it.
 // The stored energy it takes is the caller's to book (Sample::removed_energy).
+// Friction (hertz_mindlin, or linear_spring_dashpot with friction_coefficient > 0): the rule is the same, since a
+// single contact force, frictional or not, holds no body in equilibrium either (with rolling resistance a single
+// contact moment neither); a body held by two contacts is a two-force body, which friction can jam (both forces
+// along the chord between the contact points, inside both cones), and it stays as any twice-loaded body does. The
+// removed particle's contacts are inactive in system_friction.cpp (System::pairInteracts, and !isRemoved for its
+// pin and plate contacts): no tangential load, and out of contact their slip states follow u as any other's.
 // Loose fragments (solver.loose_fragment_max_particles = K > 1): after the cascades, small bonded fragments (2-5
 // particles) are the same mechanism as a loose particle, rocking and sliding on their frictionless contacts (on the
 // N = 1000 scaling template the contacts that switched most often after the peak, up to 106 times in 0.7 s, were of
@@ -107,7 +113,6 @@ int System::retireBondsWithin(const std::vector<int>& ps) {
 
 std::vector<RootId> System::removeParticle(int p) {
   if (clump_) throw std::logic_error("removeParticle: a clump is one rigid body without bonds");
-  if (friction_) throw std::logic_error("removeParticle: not available with friction (hertz_mindlin slip states)");
   if (p < 0 || p >= numParticles()) throw std::logic_error("removeParticle: no particle " + std::to_string(p));
   if (intactBonds(p) > 0) throw std::logic_error("removeParticle: particle " + std::to_string(p) + " has intact bonds");
   if (isPrescribed(p)) throw std::logic_error("removeParticle: particle " + std::to_string(p) + " is prescribed");

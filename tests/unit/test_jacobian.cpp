@@ -1129,8 +1129,10 @@ void checkAssembled(std::uint64_t seed, const RigOptions& o, bool freeze, const 
       expectPass(cmp, what, dummy, false);
       res.add(cmp, k);
     }
-    // A removed particle is at rest and touches nothing: its rows and columns are zero (FD agrees above).
+    // A removed particle is at rest and touches nothing: its rows and its columns of the particle rows are zero (FD
+    // agrees above). With friction the slip rows of its contacts keep their columns: out of contact w follows u.
     if (removed >= 0) {
+      const Index particle_rows = Index(sys.numParticles()) * D;
       for (int q = 0; q < sys.numPairCandidates(); ++q) {
         const auto [i, j] = sys.pairEnds(q);
         if (i != removed && j != removed) continue;
@@ -1138,7 +1140,8 @@ void checkAssembled(std::uint64_t seed, const RigOptions& o, bool freeze, const 
         res.removed_overlaps += sys.radius(i) + sys.radius(j) - dij.norm() > 0;
       }
       EXPECT_EQ(Ja.middleRows(Index(removed) * D, D).cwiseAbs().maxCoeff(), 0.0) << what << ": removed particle's rows";
-      EXPECT_EQ(Ja.middleCols(Index(removed) * D, D).cwiseAbs().maxCoeff(), 0.0) << what << ": removed particle's columns";
+      EXPECT_EQ(Ja.block(0, Index(removed) * D, particle_rows, D).cwiseAbs().maxCoeff(), 0.0)
+          << what << ": removed particle's columns";
       EXPECT_GT(Jn.cwiseAbs().maxCoeff(), 0.0) << what;
     }
     // Prescribed particles: dx/dt (and dv/dt, domega/dt) rows are constants (zero rows), dg/dt = 1/2 W(g) omega_p
@@ -1223,6 +1226,17 @@ TEST(JacobianAssembled, QuasiStaticRemovedLooseParticle) {
 }
 TEST(JacobianAssembled, InertialRemovedLooseParticle) {
   AssembledCase ac{"inertial removed particle", SolverMode::Inertial, "maxwell", false, false, false, false};
+  ac.remove = true;
+  runAssembled(ac);
+}
+TEST(JacobianAssembled, QuasiStaticFrictionRemovedLooseParticle) {
+  AssembledCase ac{"QS friction removed particle", SolverMode::QuasiStatic, "maxwell", false, false, false, false, true};
+  ac.remove = true;
+  runAssembled(ac);
+}
+TEST(JacobianAssembled, InertialFrictionRemovedLooseParticle) {
+  AssembledCase ac{"inertial friction removed particle", SolverMode::Inertial, "maxwell", false, false, false, false,
+                   true};
   ac.remove = true;
   runAssembled(ac);
 }

@@ -3,6 +3,7 @@
 //   - the cradle: a prescribed sphere P (index 0) pulls a sphere A (index 1, bonded to P by bond 0; elastic bonds
 //     of 2e5 Pa strength) in -x at 1e-6 m/s into a cradle of two fixed spheres S, Q (indices 2, 3) at -70 and
 //     +60 deg from the pull direction, no walls; P-A breaks in tension and the event relaxation pushes A out;
+//   - frictional contacts (hertz_mindlin) in place of wallConfig()'s frictionless ones;
 //   - the tight run settings with loose removal on or off;
 //   - the largest plate-force difference of two runs over the peak of the second;
 //   - the energy balance after a breakage: it misses only P's prescribed work before it, so its error must stay
@@ -32,6 +33,12 @@ inline RunSettings removalSettings(bool remove, int max_fragment = 1) {
   return rs;
 }
 
+/// Frictional contacts instead of the frictionless hertz of wallConfig(): hertz_mindlin with Coulomb coefficient mu
+/// (its default slip time), for sphere-sphere, pin and plate contacts.
+inline void makeFrictional(SystemConfig& c, double mu = 0.5) {
+  c.contact = resolveModelParams(*findModel("contact", "hertz_mindlin"), {{"friction_coefficient", mu}}, "test");
+}
+
 /// The cradle's spheres and bond (P, A, S, Q; bond 0 = P-A) and its configuration for `n` particles in all (the
 /// caller appends the others, free, after the four; prescribed: P moving, S and Q fixed).
 struct CradleSetup {
@@ -39,9 +46,11 @@ struct CradleSetup {
   SystemConfig config;
 };
 
-inline CradleSetup cradleSetup() {
+/// mu > 0: hertz_mindlin contacts with that Coulomb coefficient (makeFrictional), else wallConfig()'s hertz.
+inline CradleSetup cradleSetup(double mu = 0) {
   CradleSetup s;
   s.config = wallConfig();
+  if (mu > 0) makeFrictional(s.config, mu);
   s.config.walls = false;
   s.config.bond = resolveModelParams(*findModel("bond", "elastic"),
                                      {{"tensile_strength_Pa", 2e5}, {"shear_strength_Pa", 2e5}}, "test");

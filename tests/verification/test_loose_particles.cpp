@@ -11,6 +11,13 @@
 //    there and it leaves unloaded, at rest where it was (removed energy < 1e-9 of the contact energy it had, which
 //    is the event loss within 1e-2, the sampling lag). The energy balance, which misses only the work of P's
 //    prescribed motion before the breakage, stays constant after it within 1e-3 of that contact energy.
+//    With hertz_mindlin at mu = 0.2 the same holds.
+// 2b. With friction A can be jammed. A body held by two contacts is a two-force body: each contact force lies
+//    along the chord between the contact points, here 25 deg off the contact normals (which are 130 deg apart), so
+//    it is inside the friction cone iff mu >= tan 25 deg = 0.4663. At mu = 0.47 A, loaded by two contacts, stays,
+//    and the run is that without removal (contact energy equal at every sample); at mu = 0.46 it slides out and
+//    leaves at the breakage.
+// 1b. Test 1 with hertz_mindlin (mu = 0.5): the same, in both modes.
 // 3. A loose sphere wedged between pin and plate (two loaded contacts) is kept while pressed (the curve equals the
 //    run without removal to 1e-9 of its peak) and leaves once the plate has let go of it in the unload.
 // 3b. The same sphere, unloaded to a plate position where both overlaps end between 0 and 1e-6 R and held there:
@@ -49,8 +56,9 @@ Agglomerate column(bool rattler) {
   return a;
 }
 
-RunResult runColumn(bool rattler, bool remove, SolverMode mode = SolverMode::QuasiStatic) {
+RunResult runColumn(bool rattler, bool remove, SolverMode mode = SolverMode::QuasiStatic, bool friction = false) {
   SystemConfig c = wallConfig();
+  if (friction) makeFrictional(c);
   c.mode = mode;
   c.pin.top_z_m = -kR;
   c.plate_z0_m = 3 * kR;
@@ -59,8 +67,10 @@ RunResult runColumn(bool rattler, bool remove, SolverMode mode = SolverMode::Qua
   return runSimulation(sys, {{"load", 0.0, d / v, 0.0, v}}, removalSettings(remove));
 }
 
-TEST(LooseParticles, ARattlerRemovedAtTheStartIsAsIfItWereNeverThere) {
-  const RunResult with = runColumn(true, true), without = runColumn(false, false), kept = runColumn(true, false);
+void expectRattlerAsIfNeverThere(bool friction) {
+  const auto Q = SolverMode::QuasiStatic;
+  const RunResult with = runColumn(true, true, Q, friction), without = runColumn(false, false, Q, friction),
+                  kept = runColumn(true, false, Q, friction);
   ASSERT_EQ(with.samples.size(), without.samples.size());
   const auto [peak, worst] = plateForceDifference(with, without);
   std::cout << "[loose] rattler removed vs never there: peak plate force " << peak << " N, largest difference "
@@ -79,7 +89,8 @@ TEST(LooseParticles, ARattlerRemovedAtTheStartIsAsIfItWereNeverThere) {
   EXPECT_EQ(kept.samples.back().m.contacts, without.samples.back().m.contacts + 1);
   EXPECT_EQ(with.samples.back().m.contacts, without.samples.back().m.contacts);
   // The same in the inertial mode (CVODES, masses as given): removed before the first step.
-  const RunResult iw = runColumn(true, true, SolverMode::Inertial), io = runColumn(false, false, SolverMode::Inertial);
+  const RunResult iw = runColumn(true, true, SolverMode::Inertial, friction),
+                  io = runColumn(false, false, SolverMode::Inertial, friction);
   ASSERT_EQ(iw.samples.size(), io.samples.size());
   const auto [ipeak, iworst] = plateForceDifference(iw, io);
   std::cout << "[loose] inertial: largest difference " << iworst / ipeak << " of the peak " << ipeak << " N\n";
@@ -88,15 +99,18 @@ TEST(LooseParticles, ARattlerRemovedAtTheStartIsAsIfItWereNeverThere) {
   EXPECT_LT(iworst, 1e-6 * ipeak);
 }
 
+TEST(LooseParticles, ARattlerRemovedAtTheStartIsAsIfItWereNeverThere) { expectRattlerAsIfNeverThere(false); }
+TEST(LooseParticles, AFrictionalRattlerRemovedAtTheStartIsAsIfItWereNeverThere) { expectRattlerAsIfNeverThere(true); }
+
 struct Cradle {
   RunResult r;
   double tb = 0, removed_at = 0, e_freed = 0, balance_drift = 0;
   long releases_at_removal = 0;
 };
 
-/// Test 2's run (the cradle of loose_removal_setups.hpp).
-Cradle cradle() {
-  CradleSetup setup = cradleSetup();
+/// Test 2's run (the cradle of loose_removal_setups.hpp), frictionless (mu = 0) or with hertz_mindlin (mu > 0).
+Cradle cradle(double mu) {
+  CradleSetup setup = cradleSetup(mu);
   prescribeCradle(setup);
   System sys(setup.agglomerate, setup.config);
   Cradle out;
@@ -125,12 +139,11 @@ Cradle cradle() {
   return out;
 }
 
-TEST(LooseParticles, AFreedParticleLeavesAtTheEventItIsPushedOutAt) {
-  // The relaxation at the breakage pushes A out of the cradle at once: both contacts release at the event, A leaves
-  // unloaded there, and the contact energy it had is the event's relaxation loss.
-  const Cradle e = cradle();
+void expectFreedParticleLeavesAtTheEvent(double mu) {
+  const Cradle e = cradle(mu);
   const double removed = e.r.samples.back().removed_energy, loss = e.r.samples.back().event_loss;
-  std::cout << "[loose] freed at t = " << e.tb << " s, removed at " << e.removed_at << " s: removed energy " << removed
+  std::cout << "[loose] " << (mu > 0 ? "friction: " : "") << "freed at t = " << e.tb << " s, removed at "
+            << e.removed_at << " s: removed energy " << removed
             << " J, event relaxation loss " << loss << " J against " << e.e_freed
             << " J of contact energy at the last sample before the breakage; balance drift after it "
             << e.balance_drift << " J\n";
@@ -140,6 +153,44 @@ TEST(LooseParticles, AFreedParticleLeavesAtTheEventItIsPushedOutAt) {
   EXPECT_LT(removed, 1e-9 * e.e_freed);
   EXPECT_NEAR(loss, e.e_freed, 1e-2 * e.e_freed);  // the last sample is 1/50 of the run before the breakage
   EXPECT_LT(e.balance_drift, 1e-3 * e.e_freed);
+}
+
+TEST(LooseParticles, AFreedParticleLeavesAtTheEventItIsPushedOutAt) {
+  // The relaxation at the breakage pushes A out of the cradle at once: both contacts release at the event, A leaves
+  // unloaded there, and the contact energy it had is the event's relaxation loss.
+  expectFreedParticleLeavesAtTheEvent(0.0);
+}
+TEST(LooseParticles, AFreedParticleLeavesAtTheEventWithFriction) {
+  // The same with hertz_mindlin, mu = 0.2: below the cradle's jamming limit tan 25 deg = 0.4663 (test 2b), so A
+  // slides out and leaves, its contacts' tangential springs with it.
+  expectFreedParticleLeavesAtTheEvent(0.2);
+}
+
+TEST(LooseParticles, AParticleJammedByFrictionStays) {
+  // mu = 0.47, just above tan 25 deg = 0.4663: after the breakage A is held by its two contacts (a two-force body, each
+  // contact force along the chord between the contact points, 25 deg off its normal, inside the cone), so it is
+  // loaded twice and stays: no removal, both contacts touching at the end, and the run equals the run without
+  // the option.
+  CradleSetup setup = cradleSetup(0.47);
+  prescribeCradle(setup);
+  System with_sys(setup.agglomerate, setup.config), without_sys(setup.agglomerate, setup.config);
+  const RunResult with = runSimulation(with_sys, cradleProtocol(), removalSettings(true));
+  const RunResult without = runSimulation(without_sys, cradleProtocol(), removalSettings(false));
+  ASSERT_FALSE(std::isnan(with.bond_break_time[0]));
+  EXPECT_EQ(with.removed_particles, 0);
+  EXPECT_FALSE(with_sys.isRemoved(1));
+  EXPECT_EQ(with.samples.back().m.contacts, 2);
+  EXPECT_GT(with.samples.back().m.contact_energy_J, 0.0);
+  ASSERT_EQ(with.samples.size(), without.samples.size());
+  for (std::size_t k = 0; k < with.samples.size(); ++k)
+    EXPECT_EQ(with.samples[k].m.contact_energy_J, without.samples[k].m.contact_energy_J) << "sample " << k;
+  // Just below the limit, mu = 0.46, A slides out at the breakage and leaves there.
+  const Cradle below = cradle(0.46);
+  EXPECT_EQ(below.removed_at, below.tb);
+  EXPECT_EQ(below.r.removed_particles, 1);
+  std::cout << "[loose] jammed by friction (mu = 0.47): broken at t = " << with.bond_break_time[0]
+            << " s, contact energy at the end " << with.samples.back().m.contact_energy_J
+            << " J; at mu = 0.46 removed at the breakage, t = " << below.removed_at << " s\n";
 }
 
 /// One sphere without bonds between pin and plate, both overlapping it by 1e-3 R at t = 0, under `protocol`.
