@@ -65,7 +65,7 @@ class ExplicitIntegrator final : public Integrator {
     qd_.swap(qd_new_);
     h_last_ = h;
     ++steps_;
-    evalRoots(t_, y_.data(), g_new_.data());
+    evalRoots(t_, y_.data(), g_new_.data(), &pass_roots_);  // breakage and friction roots from forces(): same state
     bool any = false;
     for (std::size_t k = 0; k < g_.size(); ++k) {
       const double g0 = g_[k], g1 = g_new_[k];
@@ -161,7 +161,7 @@ class ExplicitIntegrator final : public Integrator {
   /// One load pass at (t_{n+1}, y_{n+1}): accelerations, internal rates and energy rates.
   void forces() {
     const double w0 = wallClock();
-    sys_.rhsWithQuadratures(t_, y_.data(), a_new_.data(), qd_new_.data());
+    sys_.rhsWithQuadratures(t_, y_.data(), a_new_.data(), qd_new_.data(), &pass_roots_);
     timers_.rhs += wallClock() - w0;
     ++rhs_evals_;
   }
@@ -178,10 +178,11 @@ class ExplicitIntegrator final : public Integrator {
     }
   }
 
-  void evalRoots(double t, const double* y, double* g) {
+  /// The root functions at (t, y); pass: the roots of the load pass at (t, y), or null.
+  void evalRoots(double t, const double* y, double* g, const System::PassRoots* pass = nullptr) {
     if (g_.empty()) return;
     const double w0 = wallClock();
-    sys_.roots(t, y, g);
+    sys_.roots(t, y, g, pass);
     timers_.roots += wallClock() - w0;
     ++root_evals_;
   }
@@ -194,6 +195,7 @@ class ExplicitIntegrator final : public Integrator {
   System& sys_;
   ExplicitOptions eo_;
   std::vector<double> y_, yp_, a_, a_new_, q_, qp_, qd_, qd_new_, g_, g_new_;
+  System::PassRoots pass_roots_;  // the roots of the last force pass (System::rhsWithQuadratures)
   std::vector<int> found_, dirs_;
   double t_ = 0, tp_ = 0, tstop_ = HUGE_VAL, h_last_ = 0, m_min_ = 0, k_bond_ = 0, damping_factor_ = 1;
   bool roots_stale_ = true;

@@ -20,7 +20,12 @@
 // (System::maxContactStiffness): contacts stiffen with overlap, so the bound follows them instead of assuming a
 // maximal overlap. h is cut to land on the stop time.
 // Events at step granularity, as explicit DEM codes do: the root functions System::roots are evaluated after every
-// step; a sign change between y_n and y_{n+1} (honouring the root directions) is reported as a root at t_{n+1}
+// step, the bond breakage and friction stick/slip roots taken from the step's own force pass
+// (System::rhsWithQuadratures with System::PassRoots: from the spring forces and tangential springs it computes
+// anyway, as explicit codes check breakage in their force loop; they depend on positions, orientations, internal
+// and slip states, which the second half kick leaves as they are, so the values are those a separate evaluation
+// gives, bit for bit); a sign change between y_n and y_{n+1} (honouring the root directions) is reported as a root
+// at t_{n+1}
 // with the state y_{n+1} (Status::Root), so the run loop (simulation.cpp) breaks the bond / toggles the contact at
 // that step with the same event log. interpolate() is linear between y_n and y_{n+1} (samples of the curve).
 // reinit() (after a breakage, rebase, segment end) re-evaluates the forces at the given state.

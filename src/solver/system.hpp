@@ -167,12 +167,23 @@ class System {
   /// CSC values of df/dy into `values` (pattern().nnz()). freeze_internal: rows of w are zero (relaxation).
   void jacobian(double t, const double* y, double* values, bool freeze_internal = false);
   int numRoots() const { return static_cast<int>(roots_.size()); }
-  void roots(double t, const double* y, double* g) const;
+  /// Root values that a load pass computes along (rhsWithQuadratures): the bond breakage roots (2 nb: tensile, then
+  /// shear) and the friction stick/slip and hold/roll roots (frictionRoots' order), from the pass's own spring
+  /// forces and tangential springs. They depend on positions, orientations and internal and slip states, not on
+  /// velocities, so they are the roots of every state with the same non-velocity components and flags.
+  struct PassRoots {
+    std::vector<double> bonds, friction;
+  };
+  /// The root functions at (t, y) (RootId order). pass: if given, the roots a load pass computed at the same state
+  /// (rhsWithQuadratures), copied instead of evaluated again.
+  void roots(double t, const double* y, double* g, const PassRoots* pass = nullptr) const;
   const RootId& rootId(int k) const { return roots_[k]; }
   std::vector<int> rootDirections() const;
   void quadratureRates(double t, const double* y, double* qdot);
-  /// rhs and quadratureRates from one load pass (the explicit integrator's one force evaluation per step).
-  void rhsWithQuadratures(double t, const double* y, double* ydot, double* qdot);
+  /// rhs and quadratureRates from one load pass (the explicit integrator's one force evaluation per step). With
+  /// pass, also the roots a load pass computes along (PassRoots, sized here): the breakage and stick/slip checks
+  /// inside the force loop, as explicit codes make them.
+  void rhsWithQuadratures(double t, const double* y, double* ydot, double* qdot, PassRoots* pass = nullptr);
   /// rhs and, from the same load pass, the potential energy [J] of the loads at (t, y) with the internal
   /// variables, contact states and plate position held: bond + contact + rig energy - sum_p F_ext,p . x_p.
   /// Where hasPotential(), the particle loads are its negative gradient (F = -dU/dx, T = -dU/dtheta).
@@ -238,6 +249,9 @@ class System {
   std::pair<int, int> bondEnds(int b) const { return {bi_[b], bj_[b]}; }
   /// Spring forces f^el of bond b (6) at state y.
   Vec6 bondSpringForces(int b, const double* y) const;
+  /// Bond b's tensile and shear breakage roots, 1 - sigma / sigma_max and 1 - tau / tau_max, into g[b] and
+  /// g[nb + b], from its spring forces f = K (u - w) (bondSpringForces).
+  void bondBreakageRoots(int b, const Vec6& spring_forces, double* g) const;
   /// Internal variables of bond b at state y (the first internalCount(b) entries; zero beyond).
   VecW internalState(int b, const double* y) const;
   /// Removes bond b from the force balance (its pattern entries stay as explicit zeros).
@@ -358,8 +372,12 @@ class System {
   /// m with the linear variant's k_n, k_t and zeta when the normal law is linear_spring_dashpot (else m).
   MindlinLaw linearFriction(MindlinLaw m, const HertzLaw& h) const;
   void buildFrictionSlots();
-  /// Friction loads into F_, T_, slip rates into ydot (if given); tallies (if given). system_friction.cpp
-  void frictionLoads(double t, const double* y, double* ydot, FrictionTally* tally);
+  /// Friction loads into F_, T_, slip rates into ydot (if given); tallies (if given); the friction roots of
+  /// frictionRoots into roots (if given). system_friction.cpp
+  void frictionLoads(double t, const double* y, double* ydot, FrictionTally* tally, double* roots = nullptr);
+  /// Number of friction root functions: per set (stick/slip; hold/roll with rolling resistance) one per pair
+  /// candidate and, with walls, two per particle.
+  Index numFrictionRoots() const;
   void frictionJacobian(double t, const double* y, double* vals);
   template <int NP, int NW>  // AD sizes: pair 12 + fs_, wall 6 + fs_
   void frictionJacobianT(double t, const double* y, double* vals);

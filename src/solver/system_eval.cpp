@@ -25,6 +25,7 @@ struct Tally {
   double plate_force = 0, pin_force = 0, bond_energy = 0, contact_energy = 0;
   double maxwell_power = 0, damping_power = 0, friction_power = 0;
   int contacts = 0;
+  System::PassRoots* roots = nullptr;  // if set: the roots computed along (System::PassRoots), sized
 };
 /// The stored energies only (rhsWithPotential, the merit of every event-relaxation trial): the power terms, which
 /// evaluate the internal rates a second time per bond, are skipped.
@@ -50,13 +51,20 @@ void System::accumulateLoads(double t, const double* y, double* ydot, Tl& tally)
   auto vel = [&](int p) { return Map3(y + Index(p) * D_ + 6); };
   auto omg = [&](int p) { return Map3(y + Index(p) * D_ + 9); };
 
-  for (int b = 0; b < numBonds(); ++b) {
-    if (!alive_[b]) continue;
+  const int nb = numBonds();
+  for (int b = 0; b < nb; ++b) {
+    if (!alive_[b]) {
+      if constexpr (kTally)
+        if (tally.roots) tally.roots->bonds[b] = tally.roots->bonds[nb + b] = 1.0;
+      continue;
+    }
     const int i = bi_[b], j = bj_[b];
     const double *yi = y + Index(i) * D_, *yj = y + Index(j) * D_;
     const auto kin = bondKinematics<double>(ref_[b], Map3(yi), Map3(yi + 3), Map3(yj), Map3(yj + 3));
     const VecW w = internalState(b, y);
     const Vec6 fel = elasticForces<double>(law_[b], kin.u, w);
+    if constexpr (kTally)
+      if (tally.roots) bondBreakageRoots(b, fel, tally.roots->bonds.data());
     Vec12 V;
     if (inertial) V << vel(i), omg(i), vel(j), omg(j);
     const Vec12 Q = bondLoads<double>(law_[b], kin, fel, inertial ? &V : nullptr);
@@ -136,7 +144,10 @@ void System::accumulateLoads(double t, const double* y, double* ydot, Tl& tally)
 
   if (friction_) {
     FrictionTally ft;
-    frictionLoads(t, y, ydot, kTally ? &ft : nullptr);
+    double* friction_roots = nullptr;
+    if constexpr (kTally)
+      if (tally.roots) friction_roots = tally.roots->friction.data();
+    frictionLoads(t, y, ydot, kTally ? &ft : nullptr, friction_roots);
     if constexpr (kTally) {
       tally.contact_energy += ft.energy;
       tally.friction_power += ft.slip_power;
@@ -152,8 +163,13 @@ void System::rhs(double t, const double* y, double* ydot) {
   rhsPass(t, y, ydot, none);
 }
 
-void System::rhsWithQuadratures(double t, const double* y, double* ydot, double* q) {
+void System::rhsWithQuadratures(double t, const double* y, double* ydot, double* q, PassRoots* pass) {
   Tally tl;
+  if (pass) {  // (no allocation while the bonds and candidates stay)
+    pass->bonds.resize(2 * Index(numBonds()));
+    pass->friction.resize(friction_ ? numFrictionRoots() : 0);
+  }
+  tl.roots = pass;
   rhsPass(t, y, ydot, tl);
   quadraturesFromTally(t, tl, y, q);
 }
@@ -481,17 +497,24 @@ double System::contactRoot(int slot, double delta_over_L) const {
   return touching_[slot] ? kContactReleaseBand + delta_over_L : kContactRootOffset - delta_over_L;
 }
 
-void System::roots(double t, const double* y, double* g) const {
+void System::bondBreakageRoots(int b, const Vec6& spring_forces, double* g) const {
+  const int nb = numBonds();
+  const auto st = bondStresses(law_[b], spring_forces);
+  g[b] = 1.0 - st[0] / law_[b].sigma_max;
+  g[nb + b] = 1.0 - st[1] / law_[b].tau_max;
+}
+
+void System::roots(double t, const double* y, double* g, const PassRoots* pass) const {
   const int nb = numBonds(), np = numParticles();
-  for (int b = 0; b < nb; ++b) {
-    if (!alive_[b]) {
-      g[b] = g[nb + b] = 1.0;
-      continue;
+  if (pass)
+    std::copy(pass->bonds.begin(), pass->bonds.end(), g);
+  else
+    for (int b = 0; b < nb; ++b) {
+      if (alive_[b])
+        bondBreakageRoots(b, bondSpringForces(b, y), g);
+      else
+        g[b] = g[nb + b] = 1.0;
     }
-    const auto st = bondStresses(law_[b], bondSpringForces(b, y));
-    g[b] = 1.0 - st[0] / law_[b].sigma_max;
-    g[nb + b] = 1.0 - st[1] / law_[b].tau_max;
-  }
   int k = 2 * nb;
   const int nwc = numWallContacts();
   if (clump_) {
@@ -542,8 +565,11 @@ void System::roots(double t, const double* y, double* g) const {
     g[k++] = 1.0 - plasticStrain(law_[b], w) / law_[b].eps_fail;
   }
   if (friction_) {
-    frictionRoots(t, y, g + k);
-    k += (rolling_ ? 2 : 1) * (numPairCandidates() + (pin_law_.empty() ? 0 : 2 * np));
+    if (pass)
+      std::copy(pass->friction.begin(), pass->friction.end(), g + k);
+    else
+      frictionRoots(t, y, g + k);
+    k += int(numFrictionRoots());
   }
   contactRoots(t, y, g + k);
 }

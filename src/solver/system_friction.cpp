@@ -35,6 +35,11 @@ using Map3 = Eigen::Map<const Vec3>;
 using Mat6 = Eigen::Matrix<double, 6, 6>;
 constexpr double kHysteresis = 0.05;
 constexpr double kRootOffset = 1e-12;
+/// The stick/slip root of a contact flagged `stick` with slip excess x, cone radius c and length L (header).
+double frictionRootValue(bool stick, double x, double c, double L) {
+  return (stick ? -x : x + kHysteresis * c) / L + kRootOffset;
+}
+
 /// Rebase (and re-anchor the tangential measures) once a rotation reaches 2 degrees: the measures are exact to
 /// first order in the rotation since the last anchoring. A sphere rolling without slip by theta since the anchoring
 /// has the tangential measure r (theta - sin theta) ~ r theta^3 / 6: at the earlier 20 degrees 7e-3 r, far beyond
@@ -282,7 +287,9 @@ FrictionEval<S, 6> wallFriction(const MindlinLaw& law, const MindlinLaw* rlaw, c
 
 }  // namespace
 
-void System::frictionLoads(double t, const double* y, double* ydot, FrictionTally* tally) {
+void System::frictionLoads(double t, const double* y, double* ydot, FrictionTally* tally, double* roots) {
+  // roots: the frictionRoots layout, per set (stick/slip, then hold/roll) pairs, pins, plates
+  const Index nc = Index(ci_.size()), np = numParticles(), set = numFrictionRoots() / (rolling_ ? 2 : 1);
   const bool inertial = D_ == 12;
   auto pos = [&](int p) { return Map3(y + Index(p) * D_); };
   auto rot = [&](int p) { return Map3(y + Index(p) * D_ + 3); };
@@ -311,6 +318,11 @@ void System::frictionLoads(double t, const double* y, double* ydot, FrictionTall
           T_[j] += r.Q_.segment<3>(9);
     bookSpring(r.t, r, pair_mindlin_[k], s);
     if (rolling_) bookSpring(r.r, r, pair_roll_[k], s + 2);
+    if (roots) {
+      const double L = r_[i] + r_[j];
+      roots[k] = frictionRootValue(pair_stick_[k], r.t.x, r.t.c, L);
+      if (rolling_) roots[set + Index(k)] = frictionRootValue(pair_hold_[k], r.r.x, r.r.c, L);
+    }
   }
   if (pin_law_.empty()) return;
   const double zp = plateZ(t);
@@ -335,6 +347,11 @@ void System::frictionLoads(double t, const double* y, double* ydot, FrictionTall
       }
       bookSpring(r.t, r, law, s);
       if (rolling_) bookSpring(r.r, r, *rlaw, s + 2);
+      if (roots) {
+        const Index slot = nc + wall * np + p;
+        roots[slot] = frictionRootValue((pin ? pin_stick_ : plate_stick_)[p], r.t.x, r.t.c, r_[p]);
+        if (rolling_) roots[set + slot] = frictionRootValue((pin ? pin_hold_ : plate_hold_)[p], r.r.x, r.r.c, r_[p]);
+      }
     }
   }
 }
@@ -541,7 +558,11 @@ double System::frictionRoot(const RootId& rid, double t, const double* y) const 
     x = sp.x, c = sp.c, L = r_[p];
     stick = roll ? (pin ? pin_hold_ : plate_hold_)[p] : (pin ? pin_stick_ : plate_stick_)[p];
   }
-  return (stick ? -x : x + kHysteresis * c) / L + kRootOffset;
+  return frictionRootValue(stick, x, c, L);
+}
+
+Index System::numFrictionRoots() const {
+  return (rolling_ ? 2 : 1) * (Index(ci_.size()) + (pin_law_.empty() ? 0 : 2 * Index(numParticles())));
 }
 
 void System::frictionRoots(double t, const double* y, double* g) const {

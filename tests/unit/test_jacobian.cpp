@@ -1129,6 +1129,31 @@ void checkAssembled(std::uint64_t seed, const RigOptions& o, bool freeze, const 
       expectPass(cmp, what, dummy, false);
       res.add(cmp, k);
     }
+    // The roots a load pass computes along (System::PassRoots, the explicit integrator's breakage and stick/slip
+    // checks) are the root functions, bit for bit, on every rig: bonds intact, broken and retired, friction and
+    // rolling flags, removed particles.
+    {
+      // every third friction flag toggled, so that stick and slip (hold and roll) flags mix on every kind of contact
+      std::vector<RootId> toggled;
+      for (int q = 0; q < sys.numRoots(); q += 3) {
+        const RootKind kind = sys.rootId(q).kind;
+        if (kind == RootKind::PairFriction || kind == RootKind::PinFriction || kind == RootKind::PlateFriction ||
+            kind == RootKind::PairRolling || kind == RootKind::PinRolling || kind == RootKind::PlateRolling)
+          sys.toggleFriction(sys.rootId(q)), toggled.push_back(sys.rootId(q));
+      }
+      System::PassRoots pass;
+      std::vector<double> fp(n), qp(kNumQuadratures), g(sys.numRoots()), gp(sys.numRoots());
+      sys.rhsWithQuadratures(t, y.data(), fp.data(), qp.data(), &pass);
+      sys.roots(t, y.data(), g.data());
+      sys.roots(t, y.data(), gp.data(), &pass);
+      EXPECT_EQ(pass.bonds.size(), 2 * std::size_t(sys.numBonds())) << what;
+      for (int q = 0; q < sys.numRoots(); ++q) EXPECT_EQ(gp[q], g[q]) << what << ": root " << q;
+      std::vector<double> f0(n);
+      sys.rhs(t, y.data(), f0.data());
+      EXPECT_EQ(fp, f0) << what << ": the pass's rates";
+      for (const RootId& r : toggled) sys.toggleFriction(r);
+      EXPECT_EQ(o.friction, !toggled.empty()) << what;
+    }
     // A removed particle is at rest and touches nothing: its rows and its columns of the particle rows are zero (FD
     // agrees above). With friction the slip rows of its contacts keep their columns: out of contact w follows u.
     if (removed >= 0) {
