@@ -16,8 +16,9 @@ ModelSpec hertzMindlinContactSpec() {
            hertzDampingParams()[1],
            {"friction_coefficient", "1", 0.5, 0, 10, false, "Coulomb coefficient mu (sphere-sphere and walls)"},
            {"slip_time_s", "s", 1e-8, 0, 1, true,
-            "tau_s of the regularised slip dw/dt = max(0, |e| - mu F_n / k_t) e / (|e| tau_s); a sliding contact carries the "
-            "overstress k_t tau_s |du/dt| above mu F_n"},
+            "tau_s of the regularised slip dw/dt = s(x) e / (|e| tau_s), x = |e| - mu F_n / k_t the excess over the "
+            "cone, s a C^1 ramp (0 for x <= 0, x^2 / 2a below a = 0.01 of the cone radius, x - a/2 above); a sliding "
+            "contact carries the overstress k_t tau_s |du/dt| above mu F_n"},
            {"rolling_friction_coefficient", "1", 0.0, 0, 1, false,
             "rolling resistance mu_r, 0 = off (Ai et al. 2011 type C elastic-plastic spring-dashpot: k_r = k_t R*^2, "
             "|M_r| <= mu_r R* F_n, dashpot 2 zeta sqrt(I_r k_r) below the limit; plastic rolling with the slip time)"}},
