@@ -10,9 +10,10 @@
 
 namespace ibond {
 
-/// R(g) applied to a vector c, for any scalar type.
+/// R(g) applied to a vector c, for any scalar type. Always inlined: the load passes call it 4 times per bond and
+/// friction contact, and out of line (GCC's choice at -O3) it took 28 % of an explicit run (perf, peer n1000_short).
 template <class S>
-V3<S> rotateByGibbs(const V3<S>& g, const V3<S>& c) {
+[[gnu::always_inline]] inline V3<S> rotateByGibbs(const V3<S>& g, const V3<S>& c) {
   const S k = S(2) / (S(1) + g.dot(g));
   const V3<S> gc = g.cross(c);
   return c + k * (gc + g.cross(gc));

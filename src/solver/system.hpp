@@ -230,8 +230,9 @@ class System {
   /// stays where it is, as a prescribed particle at rest (its rows dx/dt = 0, dg/dt = 0), and takes part in no
   /// contact any more: its pin, plate and sphere–sphere contacts end (flags apart, contact states cleared) and the
   /// neighbour list takes no new pair with it. Returns the contact roots that were touching (for the event log).
-  /// p must have no intact bond and not be prescribed; bonded representation, frictionless contact models only
-  /// (std::logic_error otherwise: hertz_mindlin keeps per-contact slip states, a clump is one body without bonds).
+  /// With friction its contacts carry no tangential load either (their slip states follow u, as out of contact).
+  /// p must have no intact bond and not be prescribed; bonded representation only (std::logic_error otherwise: a
+  /// clump is one body without bonds).
   std::vector<RootId> removeParticle(int p);
   bool isRemoved(int p) const { return !removed_.empty() && removed_[p]; }
   /// Intact bonds of particle p.
@@ -242,7 +243,7 @@ class System {
   /// largest such set (the specimen stays), none of them prescribed (nor removed already) — that is unloaded: at
   /// most one of its contacts with the rest (pin, plate, sphere–sphere to a particle outside it) overlaps by more
   /// than kLoadedOverlap of its length scale (radius, or sum of radii, as the contact roots), since a single
-  /// frictionless contact force holds no body in equilibrium.
+  /// contact force, frictional or not, holds no body in equilibrium.
   std::vector<int> looseUnloadedParticles(double t, const double* y, int max_fragment = 1) const;
   static constexpr double kLoadedOverlap = 1e-6;
   const BondLaw& bondLaw(int b) const { return law_[b]; }
