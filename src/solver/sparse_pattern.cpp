@@ -13,18 +13,31 @@ void SparsePattern::addBlock(Index r0, Index nr, Index c0, Index nc) {
 }
 
 void SparsePattern::finalize() {
+  // Bucket the entries by column (counting sort, O(nnz)), then sort and deduplicate each column's rows: the CSC of
+  // the sorted, unique (col, row) pairs. A global sort of the pairs took 9 % of an explicit peer_yade/n250 run,
+  // which rebuilds the pattern at every neighbour-list rebuild with friction (perf, 2026-12-24).
   for (Index k = 0; k < n_; ++k) entries_.emplace_back(k, k);
-  std::sort(entries_.begin(), entries_.end());
-  entries_.erase(std::unique(entries_.begin(), entries_.end()), entries_.end());
-  colptr_.assign(n_ + 1, 0);
+  std::vector<Index> start(n_ + 1, 0);
+  for (const auto& [c, r] : entries_) ++start[c + 1];
+  for (Index c = 0; c < n_; ++c) start[c + 1] += start[c];
   rows_.resize(entries_.size());
-  for (std::size_t k = 0; k < entries_.size(); ++k) {
-    ++colptr_[entries_[k].first + 1];
-    rows_[k] = entries_[k].second;
+  {
+    std::vector<Index> fill(start.begin(), start.end() - 1);
+    for (const auto& [c, r] : entries_) rows_[fill[c]++] = r;
   }
-  for (Index c = 0; c < n_; ++c) colptr_[c + 1] += colptr_[c];
   entries_.clear();
   entries_.shrink_to_fit();
+  colptr_.assign(n_ + 1, 0);
+  Index out = 0;
+  for (Index c = 0; c < n_; ++c) {
+    const auto b = rows_.begin() + start[c], e = rows_.begin() + start[c + 1];
+    std::sort(b, e);
+    const auto u = std::unique(b, e);
+    for (auto it = b; it != u; ++it) rows_[out++] = *it;  // moves down: out <= start[c] + (it - b)
+    colptr_[c + 1] = out;
+  }
+  rows_.resize(out);
+  rows_.shrink_to_fit();
 }
 
 bool SparsePattern::has(Index row, Index col) const {
