@@ -8,6 +8,7 @@
 
 #include "io/agglomerate_input.hpp"
 #include "io/setup.hpp"
+#include "solver/simulation.hpp"
 #include "solver/system.hpp"
 
 namespace ibond {
@@ -19,11 +20,11 @@ std::string caseCheckReport(const Case& c) {
   double rmin = HUGE_VAL, rmax = 0;
   for (const Particle& p : a.particles) rmin = std::min(rmin, p.radius), rmax = std::max(rmax, p.radius);
   const bool quasi_static = c.solver.mode == SolverMode::QuasiStatic;
-  const char* integrator = c.solver.integrator == IntegratorChoice::Explicit ? "explicit"
-                           : c.solver.integrator == IntegratorChoice::Cvode  ? "cvode"
-                           : c.solver.integrator == IntegratorChoice::Ida    ? "ida"
-                           : quasi_static                                    ? "auto (ida)"
-                                                                             : "auto (cvode)";
+  std::string integrator = "explicit";
+  if (c.solver.integrator != IntegratorChoice::Explicit) {
+    integrator = integratorKind(c.solver.mode, c.solver.integrator) == IntegratorKind::Ida ? "ida" : "cvode";
+    if (c.solver.integrator == IntegratorChoice::Auto) integrator = "auto (" + integrator + ")";
+  }
   std::string s = fmt::format("case: {}{}\n", c.file.string(), c.title.empty() ? "" : " (" + c.title + ")");
   s += fmt::format("agglomerate: {} particles (radius {:.3g} to {:.3g} m), {} bonds, height {:.4g} m\n",
                    a.particles.size(), rmin, rmax, a.bonds.size(), setup.height_m);

@@ -18,12 +18,6 @@ namespace {
 /// Accepted steps of an explicit run between two entries of the step log (steps.csv): 1e5-1e7 steps of one size.
 constexpr long kExplicitStepLogStride = 100;
 
-IntegratorKind integratorKind(SolverMode mode, IntegratorChoice c) {
-  if (c == IntegratorChoice::Cvode) return IntegratorKind::Cvode;
-  if (c == IntegratorChoice::Ida) return IntegratorKind::Ida;
-  return mode == SolverMode::QuasiStatic ? IntegratorKind::Ida : IntegratorKind::Cvode;
-}
-
 /// solver.linear_solver: "auto" takes KLU-preconditioned GMRES under IDAS from kGmresAutoEquations equations on,
 /// KLU otherwise (CVODES: "gmres" only when asked for).
 /// Measured (this machine): 3 456 equations (default case) klu 4.8 s vs gmres 8.5 s; 23 820 equations (N = 1000,
@@ -771,6 +765,12 @@ class Runner {
 };
 
 }  // namespace
+
+IntegratorKind integratorKind(SolverMode mode, IntegratorChoice c) {
+  if (c == IntegratorChoice::Cvode) return IntegratorKind::Cvode;
+  if (c == IntegratorChoice::Ida) return IntegratorKind::Ida;
+  return mode == SolverMode::QuasiStatic ? IntegratorKind::Ida : IntegratorKind::Cvode;
+}
 
 RunResult runSimulation(System& sys, const std::vector<Segment>& segments, const RunSettings& s) {
   if (segments.empty()) throw InputError("protocol: no segments");

@@ -192,4 +192,8 @@ struct RunSettings {
 
 RunResult runSimulation(System& sys, const std::vector<Segment>& segments, const RunSettings& s);
 
+/// The implicit integrator of solver.integrator = c (auto: IDAS in the quasi-static mode, CVODES in the inertial one;
+/// the explicit choice is handled before it).
+IntegratorKind integratorKind(SolverMode mode, IntegratorChoice c);
+
 }  // namespace ibond

@@ -162,9 +162,8 @@ void System::spheres(const double* y, std::vector<int>& body, std::vector<double
     }
     return;
   }
-  for (std::size_t k = 0; k < mbody_.size(); ++k) {
-    const double* s = y + Index(mbody_[k]) * D_;
-    const Vec3 x = Map3(s) + memberArm<double>(Map3(s + 3), marm_[k]);
+  for (int k = 0; k < static_cast<int>(mbody_.size()); ++k) {
+    const Vec3 x = wallSphere(k, y, nullptr).first;  // the member sphere's centre
     body.push_back(mbody_[k]);
     centres.insert(centres.end(), x.data(), x.data() + 3);
     radii.push_back(mr_[k]);
