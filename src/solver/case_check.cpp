@@ -8,6 +8,7 @@
 
 #include "io/agglomerate_input.hpp"
 #include "io/setup.hpp"
+#include "solver/explicit_integrator.hpp"
 #include "solver/simulation.hpp"
 #include "solver/system.hpp"
 
@@ -33,10 +34,20 @@ std::string caseCheckReport(const Case& c) {
   s += fmt::format("system: {} equations, {} Jacobian entries\n", sys.size(), sys.pattern().nnz());
   const std::vector<Segment>& segs = setup.segments;
   const double duration = segs.back().t_end - segs.front().t_start;
-  const double h_crit = sys.explicitCriticalStep(), h = c.solver.explicit_safety_factor * h_crit;
-  s += fmt::format("explicit critical step sqrt(m_min / K_max) over the bonds: {:.4g} s; at the safety factor {} an "
-                   "explicit run of this protocol takes {:.3g} steps of {:.3g} s (more once contacts stiffen it)\n",
-                   h_crit, c.solver.explicit_safety_factor, duration / h, h);
+  // The step of the explicit integrator (explicit_integrator.hpp): h = S (sqrt(1 + zeta^2) - zeta) h_crit, with the
+  // damping ratios of the inertial mode that it integrates (a quasi-static system has none of its dashpots).
+  const double h_crit = sys.explicitCriticalStep(), S = c.solver.explicit_safety_factor;
+  s += fmt::format("explicit critical step sqrt(m_min / K_max) over the bonds: {:.4g} s; ", h_crit);
+  if (quasi_static) {
+    s += fmt::format("at the safety factor {} an explicit run of this protocol (inertial mode) takes at least {:.3g} "
+                     "steps of at most {:.4g} s (its dashpots and stiffening contacts shorten them)\n",
+                     S, duration / (S * h_crit), S * h_crit);
+  } else {
+    const double damping = explicitDampingFactor(sys), h = S * damping * h_crit;
+    s += fmt::format("at the safety factor {} and the damping factor {:.3g} (largest damping ratio {:.3g}) an "
+                     "explicit run of this protocol takes {:.3g} steps of {:.4g} s (more once contacts stiffen it)\n",
+                     S, damping, sys.maxDampingRatio(), duration / h, h);
+  }
   s += fmt::format("protocol: {} segment(s), {:.6g} s\n", segs.size(), duration);
   for (const Segment& g : segs)
     s += fmt::format("  {}: {:.6g} s, plate speed {:.4g} m/s, displacement {:.4g} -> {:.4g} m\n", g.name,

@@ -31,8 +31,7 @@ class ExplicitIntegrator final : public Integrator {
     dirs_.resize(g_.size(), 0);
     m_min_ = sys.minMass();
     k_bond_ = m_min_ / std::pow(sys.explicitCriticalStep(), 2);
-    const double zeta = sys.maxDampingRatio();
-    damping_factor_ = std::sqrt(1 + zeta * zeta) - zeta;
+    damping_factor_ = explicitDampingFactor(sys);
     stats_.damping_factor = damping_factor_;
     stats_.safety_factor = eo_.safety_factor;
     stats_.critical_step_bonds_s = sys.explicitCriticalStep();
@@ -204,6 +203,11 @@ class ExplicitIntegrator final : public Integrator {
 };
 
 }  // namespace
+
+double explicitDampingFactor(const System& sys) {
+  const double zeta = sys.maxDampingRatio();
+  return std::sqrt(1 + zeta * zeta) - zeta;
+}
 
 std::unique_ptr<Integrator> makeExplicitIntegrator(System& sys, Integrator::Options opt, ExplicitOptions eo, double t0,
                                                    const double* y0) {

@@ -51,6 +51,9 @@ struct ExplicitStats {
   long contact_limited_steps = 0;           ///< steps where a contact was stiffer than every bond
 };
 
+/// The damping factor sqrt(1 + zeta^2) - zeta of the explicit step (header), zeta the largest dashpot damping ratio
+/// of `sys`; the step is h = S factor sqrt(m_min / K_max). `ibond check` reports the step with it.
+double explicitDampingFactor(const System& sys);
 /// The explicit integrator over `sys` (inertial mode). opt: num_roots, root_directions, num_quadratures; the
 /// tolerances and linear-solver options are unused; the quadratures are always the kNumQuadratures energy rates of
 /// System. Throws SolverError for a quasi-static system.
