@@ -107,7 +107,7 @@ std::vector<Field> solverFields(SolverInput& s) {
       real("max_step_s", "s", kPositive, s.max_step_s),
       real("relaxation_time_s", "s", kPositive, s.relaxation_time_s),
       choice<DragFrame>("drag_frame", {{"affine", DragFrame::Affine}, {"rest", DragFrame::Rest}}, s.drag_frame),
-      integer("max_order", closed(1, 5), s.max_order),
+      integer("max_order", closed(0, 5), s.max_order),
       choice<IntegratorChoice>("integrator",
                                {{"auto", IntegratorChoice::Auto}, {"cvode", IntegratorChoice::Cvode},
                                 {"ida", IntegratorChoice::Ida}, {"explicit", IntegratorChoice::Explicit}},

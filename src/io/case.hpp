@@ -110,7 +110,9 @@ struct SolverInput {
   double max_step_s = 1e-2;
   double relaxation_time_s = 1e-7;         ///< quasi-static mode: relaxation time of the stiffest bond mode
   DragFrame drag_frame = DragFrame::Affine;  ///< quasi-static mode: what the drag is relative to
-  int max_order = 5;
+  /// Largest BDF order of the implicit integrators; 0: automatic (bdfMaxOrder, simulation.hpp: 2 in the inertial
+  /// mode at rtol >= 1e-3, where orders 3-5 created energy, else 5).
+  int max_order = 0;
   IntegratorChoice integrator = IntegratorChoice::Auto;
   int max_newton_iterations = 0;           ///< per step attempt; 0: the SUNDIALS default (CVODES 3, IDAS 4), 20 on the quasi-static IDAS GMRES path
   bool relax_at_events = true;             ///< quasi-static mode: Newton relaxation after breakage

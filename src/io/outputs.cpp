@@ -119,6 +119,7 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
   j["mode"] = sys.mode() == SolverMode::QuasiStatic ? "quasi-static" : "inertial";
   j["ibond"] = provenance();
   j["integrator"] = r.integrator;
+  if (c.solver.integrator != IntegratorChoice::Explicit) j["bdf_max_order"] = bdfMaxOrder(c.solver);
   j["sparse_lu"] = {{"package", r.sparse_lu.package}, {"ordering", r.sparse_lu.ordering}};
   j["particles"] = sys.numParticles();
   j["bonds"] = sys.numBonds();

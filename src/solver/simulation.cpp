@@ -150,7 +150,7 @@ class Runner {
     o.rtol = s_.solver.rtol;
     o.atol = atol;
     o.max_step = s_.solver.max_step_s;
-    o.max_order = s_.solver.max_order;
+    o.max_order = bdfMaxOrder(s_.solver);
     o.max_newton_iterations = s_.solver.max_newton_iterations;
     if (kind_ == IntegratorKind::Ida && sys_.mode() == SolverMode::QuasiStatic) {
       // The overdamped particle coordinates are slaved to the Maxwell variables and the plate (they relax in
@@ -765,6 +765,11 @@ class Runner {
 };
 
 }  // namespace
+
+int bdfMaxOrder(const SolverInput& s) {
+  if (s.max_order > 0) return s.max_order;
+  return s.mode == SolverMode::Inertial && s.rtol >= kLooseInertialRtol ? 2 : 5;
+}
 
 IntegratorKind integratorKind(SolverMode mode, IntegratorChoice c) {
   if (c == IntegratorChoice::Cvode) return IntegratorKind::Cvode;

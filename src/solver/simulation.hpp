@@ -196,4 +196,15 @@ RunResult runSimulation(System& sys, const std::vector<Segment>& segments, const
 /// the explicit choice is handled before it).
 IntegratorKind integratorKind(SolverMode mode, IntegratorChoice c);
 
+/// The largest BDF order the implicit integrator uses: solver.max_order when set (1..5); automatic (0): 2 in the
+/// inertial mode at rtol >= kLooseInertialRtol, else 5. BDF of order 3-5 is not A-stable, and the inertial mode's
+/// damped oscillations lie where it is unstable once the steps stride over them: measured on
+/// cases/explicit_comparison.toml at 0.05, 0.01 and 0.002 m/s (README "inertial"; MEASUREMENTS.md "The BDF order of
+/// the inertial mode"), order 5 created 0.08-80 times the plate work in six of eleven runs at rtol 1e-3-1e-1, order 2
+/// closed ten of them within 4.3e-3 (the eleventh, rtol 1e-1, to 3.6e-2); at rtol 1e-4-1e-6 both closed within
+/// 2e-4 and order 2 took 1.1-3.7x the steps of order 5.
+int bdfMaxOrder(const SolverInput& s);
+/// The rtol from which the automatic BDF order of the inertial mode is 2 (bdfMaxOrder).
+inline constexpr double kLooseInertialRtol = 1e-3;
+
 }  // namespace ibond

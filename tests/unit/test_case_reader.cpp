@@ -115,7 +115,7 @@ TEST(CaseReader, MinimalCaseGetsDefaults) {
   EXPECT_DOUBLE_EQ(c.pin.radius_m, 40e-6);
   EXPECT_EQ(c.solver.mode, SolverMode::QuasiStatic);
   EXPECT_EQ(c.solver.klu_ordering, "auto");
-  EXPECT_EQ(c.solver.max_order, 5);
+  EXPECT_EQ(c.solver.max_order, 0);  // automatic (bdfMaxOrder)
   EXPECT_EQ(c.solver.max_steps, 2000000);
   ASSERT_EQ(c.protocol.size(), 1u);
   EXPECT_EQ(c.protocol[0].name, "segment 1");
@@ -200,7 +200,7 @@ TEST(CaseReader, ErrorsNameFileLineKeyAndRange) {
   EXPECT_EQ(err("[solver]\nrtol = \"small\"\n"),
             f + ":12: solver.rtol: expected a number, got a string (allowed: (0, 1))");
   EXPECT_EQ(err("[solver]\nmax_order = 2.0\n"),
-            f + ":12: solver.max_order: expected an integer, got a floating-point number (allowed: [1, 5])");
+            f + ":12: solver.max_order: expected an integer, got a floating-point number (allowed: [0, 5])");
   EXPECT_EQ(err("[pin]\nradius_m = nan\n"), f + ":12: pin.radius_m: nan is not a number (allowed: (0, inf) m)");
   EXPECT_EQ(err("[pin]\nradius_m = inf\n"), f + ":12: pin.radius_m: inf is not finite (allowed: (0, inf) m)");
   EXPECT_EQ(err("[solver]\n\nfoo = 1\n"), f + ":13: solver.foo: unknown key (allowed: mode, rtol, atol_position_m, "
