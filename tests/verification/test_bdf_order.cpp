@@ -8,6 +8,7 @@
 // 1.1e-4 and order 5 ends at -80 (setting solver.max_order = 5 here fails both, checked).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <iostream>
 
 #include "io/outputs.hpp"
