@@ -12,3 +12,9 @@ add_test(NAME check.explicit_comparison_step COMMAND $<TARGET_FILE:ibond> check
   ${CMAKE_SOURCE_DIR}/cases/explicit_comparison.toml)
 set_tests_properties(check.explicit_comparison_step PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION
   "damping factor 0\\.618 \\(largest damping ratio 0\\.5\\) an explicit run of this protocol takes [0-9.e+]+ steps of 1\\.715e-09 s")
+# The summary names the largest BDF order the run will use (bdfMaxOrder): the automatic order is 2 for the inertial
+# explicit-comparison case at a loose rtol (src/solver/simulation.hpp, tests BdfOrder.*).
+add_test(NAME check.loose_inertial_bdf_order COMMAND $<TARGET_FILE:ibond> check
+  ${CMAKE_SOURCE_DIR}/cases/explicit_comparison.toml --set solver.rtol=1e-2)
+set_tests_properties(check.loose_inertial_bdf_order PROPERTIES TIMEOUT 120 PASS_REGULAR_EXPRESSION
+  "mode inertial, integrator auto \\(cvode\\), BDF order <= 2 \\(automatic\\)")

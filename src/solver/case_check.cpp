@@ -25,6 +25,7 @@ std::string caseCheckReport(const Case& c) {
   if (c.solver.integrator != IntegratorChoice::Explicit) {
     integrator = integratorKind(c.solver.mode, c.solver.integrator) == IntegratorKind::Ida ? "ida" : "cvode";
     if (c.solver.integrator == IntegratorChoice::Auto) integrator = "auto (" + integrator + ")";
+    integrator += fmt::format(", BDF order <= {}{}", bdfMaxOrder(c.solver), c.solver.max_order > 0 ? "" : " (automatic)");
   }
   std::string s = fmt::format("case: {}{}\n", c.file.string(), c.title.empty() ? "" : " (" + c.title + ")");
   s += fmt::format("agglomerate: {} particles (radius {:.3g} to {:.3g} m), {} bonds, height {:.4g} m\n",
