@@ -34,6 +34,10 @@
 //                    Factorise/umfpack + Solve/umfpack of the same run: what a preconditioner without a sparse LU would buy
 //                    (block_jacobi and scalar boomeramg at N = 150 and 1000 only, ilu at 150 only;
 //                    boomeramg_systems, the systems form of the AMG, also at 10^4).
+//   Precond/boomeramg_symmetric_reduced/N   the same GMRES and boomeramg_systems on the matrix the symmetric
+//                    preconditioner factorises (A = -(L S + (L S)^T) / 2 of the reduced S, scaled to a unit
+//                    diagonal): against Factorise|Solve/symmetric_reduced of the same run, what the AMG would buy
+//                    there (N = 150, 1000, 10^4).
 // N = 150 (the default case's agglomerate), 1000 and 10^4 (UMFPACK only: one KLU factorisation of the N = 10^4
 // matrix did not end within 6 minutes, README "Linear algebra"). OPENBLAS_NUM_THREADS sets UMFPACK's BLAS threads.
 // scripts/bench (variant kernels) runs this and reports the ratios umfpack / klu per N from one run.
@@ -342,6 +346,66 @@ void PrecondRun(benchmark::State& st, const std::string& kind) {
   if (ilu) st.counters["lu_nnz"] = double(ilu->luNnz());
 }
 
+/// The Precond measurement on the particle block, symmetrised: A = -(L S + (L S)^T) / 2, S = M_xx - M_xw M_ww^-1 M_wx
+/// the Schur complement of M (schur_reduction.hpp; the matrix the integrator factorises) and L the block-diagonal row scaling
+/// of the symmetric preconditioner (System::symmetricRowScaling, symmetric_preconditioner.hpp), i.e. the matrix
+/// that preconditioner factorises by CHOLMOD (kernels Factorise|Solve/symmetric_reduced); right-hand side the
+/// particle rows of M's. Preconditioner: boomeramg_systems on A (6 functions: x, y, z, g1, g2, g3 of a particle).
+/// (Unsymmetric, S itself made GMRES's recursive residual part from the recomputed one by 200x at N = 150: the
+/// V-cycle of an unsymmetric S is no usable preconditioner. Nodal coarsening with the three rigid rotations as
+/// interpolation vectors (HYPRE_BoomerAMGSetInterpVectors, GM-2, q_max 4) gave 26 / 30 iterations instead of
+/// 32 / 40 at N = 150 / 1 000 and NaN at N = 10^4; not kept. README "Linear algebra".)
+void PrecondReducedRun(benchmark::State& st) {
+  Fixture& fx = fixture(int(st.range(0)));
+  Factored F;
+  newtonMatrix(fx, F);
+  const SUNMatrix M = F.A.get();
+  const Index n = SUNSparseMatrix_Columns(M), ns = fx.sys->fastComponents();
+  const int np = fx.sys->numParticles();
+  if (fx.sys->dofs() != 6 || ns != Index(np) * 6)
+    throw std::invalid_argument("Precond/boomeramg_symmetric_reduced: needs the quasi-static layout");
+  const SchurReduction R(n, ns, SUNSparseMatrix_IndexPointers(M), SUNSparseMatrix_IndexValues(M),
+                         SUNSparseMatrix_Data(M));
+  std::vector<double> blocks(36 * std::size_t(np));
+  fx.sys->symmetricRowScaling(fx.y.data(), blocks.data());
+  std::vector<Eigen::Triplet<double, std::int64_t>> tl;
+  for (int p = 0; p < np; ++p)
+    for (int i = 0; i < 6; ++i)
+      for (int j = 0; j < 6; ++j) tl.emplace_back(6 * p + i, 6 * p + j, blocks[36 * std::size_t(p) + 6 * i + j]);
+  SchurReduction::Sparse L(ns, ns);
+  L.setFromTriplets(tl.begin(), tl.end());
+  const SchurReduction::Sparse LS = L * R.S;
+  // -A, so that ScaledSystem (which negates, for M's negative diagonal) holds D^-1/2 A D^-1/2.
+  SchurReduction::Sparse negA = 0.5 * (SchurReduction::Sparse(LS.transpose()) + LS);
+  negA.makeCompressed();
+  const ScaledSystem S(ns, negA.outerIndexPtr(), negA.innerIndexPtr(), negA.valuePtr(), N_VGetArrayPointer(F.b.get()));
+  std::vector<HYPRE_Int> fn(ns);
+  for (Index k = 0; k < ns; ++k) fn[k] = HYPRE_Int(k % 6);
+  const auto t0 = std::chrono::steady_clock::now();
+  BoomerAmg amg(S, 6, fn);
+  const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  PreconditionedGmres gmres(S, [&amg](const double* r, double* z) { amg.apply(r, z); });
+  KrylovResult r;
+  for (auto _ : st) r = gmres.solve();
+  if (!(r.true_residual <= 10 * std::max(r.reported_residual, PreconditionedGmres::kTol)))
+    st.SkipWithError(fmt::format("GMRES residual {:.3g} recomputed, {:.3g} reported ({} iterations, flag {})",
+                                 r.true_residual, r.reported_residual, r.iterations, r.flag).c_str());
+  setCounters(st, fx);
+  st.counters["reduced_equations"] = double(ns);
+  st.counters["setup_ms"] = 1e3 * setup_s;
+  st.counters["gmres_iterations"] = double(r.iterations);
+  st.counters["converged"] = r.converged ? 1.0 : 0.0;
+  st.counters["relative_residual"] = r.true_residual;
+}
+
+void PrecondReduced(benchmark::State& st) {
+  try {
+    PrecondReducedRun(st);
+  } catch (const std::exception& e) {
+    st.SkipWithError(e.what());
+  }
+}
+
 void Precond(benchmark::State& st, const std::string& kind) {
   try {
     PrecondRun(st, kind);
@@ -373,6 +437,8 @@ BENCHMARK_CAPTURE(Precond, block_jacobi, std::string("block_jacobi"))->Arg(150)-
 BENCHMARK_CAPTURE(Precond, boomeramg, std::string("boomeramg"))->Arg(150)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(Precond, boomeramg_systems, std::string("boomeramg_systems"))
     ->Arg(150)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
+BENCHMARK(PrecondReduced)->Name("Precond/boomeramg_symmetric_reduced")->Arg(150)->Arg(1000)->Arg(10000)
+    ->Unit(benchmark::kMillisecond);
 // At N = 150 only: at N = 1000 the ILU is unstable (GMRES's recursive residual reached 0 after 432 iterations while
 // the recomputed one was 2.2, which this benchmark reports as an error), README "Linear algebra".
 BENCHMARK_CAPTURE(Precond, ilu, std::string("ilu"))->Arg(150)->Unit(benchmark::kMillisecond);
