@@ -101,6 +101,25 @@ void plot(const char* script_name, const std::string& dir) {
     std::fprintf(stderr, "ibond: warning: plotting failed (%s); the CSV results are complete\n", cmd.c_str());
 }
 
+/// A run whose energy balance misses by more than this fraction of the plate work is flagged: the 1 % that the
+/// verification asks of a run (issue 2, item 7: plate work = stored + kinetic + dissipated + lost with broken
+/// bonds; tests EnergyBalance.*, BdfOrder.*). Measured misses: 1e-6 to 2e-3 at the cases' settings; -0.10 on the
+/// inertial explicit-comparison case at rtol 1e-1 with BDF order 5; -0.55 on the friction case with slip_time_s =
+/// 1e-6 (README "Outputs").
+constexpr double kEnergyBalanceWarning = 1e-2;
+
+/// Warns on stderr (also with --quiet) when the run's energy balance misses by more than kEnergyBalanceWarning.
+void warnEnergyBalance(const CaseRun& run) {
+  const auto summary = runSummary(run.c, *run.sys, run.segments, run.result);
+  const double miss = summary["energy_J"]["balance_error_relative_to_max_plate_work"].get<double>();
+  if (std::abs(miss) > kEnergyBalanceWarning)
+    std::fprintf(stderr,
+                 "ibond: warning: the energy balance misses by %.2g of the plate work (more than %g): the run did "
+                 "not resolve its own energy (solver_stats.json, energy_J); a tighter solver.rtol or another "
+                 "setting may be needed\n",
+                 miss, kEnergyBalanceWarning);
+}
+
 void printDone(const CaseRun& run) {
   const RunResult& r = run.result;
   const auto summary = runSummary(run.c, *run.sys, run.segments, r);
@@ -127,6 +146,7 @@ int runCommand(const std::string& case_file, const std::string& out_dir, bool do
                                                   run.setup.config.plate_z0_m - run.segments.front().d_start,
                                                   run.agglomerate_report.placement));
   if (!quiet) printDone(run);
+  warnEnergyBalance(run);
   if (!quiet && !std::isnan(run.result.stopped_at_s))
     std::fprintf(stderr, "ibond: stopped by --wall-time-limit-s %g at t = %.6g s of %.6g s (plate displacement "
                  "%.4g m of %.4g m); the outputs cover the time reached\n", wall_time_limit_s,
