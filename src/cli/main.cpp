@@ -108,16 +108,17 @@ void plot(const char* script_name, const std::string& dir) {
 /// 1e-6 (README "Outputs").
 constexpr double kEnergyBalanceWarning = 1e-2;
 
-/// Warns on stderr (also with --quiet) when the run's energy balance misses by more than kEnergyBalanceWarning.
-void warnEnergyBalance(const CaseRun& run) {
+/// Warns on stderr (also with --quiet) when the run's energy balance misses by more than kEnergyBalanceWarning;
+/// `which` names the run ("the implicit run " in ibond compare, empty for ibond run).
+void warnEnergyBalance(const CaseRun& run, const char* which = "") {
   const auto summary = runSummary(run.c, *run.sys, run.segments, run.result);
   const double miss = summary["energy_J"]["balance_error_relative_to_max_plate_work"].get<double>();
   if (std::abs(miss) > kEnergyBalanceWarning)
     std::fprintf(stderr,
-                 "ibond: warning: the energy balance misses by %.2g of the plate work (more than %g): the run did "
-                 "not resolve its own energy (solver_stats.json, energy_J); a tighter solver.rtol or another "
+                 "ibond: warning: the energy balance %smisses by %.2g of the plate work (more than %g): the run "
+                 "did not resolve its own energy (solver_stats.json, energy_J); a tighter solver.rtol or another "
                  "setting may be needed\n",
-                 miss, kEnergyBalanceWarning);
+                 which, miss, kEnergyBalanceWarning);
 }
 
 void printDone(const CaseRun& run) {
@@ -171,6 +172,8 @@ int compareCommand(const std::string& case_file, const std::string& out_dir, boo
   if (!quiet) printDone(imp);
   const CaseRun exp = runCase(ce, quiet, until_s);
   if (!quiet) printDone(exp);
+  warnEnergyBalance(imp, "of the implicit run ");
+  warnEnergyBalance(exp, "of the explicit run ");
   const std::filesystem::path dir(out_dir);
   writeOutputs(dir / "implicit", imp.c, imp.agglomerate, *imp.sys, imp.segments, imp.result);
   writeOutputs(dir / "explicit", exp.c, exp.agglomerate, *exp.sys, exp.segments, exp.result);
