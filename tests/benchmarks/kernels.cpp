@@ -296,11 +296,27 @@ void SolveReduced(benchmark::State& st, bool symmetric) {
   st.counters["backward_error"] = r;
 }
 
+/// The timed GMRES solve of S z = c preconditioned by P (set up in setup_s seconds) and its counters. Reports an
+/// error when the residual recomputed from z disagrees with SPGMR's (a wrong matrix-vector product or
+/// preconditioner plumbing), not when GMRES does not converge: that is the measurement (counter converged).
+void timeGmres(benchmark::State& st, const Fixture& fx, const ScaledSystem& S,
+               std::function<void(const double*, double*)> P, double setup_s) {
+  PreconditionedGmres gmres(S, std::move(P));
+  KrylovResult r;
+  for (auto _ : st) r = gmres.solve();
+  if (!(r.true_residual <= 10 * std::max(r.reported_residual, PreconditionedGmres::kTol)))
+    st.SkipWithError(fmt::format("GMRES residual {:.3g} recomputed, {:.3g} reported ({} iterations, flag {})",
+                                 r.true_residual, r.reported_residual, r.iterations, r.flag).c_str());
+  setCounters(st, fx);
+  st.counters["setup_ms"] = 1e3 * setup_s;
+  st.counters["gmres_iterations"] = double(r.iterations);
+  st.counters["converged"] = r.converged ? 1.0 : 0.0;
+  st.counters["relative_residual"] = r.true_residual;
+}
+
 /// GMRES on the scaled Newton matrix with the preconditioner `kind` (preconditioners.hpp); the timing is one
-/// solve from z = 0 with the preconditioner set up once (its setup time is the counter setup_ms). The benchmark
-/// reports an error when the residual recomputed from z disagrees with SPGMR's (a wrong matrix-vector product or
-/// preconditioner plumbing) or the preconditioner fails, not when GMRES does not converge: that is the measurement
-/// (counter converged).
+/// solve from z = 0 with the preconditioner set up once (its setup time is the counter setup_ms); a failing
+/// preconditioner is reported as an error (Precond).
 void PrecondRun(benchmark::State& st, const std::string& kind) {
   Fixture& fx = fixture(int(st.range(0)));
   Factored F;
@@ -332,17 +348,7 @@ void PrecondRun(benchmark::State& st, const std::string& kind) {
     throw std::invalid_argument("Precond: no preconditioner '" + kind + "'");
   }
   const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  PreconditionedGmres gmres(S, P);
-  KrylovResult r;
-  for (auto _ : st) r = gmres.solve();
-  if (!(r.true_residual <= 10 * std::max(r.reported_residual, PreconditionedGmres::kTol)))
-    st.SkipWithError(fmt::format("GMRES residual {:.3g} recomputed, {:.3g} reported ({} iterations, flag {})",
-                                 r.true_residual, r.reported_residual, r.iterations, r.flag).c_str());
-  setCounters(st, fx);
-  st.counters["setup_ms"] = 1e3 * setup_s;
-  st.counters["gmres_iterations"] = double(r.iterations);
-  st.counters["converged"] = r.converged ? 1.0 : 0.0;
-  st.counters["relative_residual"] = r.true_residual;
+  timeGmres(st, fx, S, P, setup_s);
   if (ilu) st.counters["lu_nnz"] = double(ilu->luNnz());
 }
 
@@ -384,31 +390,17 @@ void PrecondReducedRun(benchmark::State& st) {
   const auto t0 = std::chrono::steady_clock::now();
   BoomerAmg amg(S, 6, fn);
   const double setup_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  PreconditionedGmres gmres(S, [&amg](const double* r, double* z) { amg.apply(r, z); });
-  KrylovResult r;
-  for (auto _ : st) r = gmres.solve();
-  if (!(r.true_residual <= 10 * std::max(r.reported_residual, PreconditionedGmres::kTol)))
-    st.SkipWithError(fmt::format("GMRES residual {:.3g} recomputed, {:.3g} reported ({} iterations, flag {})",
-                                 r.true_residual, r.reported_residual, r.iterations, r.flag).c_str());
-  setCounters(st, fx);
+  timeGmres(st, fx, S, [&amg](const double* r, double* z) { amg.apply(r, z); }, setup_s);
   st.counters["reduced_equations"] = double(ns);
-  st.counters["setup_ms"] = 1e3 * setup_s;
-  st.counters["gmres_iterations"] = double(r.iterations);
-  st.counters["converged"] = r.converged ? 1.0 : 0.0;
-  st.counters["relative_residual"] = r.true_residual;
 }
 
-void PrecondReduced(benchmark::State& st) {
-  try {
-    PrecondReducedRun(st);
-  } catch (const std::exception& e) {
-    st.SkipWithError(e.what());
-  }
-}
-
+/// A kernel whose set-up or preconditioner throws reports the message as the benchmark's error.
 void Precond(benchmark::State& st, const std::string& kind) {
   try {
-    PrecondRun(st, kind);
+    if (kind == "boomeramg_symmetric_reduced")
+      PrecondReducedRun(st);
+    else
+      PrecondRun(st, kind);
   } catch (const std::exception& e) {
     st.SkipWithError(e.what());
   }
@@ -437,8 +429,8 @@ BENCHMARK_CAPTURE(Precond, block_jacobi, std::string("block_jacobi"))->Arg(150)-
 BENCHMARK_CAPTURE(Precond, boomeramg, std::string("boomeramg"))->Arg(150)->Arg(1000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(Precond, boomeramg_systems, std::string("boomeramg_systems"))
     ->Arg(150)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
-BENCHMARK(PrecondReduced)->Name("Precond/boomeramg_symmetric_reduced")->Arg(150)->Arg(1000)->Arg(10000)
-    ->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(Precond, boomeramg_symmetric_reduced, std::string("boomeramg_symmetric_reduced"))
+    ->Arg(150)->Arg(1000)->Arg(10000)->Unit(benchmark::kMillisecond);
 // At N = 150 only: at N = 1000 the ILU is unstable (GMRES's recursive residual reached 0 after 432 iterations while
 // the recomputed one was 2.2, which this benchmark reports as an error), README "Linear algebra".
 BENCHMARK_CAPTURE(Precond, ilu, std::string("ilu"))->Arg(150)->Unit(benchmark::kMillisecond);
