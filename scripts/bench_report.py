@@ -267,7 +267,7 @@ def peer_section(spec):
 
 
 # the Precond/K kernels (tests/benchmarks/preconditioners.hpp), in the order of the report's rows
-PRECONDITIONERS = ("block_jacobi", "boomeramg", "boomeramg_systems", "ilu")
+PRECONDITIONERS = ("block_jacobi", "boomeramg", "boomeramg_systems", "ilu", "boomeramg_symmetric_reduced")
 
 
 def kernels_section(d):
@@ -307,6 +307,11 @@ def kernels_section(d):
             ps, pu = e.get(f"Precond_{pc}_s"), e.get(f"Precond_{pc}_setup_s")
             e[f"Precond_{pc}_with_setup_over_umfpack"] = (ps + pu) / (u + su) if ps and pu is not None and u and su \
                 else None
+        # the AMG on the symmetrised particle block against CHOLMOD's factorisation plus solve of the same matrix
+        ps, pu = e.get("Precond_boomeramg_symmetric_reduced_s"), e.get("Precond_boomeramg_symmetric_reduced_setup_s")
+        fs, ss = e.get("Factorise_symmetric_reduced_s"), e.get("Solve_symmetric_reduced_s")
+        e["Precond_boomeramg_symmetric_reduced_with_setup_over_symmetric"] = (ps + pu) / (fs + ss) \
+            if ps and pu is not None and fs and ss else None
     ctx = gb.get("context", {})
     return {"dir": d, "date": ctx.get("date"), "num_cpus": ctx.get("num_cpus"),
             "library_build_type": ctx.get("library_build_type"), "by_particles": by_n,
@@ -322,7 +327,8 @@ def kernels_markdown(k):
           "umfpack_reduced = the system reduced to its particle block, S = A - B W^-1 C (Schur = forming S), the "
           "solve being that of the full system through S; Precond_K = restarted GMRES on M scaled to a unit diagonal, "
           "preconditioned by K (block_jacobi per particle, boomeramg = hypre's AMG, one V-cycle, scalar or in its "
-          "systems form; ilu = SuperLU's ILUTP), to a relative "
+          "systems form; ilu = SuperLU's ILUTP; boomeramg_symmetric_reduced = the systems AMG on the symmetrised "
+          "particle block that the symmetric preconditioner factorises by CHOLMOD, *_symmetric_reduced), to a relative "
           "residual of 1e-8 in at most 1000 iterations, its setup apart; "
           f"ratios from this run). {process_text(k['process'])}.", "",
           "| quantity | " + " | ".join(f"N = {n}" for n in ns) + " |", "|---" * (len(ns) + 1) + "|"]
@@ -332,10 +338,11 @@ def kernels_markdown(k):
             "Factorise_umfpack_lu_nnz", "Solve_klu_s", "Solve_umfpack_s", "Solve_umfpack_over_klu",
             "Schur_s", "Factorise_umfpack_reduced_s", "Factorise_umfpack_reduced_lu_nnz",
             "Factorise_umfpack_reduced_with_Schur_over_umfpack", "Solve_umfpack_reduced_s",
-            "Solve_umfpack_reduced_over_umfpack"]
+            "Solve_umfpack_reduced_over_umfpack", "Factorise_symmetric_reduced_s", "Solve_symmetric_reduced_s"]
     for pc in PRECONDITIONERS:
         keys += [f"Precond_{pc}_{q}" for q in ("setup_s", "s", "gmres_iterations", "converged")
-                 + (("lu_nnz",) if pc == "ilu" else ()) + ("with_setup_over_umfpack",)]
+                 + (("lu_nnz",) if pc == "ilu" else ()) + ("with_setup_over_umfpack",)
+                 + (("with_setup_over_symmetric",) if pc == "boomeramg_symmetric_reduced" else ())]
     for key in keys:
         md.append(f"| {key} | " + " | ".join(fmt(k["by_particles"][n].get(key)) if k["by_particles"][n].get(key)
                                              is not None else "—" for n in ns) + " |")
