@@ -1,7 +1,8 @@
-# `ibond run` (and `ibond compare`, for each of its two runs) flags a run whose energy balance misses by more than 1 % of the plate work (src/cli/main.cpp,
-# kEnergyBalanceWarning; issue 2, item 7). The inertial explicit-comparison case at rtol 1e-1 with BDF order 5
-# forced misses by -0.10 (measured 2026-12-24; at the automatic order 2 by -2.0e-3, tests BdfOrder.*): the warning
-# appears, also with --quiet. The same case at its own settings (balance within 1e-5, its answer file) prints none.
+# `ibond run` (and `ibond compare`, for each of its two runs) flags a run whose energy balance misses by more than
+# 1 % of the plate work (3 % for the explicit integrator; src/cli/main.cpp, kEnergyBalanceWarning; issue 2, item 7).
+# The inertial explicit-comparison case at rtol 1e-1 with BDF order 5 forced misses by -0.10 (measured 2026-12-24;
+# at the automatic order 2 by -2.0e-3, tests BdfOrder.*): the warning appears, also with --quiet, for the implicit
+# run and not for the explicit one (-1.3e-4). The same case at its own settings (1.6e-6) prints none.
 set(IBOND_RUN_OUT ${CMAKE_CURRENT_BINARY_DIR}/run_out)
 add_test(NAME run.energy_balance_warning
          COMMAND sh -c "rm -rf '${IBOND_RUN_OUT}/miss' && '$<TARGET_FILE:ibond>' run '${CMAKE_SOURCE_DIR}/cases/explicit_comparison.toml' --out '${IBOND_RUN_OUT}/miss' --no-plot --quiet --set solver.rtol=1e-1 --set solver.max_order=5 2>&1")

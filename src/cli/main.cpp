@@ -103,22 +103,28 @@ void plot(const char* script_name, const std::string& dir) {
 
 /// A run whose energy balance misses by more than this fraction of the plate work is flagged: the 1 % that the
 /// verification asks of a run (issue 2, item 7: plate work = stored + kinetic + dissipated + lost with broken
-/// bonds; tests EnergyBalance.*, BdfOrder.*). Measured misses: 1e-6 to 2e-3 at the cases' settings; -0.10 on the
-/// inertial explicit-comparison case at rtol 1e-1 with BDF order 5; -0.55 on the friction case with slip_time_s =
-/// 1e-6 (README "Outputs").
+/// bonds; tests EnergyBalance.*, BdfOrder.*). Measured on the implicit runs of the case tests (2026-12-24): 1.6e-6
+/// to 7.9e-3; -0.10 on the inertial explicit-comparison case at rtol 1e-1 with BDF order 5, -0.55 on the friction
+/// case with slip_time_s = 1e-6 (README "Outputs").
 constexpr double kEnergyBalanceWarning = 1e-2;
+/// The same for the explicit integrator, which detects breakages and contact onsets at step granularity: 3 %, the
+/// bound of the peer-Yade case's answer (tests/cases/peer_yade.n250.answer.json: -1.4 % and -2.2 % measured at
+/// damping ratios 0.064 and 0.2; -2.1 % on 2026-12-24).
+constexpr double kExplicitEnergyBalanceWarning = 3e-2;
 
-/// Warns on stderr (also with --quiet) when the run's energy balance misses by more than kEnergyBalanceWarning;
-/// `which` names the run ("the implicit run " in ibond compare, empty for ibond run).
+/// Warns on stderr (also with --quiet) when the run's energy balance misses by more than its bound above; `which`
+/// names the run in ibond compare ("of the implicit run "), empty for ibond run.
 void warnEnergyBalance(const CaseRun& run, const char* which = "") {
   const auto summary = runSummary(run.c, *run.sys, run.segments, run.result);
   const double miss = summary["energy_J"]["balance_error_relative_to_max_plate_work"].get<double>();
-  if (std::abs(miss) > kEnergyBalanceWarning)
+  const double bound = run.c.solver.integrator == IntegratorChoice::Explicit ? kExplicitEnergyBalanceWarning
+                                                                            : kEnergyBalanceWarning;
+  if (std::abs(miss) > bound)
     std::fprintf(stderr,
                  "ibond: warning: the energy balance %smisses by %.2g of the plate work (more than %g): the run "
                  "did not resolve its own energy (solver_stats.json, energy_J); a tighter solver.rtol or another "
                  "setting may be needed\n",
-                 which, miss, kEnergyBalanceWarning);
+                 which, miss, bound);
 }
 
 void printDone(const CaseRun& run) {
