@@ -352,15 +352,15 @@ void PrecondRun(benchmark::State& st, const std::string& kind) {
   if (ilu) st.counters["lu_nnz"] = double(ilu->luNnz());
 }
 
-/// The Precond measurement on the particle block, symmetrised: A = -(L S + (L S)^T) / 2, S = M_xx - M_xw M_ww^-1 M_wx
-/// the Schur complement of M (schur_reduction.hpp; the matrix the integrator factorises) and L the block-diagonal row scaling
-/// of the symmetric preconditioner (System::symmetricRowScaling, symmetric_preconditioner.hpp), i.e. the matrix
-/// that preconditioner factorises by CHOLMOD (kernels Factorise|Solve/symmetric_reduced); right-hand side the
-/// particle rows of M's. Preconditioner: boomeramg_systems on A (6 functions: x, y, z, g1, g2, g3 of a particle).
-/// (Unsymmetric, S itself made GMRES's recursive residual part from the recomputed one by 200x at N = 150: the
-/// V-cycle of an unsymmetric S is no usable preconditioner. Nodal coarsening with the three rigid rotations as
-/// interpolation vectors (HYPRE_BoomerAMGSetInterpVectors, GM-2, q_max 4) gave 26 / 30 iterations instead of
-/// 32 / 40 at N = 150 / 1 000 and NaN at N = 10^4; not kept. README "Linear algebra".)
+/// The Precond measurement on the particle block, symmetrised: A = -(L S + (L S)^T) / 2, with S = M_xx -
+/// M_xw M_ww^-1 M_wx the Schur complement of M (schur_reduction.hpp; the matrix the integrator factorises) and L
+/// the block-diagonal row scaling of the symmetric preconditioner (System::symmetricRowScaling,
+/// symmetric_preconditioner.hpp): the matrix that preconditioner factorises by CHOLMOD (kernels
+/// Factorise|Solve/symmetric_reduced). Right-hand side: the particle rows of M's. Preconditioner: boomeramg_systems
+/// on A (6 functions: x, y, z, g1, g2, g3 of a particle). Measured and not kept (README "Linear algebra"): the
+/// V-cycle on the unsymmetric S itself (GMRES's recursive and recomputed residuals 200x apart at N = 150), and
+/// nodal coarsening with the three rigid rotations as interpolation vectors (HYPRE_BoomerAMGSetInterpVectors, GM-2,
+/// q_max 4: 26 / 30 iterations instead of 32 / 40 at N = 150 / 1 000, NaN at N = 10^4).
 void PrecondReducedRun(benchmark::State& st) {
   Fixture& fx = fixture(int(st.range(0)));
   Factored F;
