@@ -105,7 +105,7 @@ void plot(const char* script_name, const std::string& dir) {
 /// verification asks of a run (issue 2, item 7: plate work = stored + kinetic + dissipated + lost with broken
 /// bonds; tests EnergyBalance.*, BdfOrder.*). Measured on the implicit runs of the case tests (2026-12-24): 1.6e-6
 /// to 7.9e-3; -0.10 on the inertial explicit-comparison case at rtol 1e-1 with BDF order 5, -0.55 on the friction
-/// case with slip_time_s = 1e-6 (README "Outputs").
+/// case with slip_time_s = 1e-6; both close at BDF order 2 (-2.0e-3 and -4.6e-4), hence the hint (README "Outputs").
 constexpr double kEnergyBalanceWarning = 1e-2;
 /// The same for the explicit integrator, which detects breakages and contact onsets at step granularity: 3 %, the
 /// bound of the peer-Yade case's answer (tests/cases/peer_yade.n250.answer.json: -1.4 % and -2.2 % measured at
@@ -122,8 +122,8 @@ void warnEnergyBalance(const CaseRun& run, const char* which = "") {
   if (std::abs(miss) > bound)
     std::fprintf(stderr,
                  "ibond: warning: the energy balance %smisses by %.2g of the plate work (more than %g): the run "
-                 "did not resolve its own energy (solver_stats.json, energy_J); a tighter solver.rtol or another "
-                 "setting may be needed\n",
+                 "did not resolve its own energy (solver_stats.json, energy_J); solver.max_order = 2 (BDF orders "
+                 "3-5 are not A-stable) or a tighter solver.rtol may close it\n",
                  which, miss, bound);
 }
 
