@@ -115,8 +115,7 @@ constexpr double kExplicitEnergyBalanceWarning = 3e-2;
 /// Warns on stderr (also with --quiet) when the run's energy balance misses by more than its bound above; `which`
 /// names the run in ibond compare ("of the implicit run "), empty for ibond run.
 void warnEnergyBalance(const CaseRun& run, const char* which = "") {
-  const auto summary = runSummary(run.c, *run.sys, run.segments, run.result);
-  const double miss = summary["energy_J"]["balance_error_relative_to_max_plate_work"].get<double>();
+  const double miss = relativeBalanceError(run.result.samples);
   const double bound = run.c.solver.integrator == IntegratorChoice::Explicit ? kExplicitEnergyBalanceWarning
                                                                             : kEnergyBalanceWarning;
   if (std::abs(miss) > bound)

@@ -246,8 +246,7 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
   if (!r.samples.empty()) {
     const Sample& e = r.samples.back();
     const EnergyBalance b = energyBalance(e);
-    double wmax = 0;  // the largest plate work reached (the net work of a load-unload cycle can be ~0)
-    for (const Sample& s : r.samples) wmax = std::max(wmax, std::abs(s.plate_work));
+    const double wmax = maxPlateWork(r.samples);
     j["energy_J"] = {{"plate_work", e.plate_work},
                      {"bond_elastic", e.m.bond_energy_J},
                      {"contact_elastic", e.m.contact_energy_J},
@@ -262,7 +261,7 @@ nlohmann::json runSummary(const Case& c, const System& sys, const std::vector<Se
                      {"removed_particle_energy", e.removed_energy},
                      {"balance_error", b.error},
                      {"max_plate_work", wmax},
-                     {"balance_error_relative_to_max_plate_work", wmax > 0 ? b.error / wmax : 0.0}};
+                     {"balance_error_relative_to_max_plate_work", relativeBalanceError(r.samples)}};
     // Key results: peak force and where it occurs, force at every segment end.
     const auto peak = std::max_element(r.samples.begin(), r.samples.end(), [](const Sample& a, const Sample& b) {
       return a.m.plate_force_N < b.m.plate_force_N;

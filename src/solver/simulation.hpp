@@ -33,6 +33,8 @@
 //    fragments (their bonds leave with them, not broken);
 // Between rebuilds the KLU symbolic analysis is kept: broken bonds keep their pattern entries as explicit zeros.
 #pragma once
+#include <algorithm>
+#include <cmath>
 #include <functional>
 #include <limits>
 #include <optional>
@@ -70,6 +72,19 @@ inline EnergyBalance energyBalance(const Sample& s) {
   const double stored = s.m.bond_energy_J + s.m.contact_energy_J + s.m.kinetic_energy_J + s.m.rig_energy_J;
   const double diss = s.drag_loss + s.maxwell_loss + s.damping_loss + s.friction_loss + s.event_loss;
   return {stored, diss, s.plate_work + s.initial_energy - stored - diss - s.broken_energy - s.removed_energy};
+}
+
+/// The largest |plate work| over the samples [J] (the net work of a load-unload cycle can be ~0), and the balance
+/// error of the last sample relative to it (0 without samples or plate work): solver_stats.json's
+/// energy_J.balance_error_relative_to_max_plate_work, and the energy criterion of a run (1 %: README "Outputs").
+inline double maxPlateWork(const std::vector<Sample>& samples) {
+  double w = 0;
+  for (const Sample& s : samples) w = std::max(w, std::abs(s.plate_work));
+  return w;
+}
+inline double relativeBalanceError(const std::vector<Sample>& samples) {
+  const double w = maxPlateWork(samples);
+  return samples.empty() || !(w > 0) ? 0.0 : energyBalance(samples.back()).error / w;
 }
 
 struct EventRecord {
